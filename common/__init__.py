@@ -1,0 +1,1 @@
+"""medgest shared layer: joints, messages, codec, keys, bus, settings, files."""

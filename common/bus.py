@@ -1,0 +1,264 @@
+"""The Zenoh side of every service: one session factory, the same transport flags
+for every command, typed publish/subscribe with rejection counting, liveliness.
+
+Services keep their logic in a pure core and use ``Bus`` as a thin adapter:
+``bus.publish(stream, msg)`` and ``bus.subscribe(stream, Model, handler)``.
+Malformed payloads never reach a handler: they are logged, counted in
+``bus.counters['rejected']`` and the service keeps running.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import threading
+import uuid
+from collections import Counter
+from pathlib import Path
+from typing import Any, Callable, Literal, TypeVar
+
+import zenoh
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from common import keys
+from common.codec import DecodeError, decode, encode
+from common.messages import Message
+from common.qos import qos_for
+
+log = logging.getLogger(__name__)
+M = TypeVar("M", bound=Message)
+
+DEFAULT_LOOPBACK = "tcp/127.0.0.1:7447"
+
+
+class TransportConfig(BaseModel):
+    """How a process joins the bus. The same for every medgest command."""
+
+    model_config = ConfigDict(extra="forbid")
+    mode: Literal["peer", "client", "router"] = Field(
+        "peer", description="zenoh mode: peer (one machine), client (LAN host), router")
+    connect: list[str] = Field(default_factory=list, description="endpoints to connect to, e.g. tcp/10.0.0.2:7447")
+    listen: list[str] = Field(default_factory=list, description="endpoints to listen on")
+    config: Path | None = Field(None, description="a zenoh JSON5 config file; flags override it")
+    multicast_scouting: bool = Field(False, description="find peers by multicast (off: explicit endpoints)")
+    robot: str = Field("pepper1", description="robot id: the <robot> in medgest/<robot>/...")
+
+    @field_validator("connect", "listen")
+    @classmethod
+    def _endpoints(cls, v: list[str]) -> list[str]:
+        for e in v:
+            if "/" not in e:
+                raise ValueError(f"endpoint {e!r} must look like tcp/HOST:PORT (or tls/..., udp/...)")
+        return v
+
+    @field_validator("robot")
+    @classmethod
+    def _robot(cls, v: str) -> str:
+        return keys.check_robot(v, allow_any=True)
+
+
+def add_transport_args(parser: argparse.ArgumentParser) -> None:
+    """The transport flags every service and tool accepts (style.md #5)."""
+    g = parser.add_argument_group("transport")
+    g.add_argument("--mode", choices=["peer", "client", "router"], default=None,
+                   help="zenoh mode (default peer)")
+    g.add_argument("--connect", action="append", default=None, metavar="ENDPOINT",
+                   help="endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7447")
+    g.add_argument("--listen", action="append", default=None, metavar="ENDPOINT",
+                   help="endpoint to listen on (repeatable)")
+    g.add_argument("--zenoh-config", dest="zenoh_config", default=None, metavar="FILE",
+                   help="zenoh JSON5 config file")
+    g.add_argument("--multicast-scouting", action="store_true", default=None,
+                   help="discover peers by multicast (off by default)")
+    g.add_argument("--robot", default=None, help="robot id (default pepper1)")
+
+
+def transport_from_args(args: argparse.Namespace, base: dict[str, Any] | None = None) -> TransportConfig:
+    """Flags override ``base`` (from a settings file), which overrides defaults.
+    MEDGEST_CONNECT / MEDGEST_LISTEN / MEDGEST_MODE / MEDGEST_ROBOT fill what neither gives."""
+    data: dict[str, Any] = {}
+    env = os.environ
+    if env.get("MEDGEST_MODE"):
+        data["mode"] = env["MEDGEST_MODE"]
+    if env.get("MEDGEST_CONNECT"):
+        data["connect"] = [e for e in env["MEDGEST_CONNECT"].split(",") if e]
+    if env.get("MEDGEST_LISTEN"):
+        data["listen"] = [e for e in env["MEDGEST_LISTEN"].split(",") if e]
+    if env.get("MEDGEST_ROBOT"):
+        data["robot"] = env["MEDGEST_ROBOT"]
+    data.update(base or {})
+    for flag, field in (("mode", "mode"), ("connect", "connect"), ("listen", "listen"),
+                        ("zenoh_config", "config"), ("multicast_scouting", "multicast_scouting"),
+                        ("robot", "robot")):
+        value = getattr(args, flag, None)
+        if value is not None:
+            data[field] = value
+    return TransportConfig.model_validate(data)
+
+
+def zenoh_config(t: TransportConfig, hub: bool = True) -> zenoh.Config:
+    """Build the zenoh.Config for a transport (JSON5 values, platform-notes.md).
+
+    With no endpoints at all (one machine, no flags) the process either becomes the
+    loopback hub on 127.0.0.1:7447 (``hub=True``) or listens on a free port and
+    connects to the hub; gossip then links every peer to every other."""
+    conf = zenoh.Config.from_file(str(t.config)) if t.config else zenoh.Config()
+    conf.insert_json5("mode", json.dumps(t.mode))
+    conf.insert_json5("scouting/multicast/enabled", json.dumps(t.multicast_scouting))
+    if t.connect:
+        conf.insert_json5("connect/endpoints", json.dumps(t.connect))
+    if t.listen:
+        conf.insert_json5("listen/endpoints", json.dumps(t.listen))
+    elif t.mode == "peer" and not t.connect and not t.config:
+        # one machine, no flags: every process meets on the loopback endpoint; the first
+        # to start listens there, the others connect to it
+        if hub:
+            conf.insert_json5("listen/endpoints", json.dumps([DEFAULT_LOOPBACK]))
+        else:
+            conf.insert_json5("listen/endpoints", json.dumps(["tcp/127.0.0.1:0"]))
+            conf.insert_json5("connect/endpoints", json.dumps([DEFAULT_LOOPBACK]))
+    conf.insert_json5("timestamping/enabled", json.dumps(True))
+    return conf
+
+
+def open_session(t: TransportConfig) -> zenoh.Session:
+    """Open a zenoh session; ConnectionError with zenoh's reason on failure."""
+    try:
+        return zenoh.open(zenoh_config(t, hub=True))
+    except zenoh.ZError as exc:
+        implicit = t.mode == "peer" and not (t.connect or t.listen or t.config)
+        if not (implicit and "in use" in str(exc)):
+            raise ConnectionError(f"cannot open zenoh session: {exc}") from None
+    try:
+        return zenoh.open(zenoh_config(t, hub=False))
+    except zenoh.ZError as exc:
+        raise ConnectionError(f"cannot open zenoh session: {exc}") from None
+
+
+class Bus:
+    """A zenoh session plus typed helpers; use as a context manager."""
+
+    def __init__(self, transport: TransportConfig, service: str, session: zenoh.Session | None = None):
+        self.transport = transport
+        self.robot = transport.robot
+        self.service = service
+        self.instance = uuid.uuid4().hex[:8]
+        self.counters: Counter[str] = Counter()
+        self.last_reject = ""
+        self._lock = threading.Lock()
+        self._session = session
+        self._own_session = session is None
+        self._publishers: dict[str, Any] = {}
+        self._handles: list[Any] = []
+        self._token: Any = None
+
+    # -- lifecycle -----------------------------------------------------------
+    def __enter__(self) -> "Bus":
+        if self._session is None:
+            self._session = open_session(self.transport)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def close(self) -> None:
+        for h in self._handles:
+            try:
+                h.undeclare()
+            except Exception:  # noqa: BLE001 - already gone
+                pass
+        self._handles.clear()
+        for p in self._publishers.values():
+            try:
+                p.undeclare()
+            except Exception:  # noqa: BLE001
+                pass
+        self._publishers.clear()
+        if self._token is not None:
+            try:
+                self._token.undeclare()
+            except Exception:  # noqa: BLE001
+                pass
+            self._token = None
+        if self._session is not None and self._own_session:
+            self._session.close()
+        self._session = None
+
+    @property
+    def session(self) -> zenoh.Session:
+        if self._session is None:
+            raise RuntimeError("bus is not open; use it in a with block")
+        return self._session
+
+    # -- liveliness ----------------------------------------------------------
+    def announce(self, robot: str | None = None) -> None:
+        """Declare this service's liveliness token (medgest/<robot>/alive/<svc>/<id>)."""
+        robot = robot or (self.robot if self.robot != keys.ANY_ROBOT else "all")
+        self._token = self.session.liveliness().declare_token(
+            keys.alive_key(robot, self.service, self.instance))
+
+    # -- publish / subscribe -------------------------------------------------
+    def publish(self, stream: str, msg: Message, robot: str | None = None) -> None:
+        key = keys.key(robot or msg.robot, stream)
+        pub = self._publishers.get(key)
+        if pub is None:
+            q = qos_for(stream)
+            pub = self.session.declare_publisher(
+                key, congestion_control=q.congestion, priority=q.priority, express=q.express)
+            self._publishers[key] = pub
+        pub.put(encode(msg))
+        with self._lock:
+            self.counters[f"published.{stream}"] += 1
+
+    def publish_raw(self, key: str, payload: bytes) -> None:
+        """Publish bytes as they are (replay); QoS from the key's stream."""
+        pub = self._publishers.get(key)
+        if pub is None:
+            stream = "/".join(key.split("/")[2:])
+            q = qos_for(stream)
+            pub = self.session.declare_publisher(
+                key, congestion_control=q.congestion, priority=q.priority, express=q.express)
+            self._publishers[key] = pub
+        pub.put(payload)
+
+    def reject(self, stream: str, reason: str) -> None:
+        """Count and log a rejected input (also for rejections made by a core)."""
+        with self._lock:
+            self.counters["rejected"] += 1
+            self.counters[f"rejected.{stream}"] += 1
+            self.last_reject = f"{stream}: {reason}"
+        log.warning("rejected message on %s: %s", stream, reason)
+
+    def subscribe(self, stream: str, model: type[M], handler: Callable[[M], None],
+                  robot: str | None = None) -> None:
+        """Call ``handler(msg)`` for each valid message; reject the rest."""
+        key = keys.key(robot or self.robot, stream)
+
+        def on_sample(sample: zenoh.Sample) -> None:
+            try:
+                msg = decode(sample.payload.to_bytes(), model)
+            except DecodeError as exc:
+                self.reject(stream, str(exc))
+                return
+            source_robot = keys.robot_of(str(sample.key_expr))
+            if source_robot is not None and source_robot != msg.robot:
+                self.reject(stream, f"robot {msg.robot!r} in a message on {sample.key_expr}")
+                return
+            with self._lock:
+                self.counters[f"received.{stream}"] += 1
+            try:
+                handler(msg)
+            except Exception:  # noqa: BLE001 - a handler bug must not kill the session
+                with self._lock:
+                    self.counters["handler_errors"] += 1
+                log.exception("handler for %s failed", stream)
+
+        self._handles.append(self.session.declare_subscriber(key, on_sample))
+
+    def subscribe_raw(self, key_expr: str, handler: Callable[[zenoh.Sample], None]) -> None:
+        self._handles.append(self.session.declare_subscriber(key_expr, handler))
+
+    def snapshot(self) -> dict[str, int]:
+        with self._lock:
+            return dict(self.counters)

@@ -1,0 +1,120 @@
+"""What every service process shares: the argument parser (transport + settings
+flags), the ``main()`` that only parses, a stop event wired to SIGTERM/SIGINT,
+and a periodic ServiceState publisher.
+
+A service provides ``Settings`` (a pydantic model) and ``run(settings, bus, stop)``;
+``service_main`` does the rest, so ``python -m services.<name>`` and
+``medgest <name> run`` behave the same.
+"""
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+import threading
+from typing import Callable, TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from common import keys
+from common.bus import Bus, TransportConfig, add_transport_args, transport_from_args
+from common.logs import setup_logging
+from common.messages import ServiceState
+from common.settings import SettingsError, add_settings_args, describe_error, load_settings, read_host_file
+
+log = logging.getLogger(__name__)
+S = TypeVar("S", bound=BaseModel)
+RunFn = Callable[[S, Bus, threading.Event], None]
+
+
+def add_service_args(parser: argparse.ArgumentParser) -> None:
+    add_transport_args(parser)
+    add_settings_args(parser)
+    parser.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
+
+
+def build_parser(name: str, description: str) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=f"medgest {name} run", description=description)
+    add_service_args(p)
+    return p
+
+
+def resolve(args: argparse.Namespace, name: str, model: type[S]) -> tuple[S, TransportConfig]:
+    """Settings and transport from the parsed flags (raises SettingsError)."""
+    host = read_host_file(args.settings)
+    settings = load_settings(model, name, args.settings, args.overrides)
+    try:
+        transport = transport_from_args(args, host.get("transport"))
+    except ValidationError as exc:
+        raise SettingsError(describe_error(TransportConfig, exc, "transport")) from None
+    return settings, transport
+
+
+def install_stop_handlers(stop: threading.Event) -> None:
+    def handler(signum: int, _frame: object) -> None:
+        log.info("signal %d: stopping", signum)
+        stop.set()
+
+    signal.signal(signal.SIGTERM, handler)
+    signal.signal(signal.SIGINT, handler)
+
+
+def run_from_args(args: argparse.Namespace, name: str, model: type[S], run: RunFn) -> int:
+    """Settings + bus from parsed flags, then ``run``; returns the exit code."""
+    setup_logging(getattr(args, "log_level", None), name)
+    try:
+        settings, transport = resolve(args, name, model)
+    except SettingsError as exc:
+        print(f"medgest {name}: {exc}", file=sys.stderr)
+        return 2
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    try:
+        with Bus(transport, name) as bus:
+            bus.announce()
+            log.info("%s running for robot %s (%s)", name, transport.robot, settings)
+            run(settings, bus, stop)
+    except ConnectionError as exc:
+        print(f"medgest {name}: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        pass
+    log.info("%s stopped", name)
+    return 0
+
+
+def service_main(name: str, model: type[S], run: RunFn, argv: list[str] | None = None,
+                 description: str = "") -> int:
+    """``python -m services.<name>``: parse flags and call ``run_from_args``."""
+    args = build_parser(name, description or f"the medgest {name} service").parse_args(argv)
+    return run_from_args(args, name, model, run)
+
+
+class StatePublisher:
+    """Publishes the service's counters on medgest/<robot>/state/<service> every period."""
+
+    def __init__(self, bus: Bus, period_s: float = 1.0, extra: Callable[[], dict] | None = None):
+        self.bus, self.period_s, self.extra = bus, period_s, extra
+        self._robot = bus.robot if bus.robot != keys.ANY_ROBOT else "all"
+
+    def publish_once(self) -> None:
+        msg = ServiceState(robot=self._robot, service=self.bus.service, counters=self.bus.snapshot(),
+                           last_reject=self.bus.last_reject, info=(self.extra() if self.extra else {}))
+        from common.codec import encode  # local: avoid a cycle at import time
+
+        self.bus.session.put(keys.state_key(self._robot, self.bus.service), encode(msg))
+
+    def loop(self, stop: threading.Event) -> None:
+        while not stop.wait(self.period_s):
+            try:
+                self.publish_once()
+            except Exception:  # noqa: BLE001 - a closing session
+                if stop.is_set():
+                    return
+                log.exception("cannot publish state")
+
+    def start(self, stop: threading.Event) -> threading.Thread:
+        t = threading.Thread(target=self.loop, args=(stop,), name="state", daemon=True)
+        t.start()
+        return t

@@ -1,0 +1,1 @@
+"""medgest services: one sub-package per process (asr, gsd, mimic, sgen, motion)."""

@@ -1,0 +1,67 @@
+"""Shared fixtures: two real zenoh peers on 127.0.0.1 with scouting off."""
+from __future__ import annotations
+
+import socket
+import threading
+from collections.abc import Iterator
+
+import pytest
+
+from common.bus import Bus, TransportConfig
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def endpoint() -> str:
+    return f"tcp/127.0.0.1:{free_port()}"
+
+
+@pytest.fixture
+def bus_pair(endpoint: str) -> Iterator[tuple[Bus, Bus]]:
+    """(a, b): a listens, b connects; both for robot pepper1. Wait on events, not sleeps."""
+    a = Bus(TransportConfig(listen=[endpoint]), "test-a")
+    b = Bus(TransportConfig(connect=[endpoint]), "test-b")
+    with a, b:
+        yield a, b
+
+
+class Collector:
+    """A handler that stores messages and lets a test wait for a count."""
+
+    def __init__(self) -> None:
+        self.items: list = []
+        self._cv = threading.Condition()
+
+    def __call__(self, msg) -> None:
+        with self._cv:
+            self.items.append(msg)
+            self._cv.notify_all()
+
+    def wait_for(self, n: int, timeout: float = 10.0) -> list:
+        with self._cv:
+            self._cv.wait_for(lambda: len(self.items) >= n, timeout)
+            return list(self.items)
+
+
+@pytest.fixture
+def collector() -> Collector:
+    return Collector()
+
+
+def wait_matched(bus: Bus, key: str, timeout: float = 5.0) -> None:
+    """Block until a subscriber for ``key`` is seen by ``bus`` (a publisher's matching status)."""
+    pub = bus.session.declare_publisher(key)
+    try:
+        done = threading.Event()
+        import time
+
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not pub.matching_status.matching:
+            done.wait(0.01)
+    finally:
+        pub.undeclare()
