@@ -1,0 +1,152 @@
+"""Bus tools: ``medgest status``, ``record``, ``replay`` and ``router``."""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+import threading
+import time
+
+from common import keys
+from common.bus import Bus, add_transport_args, transport_from_args
+from common.logs import setup_logging
+from common.service import install_stop_handlers
+
+log = logging.getLogger(__name__)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("status", help="list the medgest services alive on the bus, per robot")
+    add_transport_args(p)
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument("--timeout", type=float, default=1.5, help="seconds to wait for answers")
+    p.set_defaults(func=cmd_status)
+
+    p = sub.add_parser("record", help="record bus traffic into an MCAP file")
+    add_transport_args(p)
+    p.add_argument("--out", required=True, help="output .mcap file")
+    p.add_argument("keyexprs", nargs="*", default=None, metavar="KEYEXPR",
+                   help="key expressions to record (default medgest/**)")
+    p.add_argument("--duration", type=float, default=None, help="stop after S seconds (default: on signal)")
+    p.set_defaults(func=cmd_record)
+
+    p = sub.add_parser("replay", help="publish an MCAP recording back with its original timing")
+    add_transport_args(p)
+    p.add_argument("file", help=".mcap file made by medgest record")
+    p.add_argument("--speed", type=float, default=1.0, help="time factor (2 = twice as fast, 0 = no waits)")
+    p.add_argument("--topic", action="append", default=None, help="only this key (repeatable)")
+    p.add_argument("--wait-subscribers", type=float, default=2.0,
+                   help="seconds to wait for a subscriber of the first key before starting")
+    p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("router", help="run a zenoh router (Python-hosted) for a LAN")
+    add_transport_args(p)
+    p.set_defaults(func=cmd_router)
+
+
+def alive_services(bus: Bus, timeout: float = 1.5, robot: str = keys.ANY_ROBOT) -> dict[str, dict[str, list[str]]]:
+    """{robot: {service: [instance, ...]}} from the liveliness tokens on the bus."""
+    out: dict[str, dict[str, list[str]]] = {}
+    for reply in bus.session.liveliness().get(keys.alive_pattern(robot), timeout=timeout):
+        if reply.ok is None:
+            continue
+        parsed = keys.parse_alive(str(reply.ok.key_expr))
+        if parsed:
+            r, svc, inst = parsed
+            out.setdefault(r, {}).setdefault(svc, []).append(inst)
+    for services in out.values():
+        for insts in services.values():
+            insts.sort()
+    return out
+
+
+def _transport(args: argparse.Namespace):
+    from common.cli import UsageError
+    from pydantic import ValidationError
+
+    try:
+        return transport_from_args(args)
+    except ValidationError as exc:
+        raise UsageError(str(exc).splitlines()[-1].strip()) from None
+
+
+def cmd_status(args: argparse.Namespace) -> int:
+    setup_logging("WARNING", "status")
+    t = _transport(args)
+    with Bus(t, "status") as bus:
+        alive = alive_services(bus, args.timeout, robot=args.robot or keys.ANY_ROBOT)
+    if args.json:
+        print(json.dumps({"robots": alive}, indent=2, sort_keys=True))
+    elif not alive:
+        print("no medgest service is alive on the bus")
+    else:
+        for robot in sorted(alive):
+            print(f"{robot}:")
+            for svc in sorted(alive[robot]):
+                n = len(alive[robot][svc])
+                print(f"  {svc}" + (f" (x{n})" if n > 1 else ""))
+    return 0
+
+
+def cmd_record(args: argparse.Namespace) -> int:
+    from common.recording import McapRecorder
+
+    setup_logging(None, "record")
+    t = _transport(args)
+    exprs = args.keyexprs or [f"{keys.PREFIX}/**"]
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    try:
+        rec = McapRecorder(args.out)
+    except OSError as exc:
+        from common.cli import UsageError
+
+        raise UsageError(f"cannot write {args.out}: {exc.strerror}") from None
+    with rec, Bus(t, "record") as bus:
+        for expr in exprs:
+            bus.subscribe_raw(expr, lambda s: rec.add(str(s.key_expr), s.payload.to_bytes()))
+        log.info("recording %s into %s", ", ".join(exprs), args.out)
+        stop.wait(args.duration)
+    log.info("recorded %d messages into %s", rec.count, args.out)
+    return 0
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from common.cli import UsageError
+    from common.recording import RecordingError, read, replay
+
+    setup_logging(None, "replay")
+    if args.speed < 0:
+        raise UsageError("--speed must be >= 0")
+    t = _transport(args)
+    try:
+        messages = list(read(args.file, args.topic))
+    except RecordingError as exc:
+        raise UsageError(str(exc)) from None
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    with Bus(t, "replay") as bus:
+        if messages and args.wait_subscribers > 0:
+            pub = bus.session.declare_publisher(messages[0].key)
+            deadline = time.monotonic() + args.wait_subscribers
+            while time.monotonic() < deadline and not pub.matching_status.matching and not stop.is_set():
+                stop.wait(0.02)
+            pub.undeclare()
+        n = replay(messages, bus.publish_raw, args.speed, stop)
+        time.sleep(0.2)  # let the last samples leave before the session closes
+    print(f"replayed {n} of {len(messages)} messages", file=sys.stderr)
+    return 0
+
+
+def cmd_router(args: argparse.Namespace) -> int:
+    setup_logging(None, "router")
+    if args.mode is None:
+        args.mode = "router"
+    t = _transport(args)
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    with Bus(t, "router") as bus:
+        log.info("router up, listening on %s", ", ".join(t.listen) or "zenoh defaults")
+        stop.wait()
+    return 0
