@@ -104,6 +104,7 @@ def cmd_record(args: argparse.Namespace) -> int:
 
         raise UsageError(f"cannot write {args.out}: {exc.strerror}") from None
     with rec, Bus(t, "record") as bus:
+        bus.announce()
         for expr in exprs:
             bus.subscribe_raw(expr, lambda s: rec.add(str(s.key_expr), s.payload.to_bytes()))
         log.info("recording %s into %s", ", ".join(exprs), args.out)
