@@ -1,0 +1,130 @@
+"""The audio bridge for files and microphones: AudioChunks onto the bus.
+
+``publish_file``: decode a file (services.asr.audio.load_file), cut it into
+``chunk_ms`` blocks of int16 16 kHz and publish each as an AudioChunk
+(``source="file"``) with ``t0 = start_epoch + offset``; in real time a block goes out
+when its last sample would have been captured, so the camera publisher can be started
+on the same clock with the same ``--start-at``. ``tail_silence_s`` of zeros is
+appended so the last sentence ends on its own. ``publish_mic``: the same from a
+sounddevice input stream (optional dependency, ``pip install medgest[mic]``).
+"""
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from common import keys
+from common.bus import Bus
+from common.messages import AudioChunk
+from services.asr.audio import RATE, load_file, to_int16
+
+log = logging.getLogger(__name__)
+
+
+class MicUnavailable(RuntimeError):
+    """No sounddevice or no input device; one line."""
+
+
+def file_blocks(x: np.ndarray, chunk_ms: int = 100, tail_silence_s: float = 0.0) -> Iterator[tuple[int, np.ndarray]]:
+    """(sample offset, int16 block) pairs covering ``x`` then ``tail_silence_s`` of zeros."""
+    step = max(1, int(RATE * chunk_ms / 1000))
+    pcm = to_int16(x)
+    if tail_silence_s > 0:
+        pcm = np.concatenate([pcm, np.zeros(int(tail_silence_s * RATE), np.int16)])
+    for i in range(0, len(pcm), step):
+        yield i, pcm[i:i + step]
+
+
+def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.Event) -> bool:
+    """Block until something subscribes to the robot's audio key (or ``timeout_s``)."""
+    if timeout_s <= 0:
+        return True
+    pub = bus.session.declare_publisher(keys.key(robot, keys.AUDIO))
+    try:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and not stop.is_set():
+            if pub.matching_status.matching:
+                return True
+            stop.wait(0.02)
+        return False
+    finally:
+        pub.undeclare()
+
+
+def publish_file(bus: Bus, path: str | Path, robot: str, start_at: float | None = None,
+                 realtime: bool = True, chunk_ms: int = 100, tail_silence_s: float = 0.0,
+                 stop: threading.Event | None = None, wait_s: float = 5.0) -> dict:
+    """Publish a file's audio; returns {"chunks", "duration_s", "start", "end"}."""
+    stop = stop or threading.Event()
+    x = load_file(path)  # AudioFileError before anything is published
+    if not wait_for_subscriber(bus, robot, wait_s, stop):
+        log.warning("no subscriber for %s after %.1f s; publishing anyway", keys.key(robot, keys.AUDIO), wait_s)
+    start = time.time() if start_at is None else float(start_at)
+    if realtime and start > time.time():
+        log.info("waiting %.2f s for the start time", start - time.time())
+        stop.wait(start - time.time())
+    n = 0
+    for seq, (offset, block) in enumerate(file_blocks(x, chunk_ms, tail_silence_s)):
+        if stop.is_set():
+            break
+        t0 = start + offset / RATE
+        if realtime:
+            due = t0 + len(block) / RATE
+            delay = due - time.time()
+            if delay > 0 and stop.wait(delay):
+                break
+        bus.publish(keys.AUDIO, AudioChunk(robot=robot, seq=seq, t0=t0, sample_rate=RATE,
+                                           samples=block, source="file"))
+        n += 1
+    duration = len(x) / RATE
+    log.info("published %d chunks (%.2f s of audio) from %s", n, duration, path)
+    return {"chunks": n, "duration_s": round(duration, 3), "start": start,
+            "end": start + duration + tail_silence_s}
+
+
+def publish_mic(bus: Bus, robot: str, chunk_ms: int = 100, stop: threading.Event | None = None,
+                device: str | int | None = None, duration_s: float | None = None) -> int:
+    """Publish the default (or named) microphone until ``stop`` or ``duration_s``."""
+    stop = stop or threading.Event()
+    try:
+        import sounddevice as sd
+    except (ImportError, OSError) as exc:
+        raise MicUnavailable(f"no microphone support: sounddevice is not usable ({exc}); "
+                             "pip install 'medgest[mic]' and PortAudio") from None
+    try:
+        sd.check_input_settings(device=device, channels=1, samplerate=RATE, dtype="int16")
+    except Exception as exc:  # noqa: BLE001 - PortAudioError, ValueError
+        raise MicUnavailable(f"no usable microphone: {str(exc).splitlines()[0]}") from None
+    blocks: queue.Queue[tuple[float, np.ndarray]] = queue.Queue(maxsize=1000)
+    block = max(1, int(RATE * chunk_ms / 1000))
+
+    def callback(indata, frames, _time_info, status) -> None:  # PortAudio thread
+        if status:
+            log.warning("microphone: %s", status)
+        try:
+            blocks.put_nowait((time.time() - frames / RATE, indata[:, 0].copy()))
+        except queue.Full:
+            log.warning("microphone block dropped: publisher too slow")
+
+    n = 0
+    started = time.monotonic()
+    with sd.InputStream(samplerate=RATE, channels=1, dtype="int16", blocksize=block,
+                        device=device, callback=callback):
+        log.info("publishing the microphone on %s", keys.key(robot, keys.AUDIO))
+        while not stop.is_set():
+            if duration_s is not None and time.monotonic() - started > duration_s:
+                break
+            try:
+                t0, samples = blocks.get(timeout=0.1)
+            except queue.Empty:
+                continue
+            bus.publish(keys.AUDIO, AudioChunk(robot=robot, seq=n, t0=t0, sample_rate=RATE,
+                                               samples=samples, source="mic"))
+            n += 1
+    return n

@@ -1,0 +1,280 @@
+"""The streaming core (no bus): 16 kHz audio in, complete timed sentences out.
+
+``StreamingASR.feed(samples, t0)`` takes the next block of mono float32 16 kHz audio
+whose first sample was captured at ``t0`` (the audio chunks' clock) and returns the
+sentences that became final during this block. Inside:
+
+1. every block is appended to a rolling buffer on an absolute sample timeline, and its
+   ``t0`` is kept as an anchor, so sample ``i`` has time ``t0_k + (i - i_k) / 16000``
+   with ``k`` the block that holds it (the chunks' clock, exactly);
+2. the VAD model scores each 512-sample window and ``Segmenter`` finds speech segments;
+3. when a segment pauses, Whisper transcribes it at once in a worker thread
+   (speculation); if the pause is confirmed the result is used, if speech resumes it
+   is discarded; this hides most of the transcription time inside the silence the
+   segmenter must wait for anyway;
+4. the words are cut into sentences (services.asr.sentences); a last piece without
+   terminal punctuation waits ``hold_s`` for the next segment and is merged with it;
+5. each sentence gets [t0, t1] from its word times (plus ``sentence_pad_s``) and the
+   int16 samples of exactly that span.
+
+A jump forward in the chunk clock of more than ``max_gap_s`` (lost chunks, a new
+source) closes the segment in progress; a chunk that overlaps the previous one
+raises ``ChunkRejected``. ``flush()`` ends the stream (a file's end).
+"""
+from __future__ import annotations
+
+import bisect
+import logging
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from services.asr.audio import to_int16
+from services.asr.sentences import Sentence, Word, split_sentences
+from services.asr.vad import WINDOW, Segmenter, VadEvent, VadModel
+
+log = logging.getLogger(__name__)
+RATE = 16000
+
+
+class ChunkRejected(ValueError):
+    """A block the core refuses (overlapping the previous one); one line."""
+
+
+class Transcriber(Protocol):
+    model_name: str
+
+    def transcribe(self, clip: np.ndarray, offset: int): ...
+
+
+@dataclass(frozen=True)
+class StreamOptions:
+    """Knobs of the core (services.asr.config.Settings carries them with docs)."""
+
+    min_silence_s: float = 0.3
+    pause_s: float = 0.12
+    threshold: float = 0.5
+    min_speech_s: float = 0.25
+    max_segment_s: float = 20.0
+    pad_s: float = 0.2
+    sentence_pad_s: float = 0.1
+    hold_s: float = 0.8
+    max_words: int = 40
+    max_sentence_s: float = 12.0
+    min_confidence: float = 0.0
+    max_gap_s: float = 0.5
+    speculate: bool = True
+
+
+@dataclass(frozen=True)
+class HeardSentence:
+    text: str
+    t0: float
+    t1: float
+    confidence: float
+    language: str
+    audio: np.ndarray  #: int16, 16 kHz, the samples of [t0, t1)
+    start: int  #: absolute sample index of audio[0]
+    end: int  #: one past the last sample
+
+
+@dataclass
+class _Spec:
+    start: int
+    end: int
+    offset: int
+    future: Future
+
+
+@dataclass
+class StreamStats:
+    audio_s: float = 0.0
+    segments: int = 0
+    sentences: int = 0
+    transcribe_s: float = 0.0
+    speculations: int = 0
+    speculations_used: int = 0
+    gaps: int = 0
+    extra: dict = field(default_factory=dict)
+
+
+class StreamingASR:
+    """See the module docstring. Not thread-safe: call from one thread."""
+
+    def __init__(self, transcriber: Transcriber, vad: VadModel, options: StreamOptions = StreamOptions()):
+        self.tr, self.vad, self.opt = transcriber, vad, options
+        self.seg = Segmenter(options.threshold, options.min_silence_s, options.pause_s,
+                             options.min_speech_s, options.max_segment_s)
+        self.stats = StreamStats()
+        self._buf = np.zeros(0, np.float32)
+        self._buf_start = 0  #: absolute index of _buf[0]
+        self._n = 0  #: samples received
+        self._vad_pos = 0  #: next window to score
+        self._anchor_idx: list[int] = []
+        self._anchor_t: list[float] = []
+        self._last_end = 0  #: end of the last emitted sentence (no overlap between sentences)
+        self._prev_clip_end = 0
+        self._tail: list[Word] = []
+        self._tail_seen = 0  #: sample index where the held tail's segment ended
+        self._language = ""
+        self._spec: _Spec | None = None
+        self._pool = ThreadPoolExecutor(1, thread_name_prefix="asr-spec") if options.speculate else None
+
+    # -- clock ------------------------------------------------------------------
+    def time_of(self, idx: int) -> float:
+        """The chunks' clock at absolute sample ``idx``."""
+        if not self._anchor_idx:
+            raise RuntimeError("no audio yet")
+        k = max(0, bisect.bisect_right(self._anchor_idx, idx) - 1)
+        return self._anchor_t[k] + (idx - self._anchor_idx[k]) / RATE
+
+    @property
+    def position(self) -> int:
+        return self._n
+
+    # -- input ------------------------------------------------------------------
+    def feed(self, samples: np.ndarray, t0: float) -> list[HeardSentence]:
+        x = np.asarray(samples, np.float32).reshape(-1)
+        out: list[HeardSentence] = []
+        if self._anchor_idx:
+            expected = self.time_of(self._n)
+            if t0 < expected - 0.05:
+                if expected - t0 < 2.0:
+                    raise ChunkRejected(f"chunk at t0={t0:.3f} overlaps audio up to {expected:.3f}")
+                log.warning("audio clock went back %.1f s: treating it as a new stream", expected - t0)
+                out += self._close_segment()
+            elif t0 - expected > self.opt.max_gap_s:
+                log.warning("gap of %.2f s in the audio: closing the segment in progress", t0 - expected)
+                self.stats.gaps += 1
+                out += self._close_segment()
+        if x.size == 0:
+            return out
+        self._anchor_idx.append(self._n)
+        self._anchor_t.append(float(t0))
+        self._buf = np.concatenate([self._buf, x])
+        self._n += x.size
+        self.stats.audio_s += x.size / RATE
+        n_win = (self._n - self._vad_pos) // WINDOW
+        if n_win > 0:
+            a = self._vad_pos - self._buf_start
+            windows = self._buf[a:a + n_win * WINDOW]
+            probs = self.vad.probs(windows)
+            events = self.seg.process(probs, self._vad_pos)
+            self._vad_pos += n_win * WINDOW
+            for ev in events:
+                out += self._on_event(ev)
+        out += self._check_hold()
+        self._trim()
+        return out
+
+    def flush(self) -> list[HeardSentence]:
+        """End of stream: finish the segment in progress and any held sentence."""
+        out = self._close_segment()
+        if self._tail:
+            out += self._emit([Sentence(self._tail)])
+            self._tail = []
+        return out
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+
+    # -- segments ---------------------------------------------------------------
+    def _close_segment(self) -> list[HeardSentence]:
+        out: list[HeardSentence] = []
+        for ev in self.seg.flush(self._n):
+            out += self._on_event(ev)
+        self.vad.reset()
+        self._vad_pos = self._n
+        return out
+
+    def _clip_bounds(self, start: int, end: int) -> tuple[int, int]:
+        pad = int(self.opt.pad_s * RATE)
+        s = max(start - pad, self._prev_clip_end, self._buf_start)
+        e = min(end + self.seg.pause, self._n)
+        return s, max(e, s)
+
+    def _on_event(self, ev: VadEvent) -> list[HeardSentence]:
+        if ev.kind == "pause" and self._pool is not None:
+            self._cancel_spec()
+            s, e = self._clip_bounds(ev.start, ev.end)
+            clip = self._buf[s - self._buf_start:e - self._buf_start].copy()
+            self._spec = _Spec(ev.start, ev.end, s, self._pool.submit(self.tr.transcribe, clip, s))
+            self.stats.speculations += 1
+            return []
+        if ev.kind == "resume":
+            self._cancel_spec()
+            return []
+        if ev.kind != "end":
+            return []
+        s, e = self._clip_bounds(ev.start, ev.end)
+        spec, self._spec = self._spec, None
+        if spec is not None and (spec.start, spec.end, spec.offset) == (ev.start, ev.end, s):
+            transcript = spec.future.result()
+            self.stats.speculations_used += 1
+        else:
+            if spec is not None:
+                spec.future.cancel()
+            clip = self._buf[s - self._buf_start:e - self._buf_start]
+            transcript = self.tr.transcribe(clip, s)
+        self._prev_clip_end = ev.end
+        self.stats.segments += 1
+        self.stats.transcribe_s += transcript.seconds
+        if transcript.language:
+            self._language = transcript.language
+        return self._on_words(transcript.words, e)
+
+    def _cancel_spec(self) -> None:
+        if self._spec is not None:
+            self._spec.future.cancel()
+            self._spec = None
+
+    # -- sentences --------------------------------------------------------------
+    def _on_words(self, words: list[Word], seen_to: int) -> list[HeardSentence]:
+        sentences = split_sentences(self._tail + words, self.opt.max_words, self.opt.max_sentence_s)
+        self._tail = []
+        if sentences and not sentences[-1].is_complete() and self.opt.hold_s > 0:
+            self._tail = sentences.pop().words
+            self._tail_seen = seen_to
+        return self._emit(sentences)
+
+    def _check_hold(self) -> list[HeardSentence]:
+        if not self._tail or self.seg.in_speech:
+            return []
+        if self._n - self._tail_seen < int(self.opt.hold_s * RATE):
+            return []
+        tail, self._tail = self._tail, []
+        return self._emit([Sentence(tail)])
+
+    def _emit(self, sentences: list[Sentence]) -> list[HeardSentence]:
+        out: list[HeardSentence] = []
+        pad = int(self.opt.sentence_pad_s * RATE)
+        for i, snt in enumerate(sentences):
+            if not snt.words or not snt.text or snt.confidence < self.opt.min_confidence:
+                continue
+            s = max(snt.start - pad, self._last_end, self._buf_start)
+            e = snt.end + pad
+            if i + 1 < len(sentences):  # do not run into the next sentence
+                e = min(e, (snt.end + sentences[i + 1].start) // 2)
+            e = max(min(e, self._n), s + 1)
+            audio = to_int16(self._buf[s - self._buf_start:e - self._buf_start])
+            out.append(HeardSentence(snt.text, self.time_of(s), self.time_of(e),
+                                     snt.confidence, self._language or "en", audio, s, e))
+            self._last_end = e
+            self.stats.sentences += 1
+        return out
+
+    def _trim(self) -> None:
+        keep = self._n - int(1.0 * RATE)
+        for idx in (self.seg.start, self._spec.offset if self._spec else None,
+                    self._tail[0].start if self._tail else None):
+            if idx is not None:
+                keep = min(keep, idx - int(self.opt.pad_s * RATE) - int(self.opt.sentence_pad_s * RATE))
+        keep = max(self._buf_start, min(keep, self._vad_pos))
+        if keep - self._buf_start > 10 * RATE:
+            self._buf = self._buf[keep - self._buf_start:].copy()
+            self._buf_start = keep
+            k = max(0, bisect.bisect_right(self._anchor_idx, keep) - 1)
+            del self._anchor_idx[:k], self._anchor_t[:k]
