@@ -1,0 +1,162 @@
+"""Runs the Engine against a backend: the 50 Hz control loop, the watchdog, and
+reconnection. Bus-free: the node gives it a ``sink`` for what to publish.
+
+Threads: ``loop`` ticks the engine on an absolute schedule and is the only thread
+that talks to the backend (every backend call that may hang has its own deadline);
+``watchdog`` notices a loop that stopped ticking during motion and faults the
+engine, so nothing more is queued onto a dead backend. Inputs from the bus go
+through ``on_label`` / ``on_trajectory`` / ``on_command`` under one lock.
+"""
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from collections import deque
+from typing import Callable
+
+import numpy as np
+
+from common.messages import Label, MotionCommand, Trajectory
+from services.motion.backends.base import Backend, BackendError, call_with_deadline
+from services.motion.engine import Engine, TickOut
+
+log = logging.getLogger(__name__)
+
+
+class Controller:
+    def __init__(self, engine: Engine, backend: Backend, sink: Callable[[TickOut], None],
+                 connect_timeout_s: float = 3.0, watchdog_s: float = 0.3, reconnect_s: float = 2.0,
+                 clock: Callable[[], float] = time.monotonic):
+        self.engine, self.backend, self.sink = engine, backend, sink
+        self.dt = engine.cfg.dt
+        self.connect_timeout_s, self.watchdog_s, self.reconnect_s = connect_timeout_s, watchdog_s, reconnect_s
+        self.clock = clock
+        self.lock = threading.Lock()
+        self.tick_starts: deque[float] = deque(maxlen=20000)
+        self.last_tick_done = clock()
+        self.sends = 0
+        self._next_connect = 0.0
+        self._connecting = False
+        self._wake = threading.Event()
+
+    # -- inputs (bus threads) -----------------------------------------------------
+    def on_label(self, msg: Label) -> None:
+        with self.lock:
+            self.engine.on_label(msg, self.clock())
+
+    def on_trajectory(self, msg: Trajectory) -> str | None:
+        with self.lock:
+            return self.engine.on_trajectory(msg, self.clock())
+
+    def on_command(self, msg: MotionCommand) -> None:
+        with self.lock:
+            self.engine.on_command(msg.command, self.clock(), msg.reason)
+        if msg.command == "estop":
+            self._wake.set()
+
+    # -- backend --------------------------------------------------------------------
+    def _try_connect(self, now: float) -> None:
+        if now < self._next_connect:
+            return
+        self._next_connect = now + self.reconnect_s
+        try:
+            call_with_deadline(self.backend.connect, timeout=self.connect_timeout_s, what=f"{self.backend.name} connect")
+            measured = self.backend.read()
+        except BackendError as exc:
+            with self.lock:
+                self.engine.on_backend_fault(str(exc), self.clock())
+            log.warning("backend %s: %s (retry in %g s)", self.backend.name, exc, self.reconnect_s)
+            return
+        log.info("backend %s connected", self.backend.name)
+        with self.lock:
+            self.engine.set_measured(measured)
+            if self.engine.fault is not None:
+                self.engine.on_backend_ok(measured, self.clock())
+
+    def _apply(self, out: TickOut) -> None:
+        try:
+            if out.stiffness is not None and self.backend.supports_stiffness:
+                self.backend.set_stiffness(out.stiffness)
+            if out.command is not None:
+                self.backend.send(out.command)
+                self.sends += 1
+        except BackendError as exc:
+            with self.lock:
+                self.engine.on_backend_fault(str(exc), self.clock())
+            self._next_connect = self.clock() + self.reconnect_s
+            try:  # stop whatever the robot still does, under its own deadline
+                call_with_deadline(self.backend.halt, timeout=0.2, what="halt")
+                self.backend.disconnect()
+            except BackendError:
+                pass
+
+    # -- loops ------------------------------------------------------------------------
+    def loop(self, stop: threading.Event) -> None:
+        self._try_connect(self.clock())
+        next_t = self.clock()
+        try:
+            while not stop.is_set():
+                now = self.clock()
+                self.tick_starts.append(now)
+                if not self.backend.is_connected:
+                    self._try_connect(now)
+                with self.lock:
+                    out = self.engine.tick(self.clock())
+                    estop = self.engine.estop
+                if estop:
+                    self._halt_once()
+                else:
+                    self._halted = False
+                if self.backend.is_connected:
+                    self._apply(out)
+                self.last_tick_done = self.clock()
+                if out.changed or out.outcomes or out.sent:
+                    self.sink(out)
+                next_t += self.dt
+                delay = next_t - self.clock()
+                if delay < -self.dt:  # fell behind: resynchronise instead of bursting
+                    next_t = self.clock()
+                    delay = 0.0
+                if delay > 0 and self._wake.wait(delay):
+                    self._wake.clear()
+                    next_t = self.clock()
+        finally:
+            with self.lock:
+                self.engine.shutdown(self.clock())
+                out = self.engine.tick(self.clock())
+            self.sink(out)
+            try:
+                self.backend.disconnect()
+            except BackendError:
+                pass
+
+    _halted = False
+
+    def _halt_once(self) -> None:
+        if not self._halted and self.backend.is_connected:
+            self._halted = True
+            try:
+                call_with_deadline(self.backend.halt, timeout=0.2, what="halt")
+            except BackendError as exc:
+                log.error("halt failed: %s", exc)
+
+    def watchdog(self, stop: threading.Event) -> None:
+        while not stop.wait(self.watchdog_s / 4):
+            now = self.clock()
+            with self.lock:
+                moving = self.engine.current is not None or self.engine.fading is not None
+                if moving and now - self.last_tick_done > self.watchdog_s and self.engine.fault is None:
+                    self.engine.on_backend_fault(f"control loop silent for {now - self.last_tick_done:.2f} s", now)
+
+    def start(self, stop: threading.Event) -> list[threading.Thread]:
+        threads = [threading.Thread(target=self.loop, args=(stop,), name="motion-control", daemon=True),
+                   threading.Thread(target=self.watchdog, args=(stop,), name="motion-watchdog", daemon=True)]
+        for t in threads:
+            t.start()
+        return threads
+
+    def jitter_ms(self) -> np.ndarray:
+        """|actual - nominal| tick period, ms, over the recorded ticks."""
+        t = np.array(self.tick_starts)
+        return np.abs(np.diff(t) - self.dt) * 1000.0 if len(t) > 1 else np.zeros(0)

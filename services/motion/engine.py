@@ -1,0 +1,384 @@
+"""The arbiter's pure core: joins labels with trajectories, queues or pre-empts,
+plays the safe plan tick by tick, and handles activate / estop / faults.
+
+No bus and no backend here: ``Engine`` takes messages and ``now`` (monotonic
+seconds) and returns what to send and what to publish, so every rule is unit-tested
+with a fake clock. ``services.motion.controller`` runs it at 50 Hz against a backend.
+
+Every label received ends in exactly one Outcome: executed (its motion finished
+playing, including the blend back to rest or into the next gesture) or dropped with
+a reason (inactive, estop, timed out, rejected, superseded, backend fault, ...).
+"""
+from __future__ import annotations
+
+import logging
+import time
+from collections import Counter, deque
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from common.joints import REST_POSE, SAFE_POSE
+from common.messages import Label, Outcome, SpeechAct, Trajectory
+from services.motion.safety import SafeTrajectory, SafetyConfig, SafetyError, make_safe, min_jerk
+
+log = logging.getLogger(__name__)
+
+Source = Literal["mimic", "sgen", "rest"]
+
+
+@dataclass(frozen=True)
+class EngineConfig:
+    robot: str = "pepper1"
+    unknown_policy: Literal["sgen", "rest"] = "sgen"
+    join_timeout_s: float = 30.0
+    orphan_ttl_s: float = 60.0
+    overlap: Literal["queue", "preempt"] = "queue"
+    blend_s: float = 0.4
+    max_queue: int = 4
+    max_duration_s: float = 120.0
+    heartbeat_timeout_s: float = 0.0  #: > 0: deadman, upstream must speak this often while moving
+    stiffness_idle_s: float = 1.0
+    dt: float = 0.02
+    safety: SafetyConfig = SafetyConfig()
+
+
+@dataclass
+class Job:
+    label: Label
+    source: Source
+    times: np.ndarray
+    angles: np.ndarray
+    received: float
+
+
+@dataclass
+class Playing:
+    job: Job | None  #: None for internal moves (to rest / safe pose)
+    plan: SafeTrajectory
+    t0: float  #: monotonic start
+    t_start_wall: float
+    sent_t: list[float] = field(default_factory=list)
+    sent_q: list[np.ndarray] = field(default_factory=list)
+
+
+@dataclass
+class Pending:
+    label: Label | None = None
+    label_time: float = 0.0
+    trajs: dict[str, tuple[Trajectory, float]] = field(default_factory=dict)
+    first_seen: float = 0.0
+
+
+@dataclass
+class TickOut:
+    command: np.ndarray | None = None  #: positions to send now (None: send nothing)
+    stiffness: bool | None = None  #: change of stiffness to apply, if any
+    outcomes: list[Outcome] = field(default_factory=list)
+    sent: list[Trajectory] = field(default_factory=list)
+    changed: bool = False
+
+
+def wanted_source(label: SpeechAct, unknown_policy: str) -> Source:
+    if label in (SpeechAct.CONSENT, SpeechAct.INSTRUCTION):
+        return "mimic"
+    if label == SpeechAct.NEITHER:
+        return "sgen"
+    return "sgen" if unknown_policy == "sgen" else "rest"
+
+
+class Engine:
+    def __init__(self, cfg: EngineConfig, active: bool = False, pose: np.ndarray | None = None,
+                 wall_offset: float | None = None):
+        self.cfg = cfg
+        self.active = active
+        self.estop = False
+        self.fault: str | None = None
+        self.pose = np.clip(REST_POSE if pose is None else np.asarray(pose, float), cfg.safety.lower, cfg.safety.upper)
+        self.stiff = False
+        self.pending: dict[str, Pending] = {}
+        self.done: dict[str, float] = {}  #: utterance ids already answered (for duplicates / late input)
+        self.queue: deque[Job] = deque()
+        self.current: Playing | None = None
+        self.fading: Playing | None = None
+        self.fade_start = 0.0
+        self.counters: Counter[str] = Counter()
+        self.last_outcomes: deque[Outcome] = deque(maxlen=10)
+        self.last_upstream = time.monotonic()
+        self.last_tick: float | None = None
+        self.idle_since = 0.0
+        self._wall = (time.time() - time.monotonic()) if wall_offset is None else wall_offset
+        self._out = TickOut()
+
+    # -- inputs ----------------------------------------------------------------
+    def on_label(self, label: Label, now: float) -> None:
+        self.last_upstream = now
+        uid = label.utterance_id
+        self.counters["labels"] += 1
+        p = self.pending.get(uid)
+        if uid in self.done or (p is not None and p.label is not None):
+            self.counters["duplicate_labels"] += 1
+            log.warning("duplicate label for %s ignored", uid)
+            return
+        if not self.active or self.estop:
+            self._drop_label(label, None, "estop active" if self.estop else "inactive: send activate first")
+            return
+        if p is None:
+            p = self.pending[uid] = Pending(first_seen=now)
+        p.label, p.label_time = label, now
+        self._try_join(uid, now)
+
+    def on_trajectory(self, traj: Trajectory, now: float) -> str | None:
+        """Store a trajectory; returns a rejection reason (the caller counts it) or None."""
+        self.last_upstream = now
+        self.counters[f"trajectories.{traj.source}"] += 1
+        if traj.source not in ("mimic", "sgen"):
+            return f"trajectory source {traj.source!r} is not mimic or sgen"
+        uid = traj.utterance_id
+        if uid in self.done:
+            self.counters["late_trajectories"] += 1
+            log.info("trajectory %s/%s arrived after its utterance was answered", uid, traj.source)
+            return None
+        p = self.pending.setdefault(uid, Pending(first_seen=now))
+        p.trajs[traj.source] = (traj, now)
+        self._try_join(uid, now)
+        return None
+
+    def on_command(self, command: str, now: float, reason: str = "") -> None:
+        self.last_upstream = now
+        self.counters[f"command.{command}"] += 1
+        log.info("command %s %s", command, reason)
+        if command == "estop":
+            if not self.estop:
+                self.estop = True
+                self._stop_all("estop", now, keep_pose=True)
+        elif command == "release":
+            if self.estop:
+                self.estop = False
+                self.active = False  # a release never moves the robot: activate again
+        elif command == "activate":
+            if not self.estop:
+                self.active = True
+        elif command == "deactivate":
+            if self.active:
+                self.active = False
+                self._stop_all("deactivated", now, keep_pose=False)
+        self._out.changed = True
+
+    def on_backend_fault(self, reason: str, now: float) -> None:
+        if self.fault is None:
+            log.error("backend fault: %s", reason)
+            self.counters["backend_faults"] += 1
+        self.fault = reason
+        self._stop_all(f"backend fault: {reason}", now, keep_pose=True)
+
+    def on_backend_ok(self, measured: np.ndarray | None, now: float) -> None:
+        """The backend answers again: go to the safe pose from where the robot is."""
+        if self.fault is None:
+            return
+        self.fault = None
+        if measured is not None and np.all(np.isfinite(measured)):
+            self.pose = np.clip(measured, self.cfg.safety.lower, self.cfg.safety.upper)
+        self._start_internal(SAFE_POSE, now)
+        self._out.changed = True
+
+    def set_measured(self, measured: np.ndarray | None) -> None:
+        """Start from where the robot really is (called on connect, before any motion)."""
+        if measured is not None and np.shape(measured) == self.pose.shape and np.all(np.isfinite(measured)):
+            if self.current is None and self.fading is None:
+                self.pose = np.clip(measured, self.cfg.safety.lower, self.cfg.safety.upper)
+
+    def shutdown(self, now: float) -> None:
+        """Answer everything still open: the service is stopping."""
+        self._stop_all("service stopping", now, keep_pose=True)
+        for uid, p in list(self.pending.items()):
+            del self.pending[uid]
+            if p.label is not None:
+                self._drop_label(p.label, wanted_source(p.label.label, self.cfg.unknown_policy), "service stopping")
+
+    # -- joining ---------------------------------------------------------------
+    def _try_join(self, uid: str, now: float) -> None:
+        p = self.pending[uid]
+        if p.label is None:
+            return
+        src = wanted_source(p.label.label, self.cfg.unknown_policy)
+        if src == "rest":
+            job = Job(p.label, "rest", np.zeros(1), REST_POSE[None, :].copy(), now)
+        elif src in p.trajs:
+            tr = p.trajs[src][0]
+            job = Job(p.label, src, np.array(tr.times, float), np.array(tr.angles, float), now)
+        else:
+            return
+        del self.pending[uid]
+        self._ready(job, now)
+
+    def _ready(self, job: Job, now: float) -> None:
+        self._out.changed = True
+        if self.estop or not self.active or self.fault:
+            reason = "estop active" if self.estop else ("inactive" if not self.active else f"backend fault: {self.fault}")
+            self._drop_label(job.label, job.source, reason)
+            return
+        if self.cfg.overlap == "preempt":
+            for old in list(self.queue):
+                self._drop_label(old.label, old.source, f"superseded by {job.label.utterance_id}")
+            self.queue.clear()
+            if self.current is not None and self.current.job is not None:
+                self._finish(self.current, "dropped", f"superseded by {job.label.utterance_id}", now)
+                self._switch(None, now)
+        self.queue.append(job)
+        while len(self.queue) > self.cfg.max_queue:
+            old = self.queue.popleft()
+            self._drop_label(old.label, old.source, "superseded: queue full")
+
+    # -- the tick ----------------------------------------------------------------
+    def tick(self, now: float) -> TickOut:
+        out, self._out = self._out, TickOut()
+        self._expire(now)
+        cur = self.current
+        if cur is not None and cur.job is not None and self.cfg.heartbeat_timeout_s > 0 \
+                and now - self.last_upstream > self.cfg.heartbeat_timeout_s:
+            self._stop_all("upstream silent", now, keep_pose=False, target=SAFE_POSE)
+        if self.estop or self.fault:
+            self.last_tick = now
+            self._merge(out)
+            return out
+        cur = self.current
+        if cur is not None:
+            el = now - cur.t0
+            switch = cur.job is not None and self.queue and el >= cur.plan.main_end
+            if el >= cur.plan.duration or switch or (cur.job is None and self.queue):
+                if cur.job is not None:
+                    self._finish(cur, "executed", "", now)
+                self._switch(None, now)
+        while self.current is None and self.queue and self.active:
+            self._start(self.queue.popleft(), now)
+        if self.current is not None or self.fading is not None:
+            out.command = self._command(now)
+            if not self.stiff:
+                self.stiff = out.stiffness = True
+            self.idle_since = now
+        elif self.stiff and now - self.idle_since >= self.cfg.stiffness_idle_s:
+            self.stiff, out.stiffness = False, False
+            out.changed = True
+        self.last_tick = now
+        self._merge(out)
+        return out
+
+    def _merge(self, out: TickOut) -> None:
+        extra, self._out = self._out, TickOut()
+        out.outcomes += extra.outcomes
+        out.sent += extra.sent
+        out.changed = out.changed or extra.changed or bool(out.outcomes)
+        if extra.stiffness is not None:
+            out.stiffness = extra.stiffness
+
+    def _command(self, now: float) -> np.ndarray:
+        cur = self.current
+        q = cur.plan.sample(now - cur.t0) if cur is not None else self.pose
+        if self.fading is not None:
+            w = float(min_jerk(np.array((now - self.fade_start) / self.cfg.blend_s)))
+            qf = self.fading.plan.sample(now - self.fading.t0)
+            q = (1.0 - w) * qf + w * q
+            if w >= 1.0:
+                self.fading = None
+        dt = self.cfg.dt if self.last_tick is None else min(max(now - self.last_tick, 0.0), 2 * self.cfg.dt)
+        step = self.cfg.safety.vmax * max(dt, 1e-6)
+        q = self.pose + np.clip(q - self.pose, -step, step)  # last guard: never faster than vmax
+        q = np.clip(q, self.cfg.safety.lower, self.cfg.safety.upper)
+        self.pose = q
+        if cur is not None:
+            cur.sent_t.append(now - cur.t0)
+            cur.sent_q.append(q.copy())
+        return q
+
+    def _start(self, job: Job, now: float) -> None:
+        try:
+            plan = make_safe(job.times, job.angles, self.cfg.safety, start_pose=self.pose, end_pose=REST_POSE)
+        except SafetyError as exc:
+            self._drop_label(job.label, job.source, f"rejected input: {exc}")
+            return
+        if plan.duration > self.cfg.max_duration_s:
+            self._drop_label(job.label, job.source,
+                             f"rejected input: {plan.duration:.1f} s after safety > max_duration_s")
+            return
+        self.current = Playing(job, plan, now, now + self._wall)
+        self.counters["started"] += 1
+        log.info("start %s (%s, %.2f s planned)", job.label.utterance_id, job.source, plan.duration)
+        self._out.changed = True
+
+    def _start_internal(self, target: np.ndarray, now: float) -> None:
+        plan = make_safe(np.zeros(1), np.asarray(target, float)[None, :], self.cfg.safety, start_pose=self.pose)
+        self._switch(Playing(None, plan, now, now + self._wall), now)
+
+    def _switch(self, new: Playing | None, now: float) -> None:
+        """Replace the current plan; a moving one fades out over blend_s."""
+        if self.current is not None:
+            self.fading, self.fade_start = self.current, now
+        self.current = new
+
+    def _stop_all(self, reason: str, now: float, keep_pose: bool, target: np.ndarray = REST_POSE) -> None:
+        for job in list(self.queue):
+            self._drop_label(job.label, job.source, reason)
+        self.queue.clear()
+        if self.current is not None and self.current.job is not None:
+            self._finish(self.current, "dropped", reason, now)
+        if keep_pose:  # halt: hold where we are, no fade
+            self.current = self.fading = None
+        else:
+            self._start_internal(target, now)
+        self._out.changed = True
+
+    # -- outcomes ----------------------------------------------------------------
+    def _expire(self, now: float) -> None:
+        for uid, p in list(self.pending.items()):
+            if p.label is not None and now - p.label_time > self.cfg.join_timeout_s:
+                del self.pending[uid]
+                src = wanted_source(p.label.label, self.cfg.unknown_policy)
+                self._drop_label(p.label, src, f"timed out: no {src} trajectory within {self.cfg.join_timeout_s:g} s")
+            elif p.label is None and now - p.first_seen > self.cfg.orphan_ttl_s:
+                del self.pending[uid]
+                self.counters["orphan_trajectories"] += 1
+                log.info("discarding trajectories for %s: no label within %g s", uid, self.cfg.orphan_ttl_s)
+        if len(self.done) > 10000:
+            for uid in list(self.done)[:5000]:
+                del self.done[uid]
+
+    def _drop_label(self, label: Label, source: Source | None, reason: str) -> None:
+        log.warning("drop %s (%s): %s", label.utterance_id, label.label.value, reason)
+        self._emit(Outcome(robot=self.cfg.robot, utterance_id=label.utterance_id, status="dropped",
+                           reason=reason, label=label.label, source=source))
+
+    def _finish(self, p: Playing, status: str, reason: str, now: float) -> None:
+        job = p.job
+        assert job is not None
+        dur = max(0.0, now - p.t0)
+        lat = (p.t_start_wall - job.label.utterance_stamp) * 1000.0 if job.label.utterance_stamp > 0 else None
+        if p.sent_t:
+            t = np.array(p.sent_t)
+            keep = np.concatenate([[True], np.diff(t) > 0])
+            info = {"t_start": p.t_start_wall, "status": status, "reason": reason, "label": job.label.label.value,
+                    "safety": p.plan.report, "overlap": self.cfg.overlap}
+            self._out.sent.append(Trajectory(robot=self.cfg.robot, utterance_id=job.label.utterance_id,
+                                             source=job.source, times=t[keep] - t[0],
+                                             angles=np.array(p.sent_q)[keep], info=info))
+        log.info("%s %s (%s) after %.2f s %s", status, job.label.utterance_id, job.source, dur, reason)
+        self._emit(Outcome(robot=self.cfg.robot, utterance_id=job.label.utterance_id, status=status,
+                           reason=reason, label=job.label.label, source=job.source, latency_ms=lat,
+                           duration_s=dur))
+
+    def _emit(self, o: Outcome) -> None:
+        self.done[o.utterance_id] = 0.0
+        self.counters[o.status] += 1
+        self.last_outcomes.append(o)
+        self._out.outcomes.append(o)
+        self._out.changed = True
+
+    # -- state -------------------------------------------------------------------
+    @property
+    def executing(self) -> str | None:
+        return self.current.job.label.utterance_id if self.current is not None and self.current.job else None
+
+    @property
+    def queued(self) -> list[str]:
+        return [j.label.utterance_id for j in self.queue]

@@ -1,0 +1,112 @@
+"""The motion arbiter on the bus. CONTRACT:
+
+Reads (robot = --robot):
+- ``keys.LABEL`` (medgest/<robot>/gsd/label): Label
+- ``keys.MIMIC_TRAJECTORY`` (mimic/trajectory): Trajectory, source "mimic"
+- ``keys.SGEN_TRAJECTORY`` (sgen/trajectory): Trajectory, source "sgen"
+- ``keys.MOTION_COMMAND`` (motion/command): MotionCommand activate | deactivate | estop | release
+Writes:
+- ``keys.MOTION_OUTCOME``: Outcome, exactly one per label received (executed when its
+  motion finished playing, or dropped with a reason); latency_ms = motion start -
+  label.utterance_stamp
+- ``keys.MOTION_SENT``: Trajectory (same utterance_id and source) of the angles actually
+  sent, times from 0, info {"t_start": unix time, "status", "reason", "safety": report}
+  -- published just before the utterance's Outcome
+- ``keys.MOTION_STATE``: MotionState at ``state_hz`` and on every change
+- ServiceState on medgest/<robot>/state/motion (StatePublisher)
+Settings: services/motion/config.py (backend, auto_activate, unknown_policy, join_timeout_s,
+overlap, blend_s, heartbeat_timeout_s, control_hz, margin, vel_scale, accel_per_s, ...).
+Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts at
+once and needs ``release`` then ``activate``. A trajectory whose source does not match
+its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
+"""
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import time
+
+from common import keys
+from common.bus import Bus
+from common.messages import Label, MotionCommand, MotionState, Trajectory
+from common.service import StatePublisher
+from services.motion import backends
+from services.motion.config import Settings
+from services.motion.controller import Controller
+from services.motion.engine import Engine, TickOut
+
+log = logging.getLogger(__name__)
+
+
+def state_message(engine: Engine, backend: str, extra: dict[str, int]) -> MotionState:
+    counters = {k: int(v) for k, v in engine.counters.items()}
+    counters.update(extra)
+    return MotionState(robot=engine.cfg.robot, active=engine.active, estop=engine.estop, backend=backend,
+                       pose=engine.pose.copy(), executing=engine.executing, queued=engine.queued,
+                       counters=counters, last_outcomes=list(engine.last_outcomes))
+
+
+def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
+    robot = bus.robot
+    engine = Engine(settings.engine_config(robot), active=settings.auto_activate)
+    backend = backends.create(settings.backend, settings)
+    outq: queue.Queue[TickOut] = queue.Queue()
+    ctl = Controller(engine, backend, outq.put, connect_timeout_s=settings.connect_timeout_s,
+                     watchdog_s=settings.watchdog_s, reconnect_s=settings.reconnect_s)
+
+    def on_traj(stream: str, expected: str):
+        def handler(msg: Trajectory) -> None:
+            if msg.source != expected:
+                bus.reject(stream, f"source {msg.source!r} on the {expected} key")
+                return
+            reason = ctl.on_trajectory(msg)
+            if reason:
+                bus.reject(stream, reason)
+        return handler
+
+    bus.subscribe(keys.LABEL, Label, ctl.on_label)
+    bus.subscribe(keys.MIMIC_TRAJECTORY, Trajectory, on_traj(keys.MIMIC_TRAJECTORY, "mimic"))
+    bus.subscribe(keys.SGEN_TRAJECTORY, Trajectory, on_traj(keys.SGEN_TRAJECTORY, "sgen"))
+    bus.subscribe(keys.MOTION_COMMAND, MotionCommand, ctl.on_command)
+
+    def extra() -> dict:
+        with ctl.lock:
+            return {"backend": backend.name, "active": engine.active, "estop": engine.estop,
+                    "fault": engine.fault or "", "executing": engine.executing or "", **dict(engine.counters)}
+
+    StatePublisher(bus, extra=extra).start(stop)
+    threads = ctl.start(stop)
+    period = 1.0 / settings.state_hz
+    last_state = 0.0
+    log.info("motion arbiter up: backend %s, %s, active=%s", backend.name, settings.overlap, engine.active)
+    try:
+        while not stop.is_set() or not outq.empty():
+            try:
+                out: TickOut | None = outq.get(timeout=period)
+            except queue.Empty:
+                out = None
+            if out is not None:
+                for sent in out.sent:
+                    bus.publish(keys.MOTION_SENT, sent)
+                for outcome in out.outcomes:
+                    bus.publish(keys.MOTION_OUTCOME, outcome)
+            now = time.monotonic()
+            if (out is not None and out.changed) or now - last_state >= period:
+                last_state = now
+                with ctl.lock:
+                    msg = state_message(engine, backend.name, {"rejected": bus.snapshot().get("rejected", 0)})
+                bus.publish(keys.MOTION_STATE, msg)
+            if stop.is_set() and outq.empty():
+                break
+    finally:
+        stop.set()
+        for t in threads:
+            t.join(timeout=5.0)
+        # whatever the loop produced while stopping
+        while not outq.empty():
+            out = outq.get_nowait()
+            for sent in out.sent:
+                bus.publish(keys.MOTION_SENT, sent)
+            for outcome in out.outcomes:
+                bus.publish(keys.MOTION_OUTCOME, outcome)

@@ -1,0 +1,270 @@
+"""The safety stage: whatever comes in, what goes out stays inside Pepper's limits.
+
+Pure functions (no bus, no backend), used by the arbiter before anything is sent and
+by ``medgest motion check`` offline. Steps, in order:
+
+1. shape: angles must be (n, 12) with n >= 1 and one time per row, else
+   ``SafetyError`` (rejected, never passed on);
+2. NaN / inf: angles are repaired by holding the last finite value of each joint
+   (the first finite one, or the start pose, before it); non-finite or decreasing
+   times become zero-length segments that step 5 stretches;
+3. positions are clamped to common.joints limits shrunk by ``margin``;
+4. a blend from ``start_pose`` into the first frame and from the last frame to
+   ``end_pose`` (minimum-jerk, sampled every ``blend_dt``) when those are given;
+5. velocity: each segment lasts at least ``max|dq| / vmax`` (time-scaling: frames are
+   never cut, a too-fast trajectory reaches every target later);
+6. acceleration: segments around waypoints that accelerate too hard are stretched,
+   with a uniform slow-down as the guaranteed last resort (a uniform scale k divides
+   every discrete acceleration by k**2);
+7. a final check; a violation there is a bug and raises ``SafetyError``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from common.joints import LOWER, N_JOINTS, UPPER, VMAX
+
+_MJ_PEAK_V = 1.875  # peak velocity of a minimum-jerk move, in units of D/T
+_MJ_PEAK_A = 5.7735  # peak acceleration, in units of D/T^2
+
+
+class SafetyError(ValueError):
+    """Input the safety stage refuses (one line)."""
+
+
+@dataclass(frozen=True)
+class SafetyConfig:
+    margin: float = 0.02  #: rad kept clear of every position limit
+    vel_scale: float = 0.9  #: fraction of VMAX used
+    accel_per_s: float = 5.0  #: max acceleration = VMAX * accel_per_s (rad/s^2)
+    max_segment_s: float = 5.0  #: longer holds between two frames are shortened
+    blend_dt: float = 0.02  #: sampling of blend segments (s)
+    min_blend_s: float = 0.3  #: shortest blend into / out of a trajectory
+
+    @property
+    def lower(self) -> np.ndarray:
+        return LOWER + self.margin
+
+    @property
+    def upper(self) -> np.ndarray:
+        return UPPER - self.margin
+
+    @property
+    def vmax(self) -> np.ndarray:
+        return VMAX * self.vel_scale
+
+    @property
+    def amax(self) -> np.ndarray:
+        return VMAX * self.accel_per_s
+
+
+@dataclass
+class SafeTrajectory:
+    times: np.ndarray  #: (k,) from 0, strictly increasing
+    angles: np.ndarray  #: (k, 12) inside the limits
+    main_start: float  #: time the first input frame is reached
+    main_end: float  #: time the last input frame is reached
+    report: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        return float(self.times[-1])
+
+    def sample(self, t: float) -> np.ndarray:
+        """Linear interpolation at time ``t`` (held at both ends)."""
+        if t <= 0.0 or len(self.times) == 1:
+            return self.angles[0].copy()
+        if t >= self.times[-1]:
+            return self.angles[-1].copy()
+        i = int(np.searchsorted(self.times, t, side="right"))
+        t0, t1 = self.times[i - 1], self.times[i]
+        w = (t - t0) / (t1 - t0)
+        return self.angles[i - 1] + w * (self.angles[i] - self.angles[i - 1])
+
+
+def min_jerk(s: np.ndarray) -> np.ndarray:
+    s = np.clip(s, 0.0, 1.0)
+    return s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+def blend_frames(q0: np.ndarray, q1: np.ndarray, cfg: SafetyConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Durations (m,) and frames (m, 12) of a minimum-jerk move q0 -> q1 (q1 last)."""
+    d = np.abs(q1 - q0)
+    if not np.any(d > 1e-12):
+        return np.zeros(0), np.zeros((0, N_JOINTS))
+    t = float(np.max(np.maximum(_MJ_PEAK_V * d / cfg.vmax, np.sqrt(_MJ_PEAK_A * d / cfg.amax))))
+    t = max(t, cfg.min_blend_s)
+    m = max(2, int(math.ceil(t / cfg.blend_dt)))
+    s = np.arange(1, m + 1) / m
+    frames = q0 + (q1 - q0) * min_jerk(s)[:, None]
+    return np.full(m, t / m), frames
+
+
+def _as_arrays(times: Any, angles: Any) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        a = np.array(angles, dtype=float)
+        t = np.array(times, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise SafetyError(f"angles/times are not numeric arrays: {exc}") from None
+    if a.ndim != 2 or a.shape[1] != N_JOINTS:
+        raise SafetyError(f"angles must be (n, {N_JOINTS}), got shape {a.shape}")
+    if a.shape[0] == 0:
+        raise SafetyError("a trajectory needs at least one frame")
+    if t.ndim != 1 or t.shape[0] != a.shape[0]:
+        raise SafetyError(f"need one time per frame: {t.shape} times for {a.shape[0]} frames")
+    return t, a
+
+
+def _repair_angles(a: np.ndarray, fallback: np.ndarray) -> int:
+    """Hold the last finite value per joint (in place); returns the count repaired."""
+    bad = ~np.isfinite(a)
+    n_bad = int(bad.sum())
+    if n_bad == 0:
+        return 0
+    n = a.shape[0]
+    for j in np.nonzero(bad.any(axis=0))[0]:
+        good = np.nonzero(~bad[:, j])[0]
+        if good.size == 0:
+            a[:, j] = fallback[j]
+            continue
+        idx = np.zeros(n, dtype=int)
+        idx[good] = good
+        idx = np.maximum.accumulate(idx)
+        first = good[0]
+        col = a[idx, j]
+        col[:first] = a[first, j]
+        a[:, j] = col
+    return n_bad
+
+
+def _durations(t: np.ndarray, cfg: SafetyConfig) -> tuple[np.ndarray, int, int]:
+    with np.errstate(invalid="ignore", over="ignore"):
+        d = np.diff(t)
+    bad = ~np.isfinite(d) | (d < 0)
+    d = np.where(bad, 0.0, d)
+    long = d > cfg.max_segment_s
+    d = np.where(long, cfg.max_segment_s, d)
+    return d, int(bad.sum()), int(long.sum())
+
+
+def _accel_ratio(d: np.ndarray, dq: np.ndarray, amax: np.ndarray) -> np.ndarray:
+    """Per waypoint (m+1,) the worst |accel| / amax, treating both ends as at rest."""
+    v = dq / d[:, None]
+    zero = np.zeros((1, N_JOINTS))
+    vv = np.vstack([zero, v, zero])
+    dd = np.concatenate([[0.0], d, [0.0]])
+    span = (dd[1:] + dd[:-1]) / 2.0
+    acc = np.abs(vv[1:] - vv[:-1]) / span[:, None]
+    return np.max(acc / amax, axis=1)
+
+
+def _limit_accel(d: np.ndarray, dq: np.ndarray, amax: np.ndarray, rounds: int = 40) -> tuple[np.ndarray, float]:
+    d = d.copy()
+    for _ in range(rounds):
+        r = _accel_ratio(d, dq, amax)
+        over = np.nonzero(r > 1.0)[0]
+        if over.size == 0:
+            return d, 1.0
+        k = np.minimum(np.sqrt(r[over]), 4.0) * (1.0 + 1e-9)
+        s = np.ones(len(d) + 2)
+        np.maximum.at(s, over, k)  # segment before waypoint i is d[i-1] -> s index i
+        np.maximum.at(s, over + 1, k)
+        d *= s[1:-1]
+    r = float(np.max(_accel_ratio(d, dq, amax)))
+    if r > 1.0:
+        k = math.sqrt(r) * (1.0 + 1e-6)
+        return d * k, k
+    return d, 1.0
+
+
+def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
+              start_pose: np.ndarray | None = None, end_pose: np.ndarray | None = None) -> SafeTrajectory:
+    """The trajectory to send for (times, angles); see the module docstring."""
+    t, a = _as_arrays(times, angles)
+    n_in = len(t)
+    fallback = np.clip(start_pose if start_pose is not None else np.clip(0.0, LOWER, UPPER), cfg.lower, cfg.upper)
+    report: dict[str, Any] = {"input_frames": n_in}
+    report["nonfinite_repaired"] = _repair_angles(a, fallback)
+    finite_t = t[np.isfinite(t)]
+    report["input_duration_s"] = float(finite_t[-1] - finite_t[0]) if finite_t.size > 1 else 0.0
+    clamped = np.clip(a, cfg.lower, cfg.upper)
+    report["clamped_values"] = int(np.count_nonzero(clamped != a))
+    a = clamped
+    d, bad_t, long_t = _durations(t, cfg)
+    report["times_repaired"] = bad_t
+    report["segments_shortened"] = long_t
+
+    pre_d, pre_q = np.zeros(0), np.zeros((0, N_JOINTS))
+    if start_pose is not None:
+        q0 = np.clip(np.asarray(start_pose, dtype=float), cfg.lower, cfg.upper)
+        pre_d, pre_q = blend_frames(q0, a[0], cfg)
+        pre_q = np.vstack([q0[None, :], pre_q[:-1]]) if len(pre_q) else pre_q
+    post_d, post_q = np.zeros(0), np.zeros((0, N_JOINTS))
+    if end_pose is not None:
+        q1 = np.clip(np.asarray(end_pose, dtype=float), cfg.lower, cfg.upper)
+        post_d, post_q = blend_frames(a[-1], q1, cfg)
+    # frames: pre_q (starts at q0, ends one step before a[0]), a, post_q (ends at q1)
+    q = np.vstack([pre_q, a, post_q])
+    seg = np.concatenate([pre_d, d, post_d])
+    n_pre = len(pre_q)
+    dq = np.diff(q, axis=0)
+    need = np.max(np.abs(dq) / cfg.vmax, axis=1) * (1.0 + 1e-6)
+    seg = np.maximum(seg, need)
+    keep = seg > 0.0  # zero-length segments carry no motion (dq == 0 there): merge them
+    main_idx = np.zeros(len(q), dtype=bool)
+    main_idx[n_pre:n_pre + n_in] = True
+    frame_keep = np.concatenate([[True], keep])
+    q, main_idx = q[frame_keep], main_idx[frame_keep]
+    seg = seg[keep]
+    report["frames_merged"] = int(np.count_nonzero(~keep))
+    if len(seg):
+        seg, k = _limit_accel(seg, np.diff(q, axis=0), cfg.amax)
+        report["uniform_slowdown"] = round(k, 6)
+    out_t = np.concatenate([[0.0], np.cumsum(seg)])
+    idx = np.nonzero(main_idx)[0]
+    main_start, main_end = float(out_t[idx[0]]), float(out_t[idx[-1]])
+    report["output_frames"] = len(out_t)
+    report["played_duration_s"] = float(out_t[-1])
+    report["main_duration_s"] = main_end - main_start
+    report["blend_in_s"] = main_start
+    report["blend_out_s"] = float(out_t[-1]) - main_end
+    bad = violations(out_t, q, limit_lower=cfg.lower - 1e-9, limit_upper=cfg.upper + 1e-9, vmax=VMAX,
+                     amax=cfg.amax * (1.0 + 1e-4))
+    if any(bad.values()):
+        raise SafetyError(f"internal: output still violates limits {bad}")
+    return SafeTrajectory(out_t, q, main_start, main_end, report)
+
+
+def violations(times: Any, angles: Any, limit_lower: np.ndarray = LOWER, limit_upper: np.ndarray = UPPER,
+               vmax: np.ndarray = VMAX, amax: np.ndarray | None = None) -> dict[str, int]:
+    """Counts of (frame, joint) positions outside the limits, and of (segment, joint)
+    velocities / (waypoint, joint) accelerations above them, over the finite parts."""
+    t = np.asarray(times, dtype=float)
+    a = np.asarray(angles, dtype=float)
+    amax = VMAX * SafetyConfig().accel_per_s if amax is None else amax
+    out = {"nonfinite": int(np.count_nonzero(~np.isfinite(a)) + np.count_nonzero(~np.isfinite(t)))}
+    with np.errstate(invalid="ignore"):
+        out["position"] = int(np.count_nonzero((a < limit_lower) | (a > limit_upper)))
+        out["velocity"] = 0
+        out["acceleration"] = 0
+        if len(t) < 2:
+            return out
+        d = np.diff(t)
+        dq = np.diff(a, axis=0)
+        ok = np.isfinite(d) & (d > 0)
+        with np.errstate(divide="ignore", over="ignore"):
+            v = dq / np.where(ok, d, 1.0)[:, None]
+        v = np.where(ok[:, None], v, np.where(dq != 0, np.inf, 0.0))
+        v = np.where(np.isnan(v), 0.0, v)
+        out["velocity"] = int(np.count_nonzero(np.abs(v) > vmax))
+        if len(d) >= 2:
+            span = (d[1:] + d[:-1]) / 2.0
+            with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+                acc = np.abs(v[1:] - v[:-1]) / span[:, None]
+            acc = np.where(np.isnan(acc), 0.0, acc)
+            out["acceleration"] = int(np.count_nonzero(acc > amax))
+    return out
