@@ -145,10 +145,11 @@ def _durations(t: np.ndarray, cfg: SafetyConfig) -> tuple[np.ndarray, int, int]:
     with np.errstate(invalid="ignore", over="ignore"):
         d = np.diff(t)
     bad = ~np.isfinite(d) | (d < 0)
+    n_bad = int(np.count_nonzero(bad | (d == 0)))
     d = np.where(bad, 0.0, d)
     long = d > cfg.max_segment_s
     d = np.where(long, cfg.max_segment_s, d)
-    return d, int(bad.sum()), int(long.sum())
+    return d, n_bad, int(long.sum())
 
 
 def _accel_ratio(d: np.ndarray, dq: np.ndarray, amax: np.ndarray) -> np.ndarray:

@@ -1,0 +1,180 @@
+"""``medgest motion run | check | render | command`` (stdlib + common at the top)."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from common.cli import UsageError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("motion", help="the motion arbiter: safety stage, backends, simulated Pepper")
+    acts = p.add_subparsers(dest="action", metavar="ACTION")
+    acts.required = True
+
+    from common.service import add_service_args
+
+    r = acts.add_parser("run", help="run the arbiter service")
+    add_service_args(r)
+    r.set_defaults(func=_run)
+
+    c = acts.add_parser("check", help="run the safety stage offline on a trajectory file")
+    c.add_argument("traj", metavar="TRAJ.json")
+    c.add_argument("--out", required=True, metavar="SAFE.json", help="the trajectory that would be sent")
+    c.add_argument("--json", dest="report", metavar="REPORT", help="write the report as JSON here")
+    c.add_argument("--from-rest", action="store_true", help="start from the rest pose (default: the first frame)")
+    c.add_argument("--to-rest", action="store_true", help="end with the blend back to rest, as the arbiter does")
+    _safety_args(c)
+    c.set_defaults(func=_check)
+
+    v = acts.add_parser("render", help="film the simulated Pepper playing a trajectory file (mp4)")
+    v.add_argument("traj", metavar="TRAJ.json")
+    v.add_argument("--out", required=True, metavar="VIDEO.mp4")
+    v.add_argument("--fps", type=int, default=25)
+    v.add_argument("--width", type=int, default=480)
+    v.add_argument("--height", type=int, default=360)
+    v.add_argument("--raw", action="store_true", help="play the file as it is (default: through the safety stage)")
+    v.add_argument("--from-rest", action="store_true", help="blend in from the rest pose")
+    _safety_args(v)
+    v.set_defaults(func=_render)
+
+    m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
+    m.add_argument("command", choices=["activate", "deactivate", "estop", "release"])
+    m.add_argument("--reason", default="operator")
+    from common.bus import add_transport_args
+
+    add_transport_args(m)
+    m.set_defaults(func=_command)
+
+
+def _safety_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--margin", type=float, default=0.02, help="rad kept clear of every limit (default 0.02)")
+    p.add_argument("--vel-scale", type=float, default=0.9, help="fraction of max velocity used (default 0.9)")
+    p.add_argument("--accel-per-s", type=float, default=5.0, help="max accel = vmax * this (default 5)")
+
+
+def _run(args: argparse.Namespace) -> int:
+    from common.service import run_from_args
+    from services.motion.config import Settings
+    from services.motion.node import run
+
+    return run_from_args(args, "motion", Settings, run)
+
+
+def _safety(args: argparse.Namespace):
+    from services.motion.safety import SafetyConfig
+
+    if not (0 <= args.margin <= 0.2 and 0 < args.vel_scale <= 1 and args.accel_per_s > 0):
+        raise UsageError("need 0 <= --margin <= 0.2, 0 < --vel-scale <= 1, --accel-per-s > 0")
+    return SafetyConfig(margin=args.margin, vel_scale=args.vel_scale, accel_per_s=args.accel_per_s)
+
+
+def _load(path: str, strict: bool):
+    from common.trajfile import TrajectoryFileError, load
+
+    try:
+        return load(path, strict=strict)
+    except TrajectoryFileError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def check_report(traj_path: str, times, angles, cfg, from_rest: bool, to_rest: bool):
+    """(SafeTrajectory, report dict) for ``medgest motion check``."""
+    from common.joints import REST_POSE
+    from services.motion.safety import SafetyError, make_safe, violations
+
+    try:
+        safe = make_safe(times, angles, cfg, start_pose=REST_POSE if from_rest else None,
+                         end_pose=REST_POSE if to_rest else None)
+    except SafetyError as exc:
+        raise UsageError(f"{traj_path}: rejected: {exc}") from None
+    report = {
+        "input": traj_path,
+        "input_violations": violations(times, angles, amax=cfg.amax),
+        "output_violations": violations(safe.times, safe.angles, amax=cfg.amax * (1 + 1e-4)),
+        "repairs": {k: safe.report[k] for k in ("nonfinite_repaired", "times_repaired", "clamped_values",
+                                                 "segments_shortened", "frames_merged")},
+        "input_frames": safe.report["input_frames"],
+        "output_frames": safe.report["output_frames"],
+        "input_duration_s": safe.report["input_duration_s"],
+        "played_duration_s": safe.report["played_duration_s"],
+        "main_duration_s": safe.report["main_duration_s"],
+        "blend_in_s": safe.report["blend_in_s"],
+        "blend_out_s": safe.report["blend_out_s"],
+        "uniform_slowdown": safe.report.get("uniform_slowdown", 1.0),
+        "options": {"margin": cfg.margin, "vel_scale": cfg.vel_scale, "accel_per_s": cfg.accel_per_s,
+                    "from_rest": from_rest, "to_rest": to_rest},
+    }
+    return safe, report
+
+
+def _check(args: argparse.Namespace) -> int:
+    from common.trajfile import save
+
+    cfg = _safety(args)
+    data = _load(args.traj, strict=False)
+    safe, report = check_report(args.traj, data.times, data.angles, cfg, args.from_rest, args.to_rest)
+    try:
+        save(args.out, safe.times, safe.angles, info={"safety": report})
+        if args.report:
+            Path(args.report).write_text(json.dumps(report, indent=2))
+    except OSError as exc:
+        raise UsageError(f"cannot write output: {exc}") from None
+    iv, ov = report["input_violations"], report["output_violations"]
+    print(f"{args.traj}: input violations position={iv['position']} velocity={iv['velocity']} "
+          f"acceleration={iv['acceleration']} nonfinite={iv['nonfinite']}; output violations "
+          f"{sum(ov.values())}; played {report['played_duration_s']:.2f} s "
+          f"(input {report['input_duration_s']:.2f} s) -> {args.out}")
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    if args.fps <= 0 or args.width < 16 or args.height < 16 or args.width > 4096 or args.height > 4096:
+        raise UsageError("need --fps > 0 and 16 <= --width/--height <= 4096")
+    if args.raw:
+        data = _load(args.traj, strict=True)
+        times, angles = data.times, data.angles
+    else:
+        data = _load(args.traj, strict=False)
+        safe, _ = check_report(args.traj, data.times, data.angles, _safety(args), args.from_rest, False)
+        times, angles = safe.times, safe.angles
+    from services.motion.render import render_video
+
+    try:
+        info = render_video(times, angles, args.out, fps=args.fps, width=args.width, height=args.height)
+    except (OSError, RuntimeError) as exc:
+        raise UsageError(f"cannot write {args.out}: {exc}") from None
+    print(f"{args.out}: {info['frames']} frames, {info['duration_s']:.2f} s")
+    return 0
+
+
+def _command(args: argparse.Namespace) -> int:
+    import threading
+
+    from common import keys
+    from common.bus import Bus, transport_from_args
+    from common.messages import MotionCommand
+
+    try:
+        transport = transport_from_args(args)
+    except ValueError as exc:
+        raise UsageError(str(exc).splitlines()[0]) from None
+    robot = transport.robot
+    try:
+        with Bus(transport, "motion-command") as bus:
+            pub = bus.session.declare_publisher(keys.key(robot, keys.MOTION_COMMAND))
+            deadline = threading.Event()
+            for _ in range(100):  # wait up to 1 s for the arbiter's subscriber
+                if pub.matching_status.matching:
+                    break
+                deadline.wait(0.01)
+            matched = pub.matching_status.matching
+            pub.undeclare()
+            bus.publish(keys.MOTION_COMMAND, MotionCommand(robot=robot, command=args.command, reason=args.reason))
+    except ConnectionError as exc:
+        print(f"medgest motion: {exc}", file=sys.stderr)
+        return 1
+    print(f"sent {args.command} to {robot}" + ("" if matched else " (no arbiter seen listening)"))
+    return 0 if matched else 1
