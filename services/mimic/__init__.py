@@ -1,0 +1,1 @@
+"""mimic: re-enact the clinician's gesture on Pepper from the camera (issue 5)."""
