@@ -86,7 +86,7 @@ class EnergyVad:
         self.reset()
 
     def reset(self) -> None:
-        self._floor = -70.0
+        self._floor: float | None = None  #: set from the first window (falls at once if it was speech)
 
     def probs(self, windows: np.ndarray) -> np.ndarray:
         windows = np.asarray(windows, np.float32).reshape(-1, WINDOW)
@@ -95,6 +95,8 @@ class EnergyVad:
         out = np.zeros(len(db), np.float32)
         for i, d in enumerate(db):
             # floor falls at once, rises slowly (about 1 dB per 0.3 s of steady level)
+            if self._floor is None:
+                self._floor = d
             self._floor = d if d < self._floor else self._floor + 0.1 * min(d - self._floor, 1.0)
             self._floor = max(self._floor, -90.0)
             if d < self.gate_dbfs:
