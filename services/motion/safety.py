@@ -30,6 +30,7 @@ from common.joints import LOWER, N_JOINTS, UPPER, VMAX
 
 _MJ_PEAK_V = 1.875  # peak velocity of a minimum-jerk move, in units of D/T
 _MJ_PEAK_A = 5.7735  # peak acceleration, in units of D/T^2
+_MIN_SEG = 1e-6  # shortest segment kept (s); keeps times strictly increasing in floating point
 
 
 class SafetyError(ValueError):
@@ -215,7 +216,9 @@ def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
     dq = np.diff(q, axis=0)
     need = np.max(np.abs(dq) / cfg.vmax, axis=1) * (1.0 + 1e-6)
     seg = np.maximum(seg, need)
-    keep = seg > 0.0  # zero-length segments carry no motion (dq == 0 there): merge them
+    moving = np.any(dq != 0.0, axis=1)
+    keep = moving | (seg >= _MIN_SEG)  # motionless instants carry nothing: merge them
+    seg = np.where(keep, np.maximum(seg, _MIN_SEG), seg)
     main_idx = np.zeros(len(q), dtype=bool)
     main_idx[n_pre:n_pre + n_in] = True
     frame_keep = np.concatenate([[True], keep])

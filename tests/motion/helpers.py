@@ -1,0 +1,27 @@
+"""Shared builders for the motion tests."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from common.joints import REST_POSE
+from common.messages import Label, SpeechAct, Trajectory
+
+
+def gesture(duration: float = 1.0, n: int = 26, amp: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """A slow in-limit gesture starting and ending at rest with zero velocity."""
+    t = np.linspace(0.0, duration, n)
+    s = (1 - np.cos(2 * np.pi * t / duration)) / 2
+    delta = np.array([0.2, 0.1, -amp, amp / 2, 0.3, -amp / 2, -amp, -amp / 2, -0.3, amp / 2, 0.0, 0.0])
+    return t, REST_POSE + np.outer(s, delta)
+
+
+def label(uid: str, act: str = "CONSENT", stamp: float | None = None, robot: str = "pepper1") -> Label:
+    return Label(robot=robot, utterance_id=uid, label=SpeechAct(act), confidence=0.9, backend="test",
+                 latency_ms=1.0, t0=0.0, t1=1.0, utterance_stamp=time.time() if stamp is None else stamp)
+
+
+def traj(uid: str, source: str = "mimic", duration: float = 1.0, robot: str = "pepper1") -> Trajectory:
+    t, a = gesture(duration)
+    return Trajectory(robot=robot, utterance_id=uid, source=source, times=t, angles=a)
