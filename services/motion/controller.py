@@ -29,6 +29,7 @@ class Controller:
                  connect_timeout_s: float = 3.0, watchdog_s: float = 0.3, reconnect_s: float = 2.0,
                  clock: Callable[[], float] = time.monotonic):
         self.engine, self.backend, self.sink = engine, backend, sink
+        engine.connected = False  # set on the first successful connect
         self.dt = engine.cfg.dt
         self.connect_timeout_s, self.watchdog_s, self.reconnect_s = connect_timeout_s, watchdog_s, reconnect_s
         self.clock = clock
@@ -37,7 +38,10 @@ class Controller:
         self.last_tick_done = clock()
         self.sends = 0
         self._next_connect = 0.0
-        self._connecting = False
+        self._connect_worker: threading.Thread | None = None
+        self._connect_box: dict = {}
+        self._connect_t0 = 0.0
+        self._connect_late = False
         self._wake = threading.Event()
 
     # -- inputs (bus threads) -----------------------------------------------------
@@ -57,22 +61,46 @@ class Controller:
 
     # -- backend --------------------------------------------------------------------
     def _try_connect(self, now: float) -> None:
-        if now < self._next_connect:
+        """Non-blocking: at most one connect worker at a time, polled every tick.
+
+        A connect that hangs (qi against a host that never answers) stays in its
+        daemon worker; after ``connect_timeout_s`` the engine is faulted, the loop
+        keeps ticking, and no second worker is started until the first returns."""
+        w = self._connect_worker
+        if w is None:
+            if now < self._next_connect:
+                return
+            box: dict = {}
+            w = threading.Thread(target=self._connect_work, args=(box,), name="motion-connect", daemon=True)
+            self._connect_worker, self._connect_box, self._connect_t0 = w, box, now
+            w.start()
+            w.join(min(self.connect_timeout_s, self.dt / 2))  # a fast connect is seen on this tick
+        if w.is_alive():
+            if now - self._connect_t0 > self.connect_timeout_s and not self._connect_late:
+                self._connect_late = True
+                with self.lock:
+                    self.engine.on_backend_fault(
+                        f"{self.backend.name} connect did not answer within {self.connect_timeout_s:g} s", now)
             return
+        box, self._connect_worker, self._connect_late = self._connect_box, None, False
         self._next_connect = now + self.reconnect_s
-        try:
-            call_with_deadline(self.backend.connect, timeout=self.connect_timeout_s, what=f"{self.backend.name} connect")
-            measured = self.backend.read()
-        except BackendError as exc:
+        if "error" in box:
             with self.lock:
-                self.engine.on_backend_fault(str(exc), self.clock())
-            log.warning("backend %s: %s (retry in %g s)", self.backend.name, exc, self.reconnect_s)
+                self.engine.on_backend_fault(f"{self.backend.name} connect failed: {box['error']}", self.clock())
+            log.warning("backend %s: %s (retry in %g s)", self.backend.name, box["error"], self.reconnect_s)
             return
         log.info("backend %s connected", self.backend.name)
         with self.lock:
-            self.engine.set_measured(measured)
+            self.engine.set_measured(box.get("measured"))
             if self.engine.fault is not None:
-                self.engine.on_backend_ok(measured, self.clock())
+                self.engine.on_backend_ok(box.get("measured"), self.clock())
+
+    def _connect_work(self, box: dict) -> None:
+        try:
+            self.backend.connect()
+            box["measured"] = self.backend.read()
+        except Exception as exc:  # noqa: BLE001 - any SDK error is a failed connect
+            box["error"] = exc
 
     def _apply(self, out: TickOut) -> None:
         try:
@@ -93,13 +121,12 @@ class Controller:
 
     # -- loops ------------------------------------------------------------------------
     def loop(self, stop: threading.Event) -> None:
-        self._try_connect(self.clock())
         next_t = self.clock()
         try:
             while not stop.is_set():
                 now = self.clock()
                 self.tick_starts.append(now)
-                if not self.backend.is_connected:
+                if self._connect_worker is not None or not self.backend.is_connected:
                     self._try_connect(now)
                 with self.lock:
                     out = self.engine.tick(self.clock())
@@ -108,7 +135,7 @@ class Controller:
                     self._halt_once()
                 else:
                     self._halted = False
-                if self.backend.is_connected:
+                if self._connect_worker is None and self.backend.is_connected:
                     self._apply(out)
                 self.last_tick_done = self.clock()
                 if out.changed or out.outcomes or out.sent:

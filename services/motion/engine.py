@@ -90,9 +90,10 @@ def wanted_source(label: SpeechAct, unknown_policy: str) -> Source:
 
 class Engine:
     def __init__(self, cfg: EngineConfig, active: bool = False, pose: np.ndarray | None = None,
-                 wall_offset: float | None = None):
+                 wall_offset: float | None = None, connected: bool = True):
         self.cfg = cfg
         self.active = active
+        self.connected = connected  #: jobs wait in the queue until the backend is connected
         self.estop = False
         self.fault: str | None = None
         self.pose = np.clip(REST_POSE if pose is None else np.asarray(pose, float), cfg.safety.lower, cfg.safety.upper)
@@ -178,13 +179,16 @@ class Engine:
         if self.fault is None:
             return
         self.fault = None
-        if measured is not None and np.all(np.isfinite(measured)):
+        self.connected = True
+        if measured is not None and np.shape(measured) == self.pose.shape and np.all(np.isfinite(measured)):
             self.pose = np.clip(measured, self.cfg.safety.lower, self.cfg.safety.upper)
-        self._start_internal(SAFE_POSE, now)
+        if self.active:
+            self._start_internal(SAFE_POSE, now)
         self._out.changed = True
 
     def set_measured(self, measured: np.ndarray | None) -> None:
         """Start from where the robot really is (called on connect, before any motion)."""
+        self.connected = True
         if measured is not None and np.shape(measured) == self.pose.shape and np.all(np.isfinite(measured)):
             if self.current is None and self.fading is None:
                 self.pose = np.clip(measured, self.cfg.safety.lower, self.cfg.safety.upper)
@@ -251,7 +255,7 @@ class Engine:
                 if cur.job is not None:
                     self._finish(cur, "executed", "", now)
                 self._switch(None, now)
-        while self.current is None and self.queue and self.active:
+        while self.current is None and self.queue and self.active and self.connected:
             self._start(self.queue.popleft(), now)
         if self.current is not None or self.fading is not None:
             out.command = self._command(now)
