@@ -54,8 +54,17 @@ class PoseObs:
         """World landmarks in the facing frame (x to camera, y person-left, z up)."""
         return self.world @ MP_TO_FACING.T
 
-    def seen(self, idx: tuple[int, ...] | list[int], threshold: float) -> bool:
-        return bool(np.min(self.visibility[list(idx)]) >= threshold)
+    def seen(self, idx: tuple[int, ...] | list[int], threshold: float, margin: float | None = None) -> bool:
+        """All of ``idx`` visible; with ``margin``, also inside the picture widened by
+        that fraction (MediaPipe extrapolates off-picture joints, often with a high
+        visibility: an elbow far below the frame is a guess)."""
+        i = list(idx)
+        if np.min(self.visibility[i]) < threshold:
+            return False
+        if margin is not None:
+            xy = self.image[i, :2]
+            return bool(np.all(xy >= -margin) and np.all(xy <= 1 + margin))
+        return True
 
     def pixels(self) -> np.ndarray:
         """Image landmarks in pixels (x right, y down); needs width/height."""

@@ -35,6 +35,8 @@ class MapOptions:
     lean_gain: float = 1.0
     #: squared-residual above which the clipped IK solution is refined (0.01 ~ 6 deg)
     refine_above: float = 0.004
+    #: landmarks further outside the picture than this fraction count as unseen
+    frame_margin: float = 0.25
 
 
 @dataclass
@@ -149,18 +151,18 @@ def lean_angles(rot: np.ndarray, gain: float) -> tuple[float, float]:
 def map_pose(obs: PoseObs, opts: MapOptions, base: np.ndarray,
              yaw_hints: dict[str, float] | None = None) -> Mapped:
     """Map one observation; joints of unseen groups keep ``base`` and seen=False."""
-    thr = opts.visibility_threshold
+    thr, mg = opts.visibility_threshold, opts.frame_margin
     angles = np.array(base, dtype=float, copy=True)
     seen = np.zeros(N_JOINTS, dtype=bool)
     p = obs.facing()
-    shoulders_seen = obs.seen((L_SHOULDER, R_SHOULDER), thr)
-    hips_seen = obs.seen(HIPS, thr)
+    shoulders_seen = obs.seen((L_SHOULDER, R_SHOULDER), thr, mg)
+    hips_seen = obs.seen(HIPS, thr, mg)
     rot = torso_frame(p, hips_seen) if shoulders_seen else None
     out = Mapped(angles, seen)
     if rot is None:
         return out
     for side in ("L", "R"):
-        if not obs.seen(ARM[side], thr):
+        if not obs.seen(ARM[side], thr, mg):
             continue
         dirs = limb_dirs(p, rot, side)
         if dirs is None:
@@ -170,7 +172,7 @@ def map_pose(obs: PoseObs, opts: MapOptions, base: np.ndarray,
         for i, v in zip(GROUPS[side], sol):
             angles[i] = v
             seen[i] = True
-    if obs.seen(HEAD, thr):
+    if obs.seen(HEAD, thr, mg):
         ha = head_angles(p, rot, opts.head_pitch_offset)
         if ha is not None:
             for i, v in zip(GROUPS["head"], ha):
@@ -184,17 +186,18 @@ def map_pose(obs: PoseObs, opts: MapOptions, base: np.ndarray,
     return out
 
 
-def person_limbs(obs: PoseObs, threshold: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+def person_limbs(obs: PoseObs, opts: MapOptions) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The person's limb directions (torso frame) for the arms that are seen."""
+    thr, mg = opts.visibility_threshold, opts.frame_margin
     p = obs.facing()
-    if not obs.seen((L_SHOULDER, R_SHOULDER), threshold):
+    if not obs.seen((L_SHOULDER, R_SHOULDER), thr, mg):
         return {}
-    rot = torso_frame(p, obs.seen(HIPS, threshold))
+    rot = torso_frame(p, obs.seen(HIPS, thr, mg))
     if rot is None:
         return {}
     out = {}
     for side in ("L", "R"):
-        if obs.seen(ARM[side], threshold):
+        if obs.seen(ARM[side], thr, mg):
             d = limb_dirs(p, rot, side)
             if d is not None:
                 out[side] = d

@@ -42,8 +42,7 @@ class Mimic:
         self.reference = Reference2D(self.neutral)
 
     def step(self, t: float, obs: PoseObs | None) -> Step:
-        thr = self.map_opts.visibility_threshold
-        limbs = person_limbs(obs, thr) if obs is not None else {}
+        limbs = person_limbs(obs, self.map_opts) if obs is not None else {}
         if self.method == "reference-2d":
             angles = self.reference.map(obs)
             return Step(t, angles, obs is not None, angles.copy(), 12 if obs is not None else 0, limbs)

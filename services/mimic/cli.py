@@ -1,0 +1,172 @@
+"""``medgest mimic run | video | picture`` and ``medgest camera`` (stdlib + common at the top)."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from common.cli import UsageError
+
+METHODS = ("world-3d", "reference-2d")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from common.bus import add_transport_args
+    from common.service import add_service_args
+
+    p = sub.add_parser("mimic", help="re-enact the clinician's gesture from the camera (pose -> 12 Pepper angles)")
+    acts = p.add_subparsers(dest="action", metavar="ACTION")
+    acts.required = True
+
+    r = acts.add_parser("run", help="run the mimic service")
+    add_service_args(r)
+    r.set_defaults(func=_run)
+
+    v = acts.add_parser("video", help="map a whole video file to a trajectory file (+ report, plot)")
+    v.add_argument("file", metavar="FILE", help="video file")
+    v.add_argument("--out", required=True, metavar="TRAJ.json", help="trajectory file (times from the clip start)")
+    v.add_argument("--method", choices=METHODS, default="world-3d", help="mapping method (default world-3d)")
+    v.add_argument("--json", dest="report", metavar="REPORT", help="write frames, fps, fidelity_deg here")
+    v.add_argument("--plot", metavar="PNG", help="plot the 12 angles over time")
+    v.add_argument("--every", type=int, default=12, metavar="N", help="keep every Nth frame + the last (default 12)")
+    v.add_argument("--picture", metavar="PNG", help="side-by-side image: frame + landmarks | robot in that pose")
+    v.add_argument("--picture-frame", type=int, default=None, metavar="K",
+                   help="frame for --picture (default: the one with the most visible landmarks)")
+    v.add_argument("--max-frames", type=int, default=None, metavar="N", help="stop after N frames")
+    v.add_argument("--max-width", type=int, default=640, metavar="W", help="downscale wider frames before pose")
+    v.add_argument("--no-best", action="store_true", help="skip the best-reachable search in the report (faster)")
+    v.set_defaults(func=_video)
+
+    c = sub.add_parser("camera", help="publish a video file or camera device as camera frames on the bus")
+    c.add_argument("source", metavar="FILE|DEVICE", help="video file, device index (0) or /dev/videoN")
+    c.add_argument("--fps", type=float, default=None, help="frame rate (default: the file's; 30 for a device)")
+    c.add_argument("--loop", action="store_true", help="repeat the file until --duration or a signal")
+    c.add_argument("--start-at", type=float, default=None, metavar="EPOCH",
+                   help="Unix time of frame 0 (default now); share it with the audio publisher")
+    c.add_argument("--width", type=int, default=None, metavar="W", help="resize frames to this width")
+    c.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds of video")
+    c.add_argument("--log-level", default=None)
+    add_transport_args(c)
+    c.set_defaults(func=_camera)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from common.service import run_from_args
+    from services.mimic.config import Settings
+    from services.mimic.node import run
+
+    return run_from_args(args, "mimic", Settings, run)
+
+
+def _open(spec: str):
+    from services.mimic.frames import SourceError, open_source
+
+    try:
+        return open_source(spec)
+    except SourceError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _writable(path: str | None, what: str) -> None:
+    if path and not Path(path).resolve().parent.is_dir():
+        raise UsageError(f"{what} {path}: folder does not exist")
+
+
+def _video(args: argparse.Namespace) -> int:
+    if args.every < 1:
+        raise UsageError("--every must be >= 1")
+    if args.max_frames is not None and args.max_frames < 1:
+        raise UsageError("--max-frames must be >= 1")
+    for path, what in ((args.out, "--out"), (args.report, "--json"), (args.plot, "--plot"),
+                       (args.picture, "--picture")):
+        _writable(path, what)
+    src = _open(args.file)
+    from common import trajfile
+    from services.mimic.config import Settings
+    from services.mimic.pipeline import Mimic
+    from services.mimic.pose import PoseEstimator
+    from services.mimic.video import report, run_clip, trajectory
+
+    settings = Settings(method=args.method, keyframe_every=args.every, max_width=args.max_width)
+    mimic = Mimic(args.method, settings.neutral_pose(), settings.map_options(), settings.track_options())
+    keep = () if args.picture_frame is None else (args.picture_frame,)
+    with src, PoseEstimator(max_width=args.max_width) as est:
+        res = run_clip(src, mimic, est, args.max_frames, keep_frames=keep)
+    if not res.steps:
+        raise UsageError(f"{args.file}: no frames decoded")
+    times, angles = trajectory(res, args.every)
+    rep = report(res, args.method, args.every, with_best=not args.no_best)
+    trajfile.save(args.out, times, angles, {"source": "mimic", "method": args.method, "clip": str(args.file),
+                                            "keyframe_every": args.every, "frames": rep["frames"],
+                                            "frames_with_person": rep["frames_with_person"]})
+    if args.report:
+        Path(args.report).write_text(json.dumps(rep, indent=2))
+    if args.plot:
+        from services.mimic.video import plot_angles
+
+        plot_angles(args.plot, res, times, angles, f"{Path(args.file).name} - {args.method}, every {args.every}")
+    if args.picture:
+        _picture(args, res)
+    fid = rep["fidelity_deg"]
+    best = (fid.get("best_reachable") or {}).get("mean")
+    print(f"{rep['frames']} frames ({rep['frames_with_person']} with a person) at {rep['fps']} frames/s; "
+          f"{len(times)} keyframes over {times[-1]:.2f} s -> {args.out}; limb error mean {fid['mean']} deg "
+          f"(p90 {fid['p90']})" + (f", best reachable {best} deg" if best is not None else ""))
+    return 0
+
+
+def _picture(args: argparse.Namespace, res) -> None:
+    from services.mimic.picture import side_by_side
+
+    k = args.picture_frame
+    if k is None:
+        scores = [float(o.visibility[11:17].sum()) if o is not None else -1.0 for o in res.obs]
+        k = int(max(range(len(scores)), key=lambda i: scores[i]))
+        src = _open(args.file)
+        with src:
+            for i, rgb in enumerate(src.frames()):
+                if i == k:
+                    res.frames_rgb[k] = rgb
+                    break
+    if k not in res.frames_rgb or k >= len(res.steps):
+        raise UsageError(f"--picture-frame {k}: the clip has {len(res.steps)} frames")
+    side_by_side(args.picture, res.frames_rgb[k], res.obs[k], res.steps[k].angles,
+                 f"{Path(args.file).name} frame {k} ({args.method})")
+
+
+def _camera(args: argparse.Namespace) -> int:
+    import threading
+
+    from pydantic import ValidationError
+
+    from common.bus import transport_from_args
+    from common.logs import setup_logging
+    from common.service import install_stop_handlers
+
+    for name in ("fps", "width", "duration"):
+        v = getattr(args, name)
+        if v is not None and not (math.isfinite(v) and v > 0):
+            raise UsageError(f"--{name} must be a positive number")
+    if args.start_at is not None and not math.isfinite(args.start_at):
+        raise UsageError("--start-at must be a Unix time")
+    try:
+        transport = transport_from_args(args)
+    except ValidationError as exc:
+        raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
+    setup_logging(args.log_level, "camera")
+    src = _open(args.source)
+    from services.mimic.camera import run_camera
+
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    with src:
+        try:
+            n = run_camera(src, transport, stop, fps=args.fps, loop=args.loop, start_at=args.start_at,
+                           width=int(args.width) if args.width else None, duration=args.duration)
+        except ConnectionError as exc:
+            print(f"medgest camera: {exc}", file=sys.stderr)
+            return 1
+    print(f"camera: {n} frames published")
+    return 0

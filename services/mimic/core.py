@@ -1,0 +1,83 @@
+"""The mimic service's core, free of zenoh: frames in (pose -> mapping -> ring
+buffer), labels in (trajectory of [t0, t1] out). The node only moves messages."""
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from typing import Any, Protocol
+
+import numpy as np
+
+from common.joints import clamp
+from common.messages import CameraFrame, Label, SpeechAct, Trajectory
+from services.mimic.buffer import Entry, PoseBuffer
+from services.mimic.config import Settings
+from services.mimic.keyframes import window_trajectory
+from services.mimic.landmarks import PoseObs
+from services.mimic.pipeline import Mimic, Step
+
+log = logging.getLogger(__name__)
+MIMIC_LABELS = (SpeechAct.CONSENT, SpeechAct.INSTRUCTION)
+
+
+class Estimator(Protocol):
+    def process(self, rgb: np.ndarray) -> PoseObs | None: ...
+
+
+class FrameRejected(ValueError):
+    """A camera frame the core will not use (the node counts it)."""
+
+
+class MimicCore:
+    def __init__(self, settings: Settings, estimator: Estimator):
+        self.settings = settings
+        self.estimator = estimator
+        self.neutral = settings.neutral_pose()
+        self.mimic = Mimic(settings.method, self.neutral, settings.map_options(), settings.track_options())
+        self.buffer = PoseBuffer(span_s=settings.buffer_s)
+        self._lock = threading.Lock()  # one frame at a time through estimator + tracker
+        self.frames = 0
+        self.frames_with_person = 0
+        self.pose_s = 0.0
+
+    def process_frame(self, frame: CameraFrame) -> Step:
+        """Pose + mapping of one frame, stored in the buffer under frame.t."""
+        with self._lock:
+            latest = self.buffer.latest_t
+            if latest is not None and frame.t <= latest:
+                raise FrameRejected(f"frame t={frame.t:.3f} is not after the latest buffered t={latest:.3f}")
+            t_start = time.perf_counter()
+            obs = self.estimator.process(frame.image)
+            step = self.mimic.step(frame.t, obs)
+            self.pose_s += time.perf_counter() - t_start
+            self.frames += 1
+            self.frames_with_person += int(step.person)
+            self.buffer.append(Entry(frame.t, step.angles, step.person, step.seen))
+            return step
+
+    def trajectory_for(self, label: Label, wait_s: float | None = None) -> Trajectory | None:
+        """The trajectory of [t0, t1] for a CONSENT/INSTRUCTION label (None for others).
+        Waits (bounded) for frames up to t1, then uses what the buffer has."""
+        if label.label not in MIMIC_LABELS:
+            return None
+        s = self.settings
+        t_wait = time.perf_counter()
+        wait = s.wait_for_frames_s if wait_s is None else wait_s
+        complete = self.buffer.wait_until(label.t1 - s.frame_slack_s, wait)
+        waited_ms = (time.perf_counter() - t_wait) * 1000
+        win = self.buffer.window(label.t0, label.t1)
+        times, angles, info = window_trajectory(win.times, win.angles, win.person, label.t0, label.t1,
+                                                s.keyframe_every, self.neutral)
+        info.update({"method": s.method, "complete": complete, "wait_ms": round(waited_ms, 1),
+                     "window_s": round(label.t1 - label.t0, 3)})
+        if info["frames_with_person"] == 0:
+            info["reason"] = "no frames in the window" if info["frames"] == 0 else "no person in the window"
+        return Trajectory(robot=label.robot, utterance_id=label.utterance_id, source="mimic",
+                          times=times, angles=clamp(angles), info=info)
+
+    def stats(self) -> dict[str, Any]:
+        fps = self.frames / self.pose_s if self.pose_s > 0 else 0.0
+        return {"method": self.settings.method, "frames": self.frames,
+                "frames_with_person": self.frames_with_person, "pose_fps": round(fps, 1),
+                "buffer_frames": len(self.buffer), "buffer_latest_t": self.buffer.latest_t}
