@@ -9,7 +9,7 @@ from common.joints import LOWER, UPPER, VMAX, REST_POSE, clamp
 #: commanded speeds stay below this fraction of each joint's VMAX
 VMAX_FRACTION = 0.9
 #: stay this far (rad) inside the limits so no frame sits on a stop
-LIMIT_MARGIN = 0.01
+LIMIT_MARGIN = 0.03
 
 
 def smoothstep(x: np.ndarray) -> np.ndarray:
