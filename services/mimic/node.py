@@ -88,9 +88,13 @@ def _label_loop(core: MimicCore, labels: queue.Queue, bus: Bus, stop: threading.
             log.exception("trajectory for %s failed", label.utterance_id)
 
 
-def serve(settings: Settings, bus: Bus, stop: threading.Event, estimator: Estimator) -> MimicCore:
-    """Subscribe and run until ``stop`` (with any estimator: the real one comes from run)."""
-    core = MimicCore(settings, estimator)
+def serve(settings: Settings, bus: Bus, stop: threading.Event, estimator: Estimator | None = None,
+          core: MimicCore | None = None) -> MimicCore:
+    """Subscribe and run until ``stop``, around ``core`` (or a new one on ``estimator``)."""
+    if core is None:
+        if estimator is None:
+            raise ValueError("serve needs an estimator or a core")
+        core = MimicCore(settings, estimator)
     slot = _Latest()
     labels: queue.Queue = queue.Queue()
 
