@@ -40,6 +40,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     _safety_args(v)
     v.set_defaults(func=_render)
 
+    g = acts.add_parser("bridge", help="publish Pepper's front microphone and top camera (NAOqi) on the bus")
+    add_service_args(g)
+    g.set_defaults(func=_bridge)
+
     m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
     m.add_argument("command", choices=["activate", "deactivate", "estop", "release"])
     m.add_argument("--reason", default="operator")
@@ -61,6 +65,13 @@ def _run(args: argparse.Namespace) -> int:
     from services.motion.node import run
 
     return run_from_args(args, "motion", Settings, run)
+
+
+def _bridge(args: argparse.Namespace) -> int:
+    from common.service import run_from_args
+    from services.motion.bridges import BridgeSettings, run_bridge
+
+    return run_from_args(args, "bridge", BridgeSettings, run_bridge)
 
 
 def _safety(args: argparse.Namespace):
