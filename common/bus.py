@@ -5,6 +5,13 @@ Services keep their logic in a pure core and use ``Bus`` as a thin adapter:
 ``bus.publish(stream, msg)`` and ``bus.subscribe(stream, Model, handler)``.
 Malformed payloads never reach a handler: they are logged, counted in
 ``bus.counters['rejected']`` and the service keeps running.
+
+Across hosts (deploy/): ``tls`` gives every link mutual TLS with the site's
+certificates, ``acl`` (on the router) the access control by certificate name
+(common.secure). Recoverable streams (common.qos) travel over Zenoh's advanced
+publisher/subscriber: history for restarted subscribers, miss detection and
+recovery after a link cut; gaps that cannot be filled are counted as
+``missed.<stream>``.
 """
 from __future__ import annotations
 
@@ -19,12 +26,14 @@ from pathlib import Path
 from typing import Any, Callable, Literal, TypeVar
 
 import zenoh
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+import zenoh.ext as zext
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from common import keys
 from common.codec import DecodeError, decode, encode
 from common.messages import Message
 from common.qos import qos_for
+from common.secure import AclHost, TlsFiles, acl_json, tls_json
 
 log = logging.getLogger(__name__)
 M = TypeVar("M", bound=Message)
@@ -43,6 +52,14 @@ class TransportConfig(BaseModel):
     config: Path | None = Field(None, description="a zenoh JSON5 config file; flags override it")
     multicast_scouting: bool = Field(False, description="find peers by multicast (off: explicit endpoints)")
     robot: str = Field("pepper1", description="robot id: the <robot> in medgest/<robot>/...")
+    tls: TlsFiles | None = Field(None, description="mutual TLS with the site CA: [transport.tls] ca, cert, key; "
+                                 "then only tls/ links are used")
+    acl: dict[str, AclHost] | None = Field(None, description="router only: certificate name -> {role, robots}; "
+                                           "everything else is denied (common.secure)")
+    lease_ms: int | None = Field(None, ge=500, le=600_000,
+                                 description="session lease: a silent link is declared dead after it (zenoh: 10000)")
+    reconnect_max_ms: int = Field(1000, ge=50, le=60_000,
+                                  description="longest wait between two attempts to (re)connect an endpoint")
 
     @field_validator("connect", "listen")
     @classmethod
@@ -56,6 +73,16 @@ class TransportConfig(BaseModel):
     @classmethod
     def _robot(cls, v: str) -> str:
         return keys.check_robot(v, allow_any=True)
+
+    @model_validator(mode="after")
+    def _tls_everywhere(self) -> "TransportConfig":
+        if self.tls is not None:
+            plain = [e for e in (*self.connect, *self.listen) if not e.startswith("tls/")]
+            if plain:
+                raise ValueError(f"with tls set every endpoint must be tls/HOST:PORT, got {plain[0]!r}")
+        if self.acl and self.tls is None:
+            raise ValueError("acl needs tls: the router knows hosts by their certificate names")
+        return self
 
 
 def add_transport_args(parser: argparse.ArgumentParser) -> None:
@@ -72,6 +99,23 @@ def add_transport_args(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--multicast-scouting", action="store_true", default=None,
                    help="discover peers by multicast (off by default)")
     g.add_argument("--robot", default=None, help="robot id (default pepper1)")
+    g.add_argument("--tls-ca", dest="tls_ca", default=None, metavar="PEM", help="site CA certificate (mutual TLS)")
+    g.add_argument("--tls-cert", dest="tls_cert", default=None, metavar="PEM", help="this host's certificate")
+    g.add_argument("--tls-key", dest="tls_key", default=None, metavar="PEM", help="this host's private key")
+
+
+def _resolve_paths(base: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """Paths in a settings file are relative to the file's folder."""
+    out = dict(base)
+
+    def fix(v: Any) -> Any:
+        return str(folder / v) if isinstance(v, str) and not Path(v).is_absolute() else v
+
+    if isinstance(out.get("tls"), dict):
+        out["tls"] = {k: (fix(v) if k in ("ca", "cert", "key") else v) for k, v in out["tls"].items()}
+    if "config" in out:
+        out["config"] = fix(out["config"])
+    return out
 
 
 def transport_from_args(args: argparse.Namespace, base: dict[str, Any] | None = None) -> TransportConfig:
@@ -87,7 +131,15 @@ def transport_from_args(args: argparse.Namespace, base: dict[str, Any] | None = 
         data["listen"] = [e for e in env["MEDGEST_LISTEN"].split(",") if e]
     if env.get("MEDGEST_ROBOT"):
         data["robot"] = env["MEDGEST_ROBOT"]
+    settings_file = getattr(args, "settings", None)
+    if base and settings_file:
+        base = _resolve_paths(base, Path(settings_file).resolve().parent)
     data.update(base or {})
+    tls_flags = {k: getattr(args, f"tls_{k}", None) for k in ("ca", "cert", "key")}
+    if any(tls_flags.values()):
+        tls = dict(data.get("tls") or {})
+        tls.update({k: v for k, v in tls_flags.items() if v})
+        data["tls"] = tls
     for flag, field in (("mode", "mode"), ("connect", "connect"), ("listen", "listen"),
                         ("zenoh_config", "config"), ("multicast_scouting", "multicast_scouting"),
                         ("robot", "robot")):
@@ -119,6 +171,17 @@ def zenoh_config(t: TransportConfig, hub: bool = True) -> zenoh.Config:
             conf.insert_json5("listen/endpoints", json.dumps(["tcp/127.0.0.1:0"]))
             conf.insert_json5("connect/endpoints", json.dumps([DEFAULT_LOOPBACK]))
     conf.insert_json5("timestamping/enabled", json.dumps(True))
+    if t.tls is not None:
+        conf.insert_json5("transport/link/tls", json.dumps(tls_json(t.tls)))
+        conf.insert_json5("transport/link/protocols", json.dumps(["tls"]))
+    if t.acl:
+        conf.insert_json5("access_control", json.dumps(acl_json(t.acl)))
+    if t.lease_ms is not None:
+        conf.insert_json5("transport/link/tx/lease", json.dumps(t.lease_ms))
+    if t.connect:
+        conf.insert_json5("connect/retry", json.dumps({
+            "period_init_ms": min(100, t.reconnect_max_ms), "period_max_ms": t.reconnect_max_ms,
+            "period_increase_factor": 2}))
     return conf
 
 
@@ -201,26 +264,30 @@ class Bus:
     # -- publish / subscribe -------------------------------------------------
     def publish(self, stream: str, msg: Message, robot: str | None = None) -> None:
         key = keys.key(robot or msg.robot, stream)
-        pub = self._publishers.get(key)
-        if pub is None:
-            q = qos_for(stream)
-            pub = self.session.declare_publisher(
-                key, congestion_control=q.congestion, priority=q.priority, express=q.express)
-            self._publishers[key] = pub
-        pub.put(encode(msg))
+        self._publisher(key, stream).put(encode(msg))
         with self._lock:
             self.counters[f"published.{stream}"] += 1
 
     def publish_raw(self, key: str, payload: bytes) -> None:
         """Publish bytes as they are (replay); QoS from the key's stream."""
+        self._publisher(key, "/".join(key.split("/")[2:])).put(payload)
+
+    def _publisher(self, key: str, stream: str) -> Any:
         pub = self._publishers.get(key)
         if pub is None:
-            stream = "/".join(key.split("/")[2:])
             q = qos_for(stream)
-            pub = self.session.declare_publisher(
-                key, congestion_control=q.congestion, priority=q.priority, express=q.express)
+            if q.recoverable:
+                pub = zext.declare_advanced_publisher(
+                    self.session, key, congestion_control=q.congestion, priority=q.priority,
+                    express=q.express, cache=zext.CacheConfig(max_samples=q.history),
+                    sample_miss_detection=zext.MissDetectionConfig(heartbeat=None,
+                                                                   sporadic_heartbeat=q.heartbeat_s),
+                    publisher_detection=True)
+            else:
+                pub = self.session.declare_publisher(
+                    key, congestion_control=q.congestion, priority=q.priority, express=q.express)
             self._publishers[key] = pub
-        pub.put(payload)
+        return pub
 
     def reject(self, stream: str, reason: str) -> None:
         """Count and log a rejected input (also for rejections made by a core)."""
@@ -254,7 +321,25 @@ class Bus:
                     self.counters["handler_errors"] += 1
                 log.exception("handler for %s failed", stream)
 
-        self._handles.append(self.session.declare_subscriber(key, on_sample))
+        self._declare_subscriber(key, stream, on_sample)
+
+    def _declare_subscriber(self, key: str, stream: str, on_sample: Callable[[zenoh.Sample], None]) -> None:
+        q = qos_for(stream)
+        if not q.recoverable:
+            self._handles.append(self.session.declare_subscriber(key, on_sample))
+            return
+        sub = zext.declare_advanced_subscriber(
+            self.session, key, on_sample,
+            history=zext.HistoryConfig(detect_late_publishers=True, max_samples=q.history, max_age=q.max_age_s),
+            recovery=zext.RecoveryConfig(periodic_queries=None, heartbeat=True))
+        self._handles.append(sub)
+        self._handles.insert(0, sub.sample_miss_listener(lambda miss: self._missed(stream, miss.nb)))
+
+    def _missed(self, stream: str, n: int) -> None:
+        with self._lock:
+            self.counters["missed"] += n
+            self.counters[f"missed.{stream}"] += n
+        log.warning("%d sample(s) on %s were lost and could not be recovered", n, stream)
 
     def subscribe_raw(self, key_expr: str, handler: Callable[[zenoh.Sample], None]) -> None:
         self._handles.append(self.session.declare_subscriber(key_expr, handler))

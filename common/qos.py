@@ -3,6 +3,17 @@
 Sensor streams keep only the latest sample (camera frames may drop under load);
 audio, sentences, labels, trajectories and outcomes are reliable and block
 rather than drop; operator commands are reliable and top priority.
+
+Streams with ``history > 0`` are *recoverable*: the bus publishes them with a Zenoh
+AdvancedPublisher that keeps the last ``history`` samples, sends a heartbeat with
+its sequence number, and announces itself; subscribers use an AdvancedSubscriber
+that asks for that history when it (re)starts or sees a publisher appear, detects
+gaps from the sequence numbers and fetches what it missed. So a restarted service,
+or one whose link dropped past the session lease, catches up on what it missed
+(at least once: a consumer that restarts may see a sample it already handled, and
+must ignore an utterance id it has seen); a gap that cannot be filled is counted
+as ``missed.<stream>``. Motion commands deliberately keep no history: a restarted
+arbiter must never act on an old ``activate``.
 """
 from __future__ import annotations
 
@@ -20,21 +31,33 @@ class QoS:
     express: bool = False
     #: depth of the subscriber's queue; 1 means "latest only"
     queue: int = 256
+    #: samples the publisher keeps for late joiners and recovery (0: plain pub/sub)
+    history: int = 0
+    #: oldest sample (seconds) a (re)starting subscriber asks for; None: any age
+    max_age_s: float | None = None
+    #: period of the publisher's sporadic heartbeat that lets subscribers see a lost last sample
+    heartbeat_s: float = 0.5
+
+    @property
+    def recoverable(self) -> bool:
+        return self.history > 0
 
 
 _RELIABLE = QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA)
+#: sentences and what follows from them: kept for a restarting consumer (2 min)
+_RECOVERABLE = QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA, history=64, max_age_s=120.0)
 
 QOS: dict[str, QoS] = {
     keys.CAMERA: QoS(zenoh.CongestionControl.DROP, zenoh.Priority.DATA_LOW, queue=2),
     keys.AUDIO: QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA_HIGH, queue=1024),
-    keys.UTTERANCE: _RELIABLE,
-    keys.LABEL: _RELIABLE,
-    keys.MIMIC_TRAJECTORY: _RELIABLE,
-    keys.SGEN_TRAJECTORY: _RELIABLE,
+    keys.UTTERANCE: _RECOVERABLE,
+    keys.LABEL: _RECOVERABLE,
+    keys.MIMIC_TRAJECTORY: _RECOVERABLE,
+    keys.SGEN_TRAJECTORY: _RECOVERABLE,
     keys.MOTION_COMMAND: QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.REAL_TIME, express=True),
     keys.MOTION_STATE: QoS(zenoh.CongestionControl.DROP, zenoh.Priority.DATA_LOW, queue=8),
     keys.MOTION_SENT: QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA_LOW),
-    keys.MOTION_OUTCOME: _RELIABLE,
+    keys.MOTION_OUTCOME: _RECOVERABLE,
 }
 
 
