@@ -1,0 +1,1 @@
+"""gsd: gesture sentence detection. Labels each utterance CONSENT, INSTRUCTION or NEITHER."""

@@ -1,0 +1,51 @@
+"""The one small interface every classifier implements, and the factory that picks
+one by name from Settings (style.md #1). Backends are imported late, so the rules
+backend never loads onnxruntime and the embedded one never imports ollama."""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from services.gsd.config import Settings
+
+LABELS = ("CONSENT", "INSTRUCTION", "NEITHER")
+UNKNOWN = "UNKNOWN"
+
+
+@dataclass(frozen=True)
+class Prediction:
+    label: str  #: one of LABELS, or UNKNOWN (only the LLM can answer off-label)
+    confidence: float  #: in [0, 1]
+    backend: str  #: which backend decided (cascade reports embedded or ollama)
+    model: str  #: the model behind it, with its version / weights id
+
+
+@runtime_checkable
+class Backend(Protocol):
+    name: str
+
+    def classify(self, text: str) -> Prediction: ...
+
+
+class BackendError(RuntimeError):
+    """A backend cannot answer (server unreachable, model missing); one line."""
+
+
+#: name -> "module:factory"; each factory takes Settings and returns a Backend
+_FACTORIES = {
+    "embedded": "services.gsd.embedded:from_settings",
+    "rules": "services.gsd.rules:from_settings",
+    "ollama": "services.gsd.llm:from_settings",
+    "cascade": "services.gsd.cascade:from_settings",
+}
+
+
+def make_backend(name: str, settings: "Settings") -> Backend:
+    try:
+        target = _FACTORIES[name]
+    except KeyError:
+        raise ValueError(f"unknown backend {name!r}; accepted: {', '.join(_FACTORIES)}") from None
+    module, func = target.split(":")
+    return getattr(importlib.import_module(module), func)(settings)

@@ -1,0 +1,35 @@
+"""Settings of the gsd service (one model, validated when built; style.md #3)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+BACKENDS = ("embedded", "rules", "ollama", "cascade")
+DATA_DIR = Path(__file__).parent / "data"
+DEFAULT_HEAD = DATA_DIR / "head.npz"
+
+
+class Settings(BaseModel):
+    """[gsd] table of a host file; MEDGEST_GSD__<FIELD>; --set field=value."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    backend: Literal["embedded", "rules", "ollama", "cascade"] = Field(
+        "embedded", description="which classifier decides: embedded (CPU, default), rules, ollama, cascade")
+    all_robots: bool = Field(
+        False, description="subscribe to the utterances of every robot (medgest/*/asr/utterance)")
+    head_path: Path = Field(DEFAULT_HEAD, description="weights of the embedded backend's trained head (.npz)")
+    onnx_threads: int = Field(1, ge=1, le=64, description="onnxruntime intra-op threads for the embedder")
+    ollama_host: str | None = Field(
+        None, description="Ollama server URL (default: the OLLAMA_HOST variable, else http://127.0.0.1:11434)")
+    ollama_model: str = Field("qwen3:8b", description="Ollama model used by the ollama and cascade backends")
+    ollama_timeout_s: float = Field(30.0, gt=0, description="per-request timeout for the Ollama server")
+    ollama_retries: int = Field(2, ge=0, le=10, description="extra attempts after a failed Ollama request")
+    ollama_think: bool = Field(False, description="let reasoning models think (the paper turns it off)")
+    cascade_threshold: float = Field(
+        0.75, ge=0.0, le=1.0, description="cascade: ask the LLM when the embedded confidence is below this")
+    cascade_recheck_s: float = Field(
+        30.0, gt=0, description="cascade: after the LLM failed, wait this long before trying it again")
+    state_period_s: float = Field(1.0, gt=0, description="how often the ServiceState is published")

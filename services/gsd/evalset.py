@@ -1,0 +1,65 @@
+"""The evaluation set: hand-made labels for a stratified sample of the shared
+transcripts (annotation-guidelines.md), committed only as references
+(data/eval_refs.tsv: file, sentence id, label). The text is read from the
+transcripts at run time, so no transcript sentence is ever committed."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from services.gsd.backend import LABELS
+
+REFS = Path(__file__).parent / "data" / "eval_refs.tsv"
+TRANSCRIPTS = Path("/work/shared/data/transcripts")
+
+
+class EvalSetError(ValueError):
+    """Missing transcripts or a reference that no longer resolves; one line."""
+
+
+SPLITS = ("dev", "test", "all")
+
+
+def read_refs(path: str | Path = REFS, split: str = "all") -> list[tuple[str, str, str]]:
+    """(file, id, label) of the references in ``split``: dev (for error analysis while
+    building), test (held out: only ever scored), or all."""
+    if split not in SPLITS:
+        raise EvalSetError(f"split {split!r} is not one of {', '.join(SPLITS)}")
+    path = Path(path)
+    try:
+        with path.open(newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE))
+    except FileNotFoundError:
+        raise EvalSetError(f"{path} does not exist") from None
+    if not rows or rows[0][:4] != ["file", "id", "label", "split"]:
+        raise EvalSetError(f"{path}: header must be file<TAB>id<TAB>label<TAB>split")
+    out = []
+    for i, row in enumerate(rows[1:], start=2):
+        if len(row) != 4 or row[2] not in LABELS or row[3] not in ("dev", "test"):
+            raise EvalSetError(f"{path}:{i}: need file<TAB>id<TAB>{'|'.join(LABELS)}<TAB>dev|test")
+        if split in ("all", row[3]):
+            out.append((row[0], row[1], row[2]))
+    return out
+
+
+def materialise(transcripts: str | Path = TRANSCRIPTS, refs: str | Path = REFS,
+                split: str = "all") -> list[tuple[str, str]]:
+    """(text, label) for every reference of ``split``, in the refs file's order."""
+    transcripts = Path(transcripts)
+    wanted = read_refs(refs, split)
+    texts: dict[tuple[str, str], str] = {}
+    for name in sorted({f for f, _, _ in wanted}):
+        p = transcripts / name
+        try:
+            lines = p.read_text(encoding="utf-8").splitlines()
+        except FileNotFoundError:
+            raise EvalSetError(f"transcript {p} does not exist (set --transcripts to the shared folder)") from None
+        for line in lines:
+            sid, _, text = line.partition("\t")
+            texts[(name, sid)] = " ".join(text.split())
+    out = []
+    for f, sid, label in wanted:
+        if (f, sid) not in texts:
+            raise EvalSetError(f"{f}: sentence {sid} not found: the transcripts changed")
+        out.append((texts[(f, sid)], label))
+    return out

@@ -1,0 +1,105 @@
+"""Scores a backend on a labelled TSV: the metrics the issue asks for, per-sentence
+latency and the process's peak RSS, plus a confusion-matrix PNG. Pure apart from
+the optional plot (matplotlib, Agg)."""
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+
+from services.gsd.backend import LABELS, UNKNOWN, Backend
+
+log = logging.getLogger(__name__)
+COLUMNS = LABELS + (UNKNOWN,)
+
+
+def peak_rss_mb() -> float:
+    import resource
+    import sys
+
+    ru = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return ru / (1024 * 1024) if sys.platform == "darwin" else ru / 1024
+
+
+def metrics(gold: list[str], pred: list[str]) -> dict:
+    """accuracy, weighted/macro scores over the gold classes, per-class, confusion (gold x COLUMNS)."""
+    if len(gold) != len(pred) or not gold:
+        raise ValueError("need as many predictions as gold labels, at least one")
+    conf = {g: {c: 0 for c in COLUMNS} for g in LABELS}
+    for g, p in zip(gold, pred):
+        conf[g][p if p in COLUMNS else UNKNOWN] += 1
+    n = len(gold)
+    per_class = {}
+    for c in LABELS:
+        tp = conf[c][c]
+        support = sum(conf[c].values())
+        predicted = sum(conf[g][c] for g in LABELS)
+        prec = tp / predicted if predicted else 0.0
+        rec = tp / support if support else 0.0
+        f1 = 2 * prec * rec / (prec + rec) if prec + rec else 0.0
+        per_class[c] = {"precision": prec, "recall": rec, "f1": f1, "support": support}
+    present = [c for c in LABELS if per_class[c]["support"]]
+    w = {c: per_class[c]["support"] / n for c in LABELS}
+    return {
+        "n": n,
+        "accuracy": sum(g == p for g, p in zip(gold, pred)) / n,
+        "weighted_precision": sum(w[c] * per_class[c]["precision"] for c in LABELS),
+        "weighted_recall": sum(w[c] * per_class[c]["recall"] for c in LABELS),
+        "weighted_f1": sum(w[c] * per_class[c]["f1"] for c in LABELS),
+        "macro_f1": float(np.mean([per_class[c]["f1"] for c in present])),
+        "per_class": per_class,
+        "confusion": conf,
+        "unknown": sum(p not in LABELS for p in pred),
+    }
+
+
+def run_eval(backend: Backend, rows: list[tuple[str, str]], progress: bool = True) -> tuple[dict, list[dict]]:
+    """Classify every row one at a time (as the service does); metrics + per-row records."""
+    from tqdm import tqdm
+
+    preds, lat, records = [], [], []
+    for text, gold in tqdm(rows, desc=f"gsd eval ({backend.name})", unit="sent", disable=not progress,
+                           mininterval=0.5):
+        t0 = time.perf_counter()
+        p = backend.classify(text)
+        ms = (time.perf_counter() - t0) * 1000.0
+        preds.append(p.label)
+        lat.append(ms)
+        records.append({"text": text, "gold": gold, "label": p.label, "confidence": round(p.confidence, 4),
+                        "backend": p.backend, "model": p.model, "latency_ms": round(ms, 3)})
+    out = metrics([g for _, g in rows], preds)
+    out.update({
+        "backend": backend.name,
+        "model": getattr(backend, "model", ""),
+        "latency_ms_p50": float(np.percentile(lat, 50)),
+        "latency_ms_p95": float(np.percentile(lat, 95)),
+        "peak_rss_mb": peak_rss_mb(),
+        "decided_by": {b: sum(r["backend"] == b for r in records) for b in sorted({r["backend"] for r in records})},
+    })
+    return out, records
+
+
+def plot_confusion(result: dict, path: str | Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    m = np.array([[result["confusion"][g][c] for c in COLUMNS] for g in LABELS])
+    fig, ax = plt.subplots(figsize=(5.6, 4.2), dpi=120)
+    ax.imshow(m, cmap="Blues")
+    ax.set_xticks(range(len(COLUMNS)), COLUMNS, rotation=20)
+    ax.set_yticks(range(len(LABELS)), LABELS)
+    ax.set_xlabel("predicted")
+    ax.set_ylabel("gold")
+    for i in range(m.shape[0]):
+        for j in range(m.shape[1]):
+            ax.text(j, i, str(m[i, j]), ha="center", va="center",
+                    color="white" if m[i, j] > m.max() / 2 else "black")
+    ax.set_title(f"{result.get('backend', '')}: weighted F1 {result['weighted_f1']:.3f}, n={result['n']}")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)

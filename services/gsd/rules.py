@@ -1,0 +1,202 @@
+"""Hand-written rules for the structure that marks a speech act: permission phrases
+(CONSENT), directive forms (INSTRUCTION) and the look-alikes that are neither
+(symptom questions, clinician plans, requests for details, commands to devices).
+
+``features(text)`` gives the rule vector the embedded head is trained on; the
+``rules`` backend decides from the same matches alone (a baseline to compare with).
+Pure: no model, no I/O.
+"""
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+
+import numpy as np
+
+from services.gsd.backend import Prediction
+
+MODEL_ID = "gsd-rules-v2"
+
+_FILLERS = re.compile(r"\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
+_SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
+
+
+@lru_cache(maxsize=4096)
+def normalise(text: str) -> str:
+    """Lower-case, re-attach tokenised punctuation and clitics, drop fillers."""
+    t = text.lower().replace("\u2019", "'").replace("`", "'")
+    for pat, rep in _SPACED:
+        t = pat.sub(rep, t)
+    t = _FILLERS.sub("", t)
+    t = re.sub(r"\b(gon|wan|got) na\b", r"\1na", t).replace("lem me", "let me")
+    t = re.sub(r"\b(\w+)( \1\b)+", r"\1", t)  # stutters: "i i i" -> "i"
+    t = re.sub(r"\b(\w+ \w+),? \1\b", r"\1", t)  # restarts: "can i, can i" -> "can i"
+    return re.sub(r"\s+", " ", t).strip()
+
+
+# physical / procedural / treatment actions a listener can be told to do
+_ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|follow|look|point|open|"
+        r"close|shut|bend|straighten|turn|roll|relax|cough|swallow|stick|put|hold|keep|walk|touch|show|"
+        r"move|rest|lean|pop|slip|hop|jump|step|cross|spread|make|wiggle|curl|tilt|blow|sniff|press|"
+        r"kick|come|drink|eat|avoid|stop|use|apply|rub|wash|remove|undo|pull|lower|extend|flex|rotate|"
+        r"tuck|shrug|smile|puff|clench|stretch|squat|tap|cover|stay|drop|let|pinch|pick|place|get|"
+        r"try|give|bring|say|stretch|shake|wriggle|spit|inhale|exhale|hop|reach|resist|pee|wee|"
+        r"undress|unbutton|book|call|continue|start|increase|reduce|cut|check|measure|wear|sleep|"
+        r"chew|gargle|flip|scoot|shuffle|tense|clench|arch|rock|nod|blink|stick|go)")
+_LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
+         r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
+         r"no|excellent|thank you|thanks|sir|madam|for me)[,.!]?\s+)*")
+_IMPERATIVE = re.compile(_LEAD + _ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! me\b)(?! us\b)")
+_DONT = re.compile(_LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b")
+_POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya)( please| just| now| maybe| quickly| also)* "
+                     + _ACT + r"\b")
+_WANT_YOU = re.compile(r"\b(i'd like|i would like|i want|i need|i'm going to get|i am going to get|i'll get|"
+                       r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
+                       r"i'm going to ask|i'm just going to ask|i'll ask|we need|we want|i'd want) you to\b")
+_IF_YOU_COULD = re.compile(r"\bif you (could|can|would|wouldn't mind)( just| please| now| maybe)* " + _ACT)
+_MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
+                       r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
+_SHOULD = re.compile(r"\byou (should|need to|must|have to|'ll need to|will need to|ought to|'ve got to|"
+                     r"might want to|may want to|want to)( just| also| really| definitely| try to| keep)* "
+                     + _ACT)
+_MEDICATION = re.compile(r"\b(take|use|apply|put|spray|have)\b.{0,40}\b(tablets?|pills?|capsules?|cream|"
+                         r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
+                         r"with food|before bed|at night|in the morning)\b")
+_LETS = re.compile(_LEAD + r"let's (have you|get you|sit you|pop you|see you (stand|walk|move|lift|raise|bend))")
+
+_MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| please| now| also| then|,)* "
+                    r"(have a (quick |little |closer )?(look|listen|feel|peek)|take a (quick |little |closer )?(look|"
+                    r"listen|feel|peek)|examine|feel|listen|look (at|in|inside|into)|press|touch|take (your|some|a) "
+                    r"(blood|temperature|pulse|swab|sample|photo|picture)|do (a|an|the|some) (quick |brief )?(exam|"
+                    r"physical|examination|test|swab|check)|record|refer|share|speak to (your|the)|talk to (your|the)|"
+                    r"put (a|the|this|some)|give you|start you|move your|lift your|bend your|use (the|this|a)|pop|weigh|"
+                    r"measure|shine|tap|test your|check your (chest|tummy|blood pressure|pulse|ears|throat|reflexes|"
+                    r"eyes|feet|skin|knee|back|heart|breathing)|go ahead|proceed|carry on|continue|start the|"
+                    r"come in|sit in|inject|vaccinate|operate|scan)\b")
+_OK_IF = re.compile(r"\b(is it|would it be|will it be|is that|would that be|it's|that's|is everything|are we)"
+                    r"( alright| all right| ok| okay| fine| good| cool)( with you)?( if (i|we)| for me to| for us to| to)\b")
+_MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
+_HAPPY = re.compile(r"\b((are|would|will|do) you (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
+                    r"agreeable|willing|content)( for me| for us| with me| with us| if i| if we| with (that|this|"
+                    r"the|an|a|having|being|going)| to (go ahead|proceed|have|let|be examined|try|take|start|see|"
+                    r"continue|carry on|be referred|get))|(we're|we are|are we) (ok|okay|alright|all right|good) to|"
+                    r"happy to (go ahead|proceed|continue|carry on)\b)")
+_PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
+                         r"consent (to|for)|permission (to|for)|do i have your|agree to (have|having|be|us|me|"
+                         r"the|this))\b")
+_TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would be) (ok|okay|alright|all right|"
+                      r"fine|good)|if you('re| are)? (ok|okay|happy|comfortable|alright|fine) with (that|it|this)|"
+                      r"if you don't mind|if that suits you|if you'll let me|with your permission)\W*$")
+_GRANT = re.compile(_LEAD + r"(go ahead|please do|by all means|you may|yes you can|of course you can|"
+                    r"that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)")
+_ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
+                         r"fine|good)( with you| for you| by you| to you)?( \w+)?\W*$")
+_OKAY_END = re.compile(r", (ok|okay|alright|all right)\?$")
+_EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
+                        r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
+                        r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
+                        r"(exam|physical|examination))\b")
+_HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly) (can|could|do|would) you\b")
+_RECOMMEND = re.compile(r"\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you "
+                        r"(\w+ )?" + _ACT)
+_HAVE_YOU = re.compile(r"\b(i'm going to|i'll|i'm gonna|we'll|we're going to|i want to|let's|i'd like to) (just )?have you "
+                       + _ACT)
+_COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
+                       r"otherwise|whenever)\b[^,]*, (then |just |please )?" + _ACT + r"\b(?! you\b)")
+_PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
+                   r"let's|i want to|i need to|i'm now going to|i'm going to now)( just| now| quickly| also)*"
+                   r"( going to| gonna)?( just| now| quickly| also)* (listen|examine|check|have|take|feel|look|"
+                   r"do|refer|send|prescribe|order|arrange|write|book|start|test|press|measure|ask|see|give|"
+                   r"put|pop|shine|tap|run|get a|get some|get the|organise|organize|pass)\b")
+_AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do|did|has|have|had|is|are|was|"
+                    r"were|any|how|what|when|where|why|which|who|whereabouts|anything)\b")
+_WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + _ACT)
+_INFO = re.compile(r"\b(name|date of birth|birthday|address|phone number|postcode|next of kin|email|"
+                   r"contact details|nhs number|occupation|your age|how old)\b")
+_DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|"
+                     r"assistant|printer)\b|(show me|pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
+                     r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right) ))")
+_UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
+                         r"any questions|does that sound|have you got that|you with me|are you following|"
+                         r"do you follow|that make sense)")
+_THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|mum|mom|dad|"
+                    r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b")
+
+FEATURE_NAMES = ("imperative", "dont", "polite", "want_you", "if_you_could", "mind_ing", "should", "medication",
+                 "lets_you", "may_i", "ok_if", "mind_if", "happy", "permission", "tail_ok", "grant", "plan",
+                 "aux_question", "when_you", "info", "device", "understand", "third_party", "question_mark",
+                 "short", "ask_ok_end", "okay_end", "exam_plan", "how_can", "recommend", "have_you", "cond_imp")
+_PATTERNS = (_IMPERATIVE, _DONT, _POLITE, _WANT_YOU, _IF_YOU_COULD, _MIND_ING, _SHOULD, _MEDICATION, _LETS,
+             _MAY_I, _OK_IF, _MIND_IF, _HAPPY, _PERMISSION, _TAIL_OK, _GRANT, _PLAN, _AUX_Q, _WHEN_YOU, _INFO,
+             _DEVICE, _UNDERSTAND, _THIRD)
+_EXTRA = (("ask_ok_end", _ASK_OK_END), ("okay_end", _OKAY_END), ("exam_plan", _EXAM_PLAN), ("how_can", _HOW_CAN),
+          ("recommend", _RECOMMEND), ("have_you", _HAVE_YOU), ("cond_imp", _COND_IMP))
+_CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right)\b)")
+_CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
+
+
+def _clauses(t: str) -> list[str]:
+    return [c.strip() for c in _CLAUSE_SPLIT.split(t) if c.strip()]
+
+
+def matches(text: str) -> dict[str, bool]:
+    """Which rule patterns fire on ``text`` (by FEATURE_NAMES)."""
+    t = normalise(text)
+    clauses = _clauses(t) or [t]
+    out: dict[str, bool] = {}
+    for i, pat in enumerate(_PATTERNS):
+        if i in _CLAUSE_PATS:
+            out[FEATURE_NAMES[i]] = any(pat.search(c) for c in clauses)
+        else:
+            out[FEATURE_NAMES[i]] = bool(pat.search(t))
+    out["question_mark"] = "?" in t
+    out["short"] = len(t.split()) <= 3
+    for name, pat in _EXTRA:
+        out[name] = bool(pat.search(t))
+    return out
+
+
+#: the head also sees the rules' own decision, one-hot
+DECISION_NAMES = ("rule_consent", "rule_instruction", "rule_neither")
+N_FEATURES = len(FEATURE_NAMES) + len(DECISION_NAMES)
+
+
+def features(text: str) -> np.ndarray:
+    """FEATURE_NAMES matches then the one-hot rules decision, as float32 (N_FEATURES,)."""
+    m = matches(text)
+    label, _ = decide(m)
+    decision = [1.0 if label == lab else 0.0 for lab in ("CONSENT", "INSTRUCTION", "NEITHER")]
+    return np.array([1.0 if m[n] else 0.0 for n in FEATURE_NAMES] + decision, dtype=np.float32)
+
+
+def decide(m: dict[str, bool]) -> tuple[str, float]:
+    """The rules-only decision and a rough confidence."""
+    if m["device"] or m["third_party"] or m["understand"]:
+        return "NEITHER", 0.8
+    consent = m["may_i"] or m["ok_if"] or m["mind_if"] or m["happy"] or m["permission"] or m["grant"]
+    strong = (m["want_you"] or m["if_you_could"] or m["mind_ing"] or m["should"] or m["recommend"]
+              or m["have_you"] or m["cond_imp"] or (m["polite"] and not m["how_can"]))
+    weak = m["imperative"] or m["dont"] or m["medication"] or m["lets_you"]
+    if consent:
+        return "CONSENT", 0.85
+    asks_ok = m["tail_ok"] or (m["ask_ok_end"] and (m["plan"] or m["exam_plan"])) or (m["okay_end"] and m["exam_plan"])
+    if asks_ok and not (strong or weak):
+        return "CONSENT", 0.7
+    if m["info"] or m["how_can"] and not strong:
+        return "NEITHER", 0.7
+    if strong or (weak and not m["aux_question"]):
+        return "INSTRUCTION", 0.8
+    return "NEITHER", 0.7
+
+
+class RulesBackend:
+    name = "rules"
+    model = MODEL_ID
+
+    def classify(self, text: str) -> Prediction:
+        label, conf = decide(matches(text))
+        return Prediction(label, conf, self.name, self.model)
+
+
+def from_settings(_settings: object) -> RulesBackend:
+    return RulesBackend()

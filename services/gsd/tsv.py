@@ -1,0 +1,50 @@
+"""The labelled-sentence TSV every gsd command reads: header ``text<TAB>label``."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from services.gsd.backend import LABELS, UNKNOWN
+
+
+class TsvError(ValueError):
+    """A TSV file that cannot be used; one line naming the file and row."""
+
+
+def read_labelled(path: str | Path, allow_unknown: bool = False) -> list[tuple[str, str]]:
+    path = Path(path)
+    accepted = LABELS + ((UNKNOWN,) if allow_unknown else ())
+    try:
+        with path.open(newline="", encoding="utf-8") as f:
+            reader = csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE)
+            header = next(reader, None)
+            if header is None or [h.strip().lower() for h in header[:2]] != ["text", "label"]:
+                raise TsvError(f"{path}: first line must be the header text<TAB>label, got {header}")
+            rows = []
+            for i, row in enumerate(reader, start=2):
+                if not row or not "".join(row).strip():
+                    continue
+                if len(row) < 2:
+                    raise TsvError(f"{path}:{i}: need text<TAB>label, got {len(row)} column(s)")
+                text, label = row[0].strip(), row[1].strip().upper()
+                if label not in accepted:
+                    raise TsvError(f"{path}:{i}: label {row[1]!r} is not one of {', '.join(accepted)}")
+                if not text:
+                    raise TsvError(f"{path}:{i}: empty text")
+                rows.append((text, label))
+    except FileNotFoundError:
+        raise TsvError(f"{path} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TsvError(f"cannot read {path}: {exc}") from None
+    if not rows:
+        raise TsvError(f"{path} has no labelled rows")
+    return rows
+
+
+def write_labelled(path: str | Path, rows: list[tuple[str, str]]) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", encoding="utf-8") as f:
+        f.write("text\tlabel\n")
+        for text, label in rows:
+            f.write(f"{' '.join(text.split())}\t{label}\n")
