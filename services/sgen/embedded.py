@@ -108,7 +108,7 @@ def generate(samples: np.ndarray, sample_rate: int, text: str = "", seed: int = 
     keys_v: list[np.ndarray | None] = [np.zeros_like(REST_POSE)]
     used: list[str] = []
     yaw = 0.0
-    prev_apex_t = 0.0
+    prev_apex_t, prev_pose = 0.0, REST_POSE.copy()
     for k, t in enumerate(apexes):
         near = [s for ct, s in cues if abs(ct - t) < 0.4]
         shape = SHAPES[near[0]] if near else SHAPES[rng.choice(["beat"] * 7 + ["open_palms", "deictic", "rest"])]
@@ -138,10 +138,16 @@ def generate(samples: np.ndarray, sample_rate: int, text: str = "", seed: int = 
         prep = min(opts.prep_s, 0.45 * (t - prev_apex_t))
         t_home = t - prep
         speed = np.linalg.norm(apex_pose - home_pose) / max(prep, 1e-3)
+        v_home = loop / max(np.linalg.norm(loop), 1e-9) * 0.8 * speed
+        for side in {"R", "L"} - set(sides):  # the idle arm drifts back to rest, no jump
+            cols = arm_columns(side)
+            f = (t_home - prev_apex_t) / max(t - prev_apex_t, 1e-3)
+            home_pose[cols] = prev_pose[cols] + f * (REST_POSE[cols] - prev_pose[cols])
+            v_home[cols] = (REST_POSE[cols] - prev_pose[cols]) / max(t - prev_apex_t, 1e-3)
         keys_t += [t_home, float(t)]
         keys_p += [home_pose, apex_pose]
-        keys_v += [loop / max(np.linalg.norm(loop), 1e-9) * 0.8 * speed, np.zeros(12)]
-        prev_apex_t = float(t)
+        keys_v += [v_home, np.zeros(12)]
+        prev_apex_t, prev_pose = float(t), apex_pose
     t_rest = min(dur, prev_apex_t + opts.retract_s) if len(apexes) else dur
     if t_rest > keys_t[-1] + 1e-6:
         keys_t.append(t_rest)
