@@ -13,7 +13,9 @@
      deadline): time from the hang to the fault (gesture dropped, loop still ticking);
    - estop: time from the command to the last command sent.
 3. Safety stage: make_safe on 100k noisy frames.
-Targets (issue 7): p99 jitter <= 5 ms; watchdog to safe pose <= 0.5 s after inputs stop.
+Targets (issue 7): p99 jitter <= 5 ms; watchdog to safe pose <= 0.5 s after inputs stop
+(``--heartbeat`` sets the deadman timeout measured; the move itself is velocity- and
+acceleration-limited, so reaching the pose takes that timeout plus ~0.3 s).
 """
 from __future__ import annotations
 
@@ -126,8 +128,8 @@ def control_loop(seconds: float) -> dict:
             "tick_work_ms_p50": float(np.percentile(work, 50)), "tick_work_ms_p99": float(np.percentile(work, 99))}
 
 
-def deadman(repeats: int = 5) -> dict:
-    rig = Rig(backends.create("pybullet", Settings()), heartbeat_timeout_s=0.3)
+def deadman(heartbeat: float, repeats: int = 5) -> dict:
+    rig = Rig(backends.create("pybullet", Settings()), heartbeat_timeout_s=heartbeat)
     safe = np.clip(SAFE_POSE, rig.engine.cfg.safety.lower, rig.engine.cfg.safety.upper)
     detect, reach = [], []
     try:
@@ -149,7 +151,8 @@ def deadman(repeats: int = 5) -> dict:
             rig.stop.wait(0.5)
     finally:
         rig.close()
-    return {"heartbeat_timeout_s": 0.3, "detect_and_start_safe_s_max": max(detect),
+    return {"heartbeat_timeout_s": heartbeat, "detect_and_start_safe_s_max": max(detect),
+            "safe_pose_reached_s_max": max(reach),
             "detect_and_start_safe_s": [round(x, 4) for x in detect],
             "safe_pose_reached_s": [round(x, 4) for x in reach]}
 
@@ -232,13 +235,14 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--out", default="motion_bench.json")
+    ap.add_argument("--heartbeat", type=float, default=0.3, help="deadman timeout to measure (s)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.CRITICAL)  # the faults below are provoked on purpose
     res = {"machine": {"platform": platform.platform(), "cpus": os.cpu_count(),
                        "load_avg": os.getloadavg()}}
     res["control_loop"] = control_loop(args.seconds)
     print("control loop:", json.dumps(res["control_loop"]))
-    res["deadman"] = deadman()
+    res["deadman"] = deadman(args.heartbeat)
     print("deadman:", json.dumps(res["deadman"]))
     res["backend_silent"] = backend_silent()
     print("backend silent:", json.dumps(res["backend_silent"]))
@@ -247,7 +251,8 @@ def main() -> int:
     res["safety_100k"] = safety_cost()
     print("safety 100k:", json.dumps(res["safety_100k"]))
     res["targets"] = {"jitter_p99_le_5ms": res["control_loop"]["jitter_ms_p99"] <= 5.0,
-                      "deadman_le_0_5s": res["deadman"]["detect_and_start_safe_s_max"] <= 0.5}
+                      "deadman_starts_safe_le_0_5s": res["deadman"]["detect_and_start_safe_s_max"] <= 0.5,
+                      "deadman_reaches_safe_le_0_5s": res["deadman"]["safe_pose_reached_s_max"] <= 0.5}
     Path(args.out).write_text(json.dumps(res, indent=2))
     print("targets:", res["targets"], "->", args.out)
     return 0

@@ -20,7 +20,7 @@ class Settings(BaseModel):
     orphan_ttl_s: float = Field(60.0, gt=0, description="trajectories without a label are kept this long")
     overlap: Literal["queue", "preempt"] = Field("queue", description="a new gesture waits (queue) or replaces the current one with a blend (preempt)")
     blend_s: float = Field(0.4, gt=0, le=5, description="cross-fade time when one gesture replaces another")
-    max_queue: int = Field(4, ge=1, description="gestures waiting at most; the oldest is dropped beyond")
+    max_queue: int = Field(8, ge=1, description="gestures waiting at most; the oldest is dropped beyond")
     max_duration_s: float = Field(120.0, gt=0, description="a gesture longer than this after the safety stage is rejected")
     heartbeat_timeout_s: float = Field(0.0, ge=0, description="> 0: deadman; while moving, some upstream message (label, trajectory, command) must arrive this often, else go to the safe pose")
     stiffness_idle_s: float = Field(1.0, ge=0, description="stiffness goes off this long after the robot stops moving")

@@ -36,7 +36,7 @@ class EngineConfig:
     orphan_ttl_s: float = 60.0
     overlap: Literal["queue", "preempt"] = "queue"
     blend_s: float = 0.4
-    max_queue: int = 4
+    max_queue: int = 8
     max_duration_s: float = 120.0
     heartbeat_timeout_s: float = 0.0  #: > 0: deadman, upstream must speak this often while moving
     stiffness_idle_s: float = 1.0

@@ -57,6 +57,26 @@ class Camera:
         self.p.disconnect(physicsClientId=self.client)
 
 
+def timeline(sent: list) -> tuple[np.ndarray, np.ndarray]:
+    """One (times, angles) from MOTION_SENT Trajectory messages, placed by their
+    ``info["t_start"]`` on one clock from the first start (gaps are interpolated by
+    the renderer: the robot rests between gestures)."""
+    parts = sorted((m for m in sent if len(m.times)), key=lambda m: float(m.info.get("t_start", 0.0)))
+    if not parts:
+        raise ValueError("no sent trajectories")
+    t0 = float(parts[0].info.get("t_start", 0.0))
+    ts, qs = [], []
+    last = -np.inf
+    for m in parts:
+        t = np.asarray(m.times, float) + float(m.info.get("t_start", 0.0)) - t0
+        keep = t > last
+        ts.append(t[keep])
+        qs.append(np.asarray(m.angles, float)[keep])
+        if keep.any():
+            last = float(t[keep][-1])
+    return np.concatenate(ts), np.concatenate(qs)
+
+
 def render_video(times: np.ndarray, angles: np.ndarray, out_path: str | Path, fps: int = 25,
                  width: int = 480, height: int = 360, yaw: float = 60.0) -> dict:
     """Write an mp4 of the robot playing (times, angles); returns {"frames", "duration_s", "path"}."""

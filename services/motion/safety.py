@@ -183,12 +183,22 @@ def _limit_accel(d: np.ndarray, dq: np.ndarray, amax: np.ndarray, rounds: int = 
     return d, 1.0
 
 
+def _pose(pose: Any, fill: np.ndarray) -> np.ndarray:
+    """A (12,) pose with non-finite entries (or a wrong shape) replaced by ``fill``."""
+    try:
+        q = np.array(pose, dtype=float).reshape(N_JOINTS)
+    except (TypeError, ValueError):
+        return np.array(fill, dtype=float)
+    return np.where(np.isfinite(q), q, fill)
+
+
 def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
               start_pose: np.ndarray | None = None, end_pose: np.ndarray | None = None) -> SafeTrajectory:
     """The trajectory to send for (times, angles); see the module docstring."""
     t, a = _as_arrays(times, angles)
     n_in = len(t)
-    fallback = np.clip(start_pose if start_pose is not None else np.clip(0.0, LOWER, UPPER), cfg.lower, cfg.upper)
+    zero = np.clip(np.zeros(N_JOINTS), cfg.lower, cfg.upper)
+    fallback = np.clip(_pose(start_pose, zero), cfg.lower, cfg.upper) if start_pose is not None else zero
     report: dict[str, Any] = {"input_frames": n_in}
     report["nonfinite_repaired"] = _repair_angles(a, fallback)
     finite_t = t[np.isfinite(t)]
@@ -202,12 +212,12 @@ def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
 
     pre_d, pre_q = np.zeros(0), np.zeros((0, N_JOINTS))
     if start_pose is not None:
-        q0 = np.clip(np.asarray(start_pose, dtype=float), cfg.lower, cfg.upper)
+        q0 = np.clip(_pose(start_pose, a[0]), cfg.lower, cfg.upper)
         pre_d, pre_q = blend_frames(q0, a[0], cfg)
         pre_q = np.vstack([q0[None, :], pre_q[:-1]]) if len(pre_q) else pre_q
     post_d, post_q = np.zeros(0), np.zeros((0, N_JOINTS))
     if end_pose is not None:
-        q1 = np.clip(np.asarray(end_pose, dtype=float), cfg.lower, cfg.upper)
+        q1 = np.clip(_pose(end_pose, a[-1]), cfg.lower, cfg.upper)
         post_d, post_q = blend_frames(a[-1], q1, cfg)
     # frames: pre_q (starts at q0, ends one step before a[0]), a, post_q (ends at q1)
     q = np.vstack([pre_q, a, post_q])

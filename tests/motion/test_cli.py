@@ -82,3 +82,15 @@ def test_render_films_the_robot(medgest, tmp_path):
     diff = np.abs(frames[0].astype(int) - frames[len(frames) // 2].astype(int)).sum(axis=2)
     assert (diff > 60).sum() > 30  # the arms moved on screen
     assert medgest(["motion", "render", str(tmp_path / "none.json"), "--out", str(video)]) == 2
+
+
+def test_timeline_places_sent_trajectories_by_their_start():
+    from common.messages import Trajectory
+    from services.motion.render import timeline
+
+    t, a = gesture(1.0, 26)
+    m1 = Trajectory(robot="pepper1", utterance_id="a", source="mimic", times=t, angles=a, info={"t_start": 100.0})
+    m2 = Trajectory(robot="pepper1", utterance_id="b", source="sgen", times=t, angles=a, info={"t_start": 103.0})
+    times, angles = timeline([m2, m1])
+    assert times[0] == 0.0 and abs(times[-1] - 4.0) < 1e-9 and np.all(np.diff(times) > 0)
+    assert angles.shape == (52, 12)

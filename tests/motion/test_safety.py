@@ -41,7 +41,8 @@ def trajectories(draw):
         st.just(-np.arange(n, dtype=float)),
         st.floats(1e-6, 1.0).map(lambda dt: np.arange(n) * dt),
     ))
-    start = draw(st.sampled_from([None, REST_POSE, SAFE_POSE]))
+    start = draw(st.one_of(st.sampled_from([None, REST_POSE, SAFE_POSE]),
+                           hnp.arrays(np.float64, (12,), elements=wild)))
     end = draw(st.sampled_from([None, REST_POSE]))
     return times, angles, start, end
 
