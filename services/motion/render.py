@@ -34,11 +34,10 @@ class Camera:
         self.width, self.height = width, height
         self.client = p.connect(p.DIRECT)
         self.body, self.joints = load_robot(self.client)
-        p.loadURDF  # noqa: B018 - the floor is drawn as a flat box below
         floor = p.createVisualShape(p.GEOM_BOX, halfExtents=[2, 2, 0.005], rgbaColor=[0.75, 0.72, 0.68, 1],
                                     physicsClientId=self.client)
         p.createMultiBody(0, -1, floor, basePosition=[0, 0, -0.005], physicsClientId=self.client)
-        # the robot faces +x; yaw 90 puts the camera on the +x axis looking back at it
+        # the robot faces +x; yaw 90 films it from straight ahead, 60 from its right-front
         self.view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2,
                                                         physicsClientId=self.client)
         self.proj = p.computeProjectionMatrixFOV(45, width / height, 0.05, 10, physicsClientId=self.client)

@@ -12,7 +12,7 @@ from services.motion.config import Settings
 from services.motion.controller import Controller
 from services.motion.engine import Engine, EngineConfig
 from services.motion.model import URDF_PATH, urdf_text
-from tests.motion.helpers import gesture, label, traj
+from tests.motion.helpers import label, traj
 
 
 def test_committed_urdf_is_the_generated_one():
@@ -162,7 +162,6 @@ def test_backend_that_stops_answering_faults_then_recovers_to_safe_pose():
     stop = threading.Event()
     threads = ctl.start(stop)
     try:
-        t, a = gesture(3.0, 76)
         ctl.on_label(label("b1"))
         ctl.on_trajectory(traj("b1", duration=3.0))
         assert _wait(lambda: len(b.sent) > 10)

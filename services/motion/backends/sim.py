@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pybullet as p
 
-from common.joints import JOINT_NAMES, LOWER, N_JOINTS, REST_POSE, UPPER, VMAX
+from common.joints import JOINT_NAMES, LOWER, N_JOINTS, REST_POSE, UPPER
 from services.motion.backends.base import Backend, BackendError
 from services.motion.model import URDF_PATH
 
@@ -110,4 +110,4 @@ class PyBulletBackend(Backend):
             self._client = None
 
 
-__all__ = ["PyBulletBackend", "load_robot", "VMAX"]
+__all__ = ["PyBulletBackend", "load_robot"]
