@@ -27,10 +27,10 @@ class Settings(BaseModel):
     hold_s: float = Field(0.5, ge=0.0, description="an unseen joint holds its last angle this long...")
     relax_tau_s: float = Field(0.6, gt=0.0, description="...then relaxes to neutral with this time constant")
     speed_fraction: float = Field(
-        0.6, gt=0.0, le=1.0, description="per-frame change limited to this fraction of each joint's max velocity")
+        0.9, gt=0.0, le=1.0, description="per-frame change limited to this fraction of each joint's max velocity")
     smooth: bool = Field(True, description="One Euro smoothing of the measured angles")
     min_cutoff: float = Field(1.5, gt=0.0, description="One Euro minimum cutoff (Hz)")
-    beta: float = Field(0.3, ge=0.0, description="One Euro speed coefficient")
+    beta: float = Field(1.0, ge=0.0, description="One Euro speed coefficient")
     d_cutoff: float = Field(1.0, gt=0.0, description="One Euro derivative cutoff (Hz)")
     head_pitch_offset: float = Field(
         0.14, ge=-0.5, le=0.5, description="pitch (rad, down) of the nose-ear line when looking straight ahead")

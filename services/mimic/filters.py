@@ -20,7 +20,7 @@ from common.joints import LOWER, UPPER, VMAX
 class OneEuro:
     """The One Euro filter (Casiez et al., CHI 2012), vectorised over joints."""
 
-    def __init__(self, n: int, min_cutoff: float = 1.5, beta: float = 0.3, d_cutoff: float = 1.0):
+    def __init__(self, n: int, min_cutoff: float = 1.5, beta: float = 1.0, d_cutoff: float = 1.0):
         self.min_cutoff, self.beta, self.d_cutoff = min_cutoff, beta, d_cutoff
         self.x = np.zeros(n)
         self.dx = np.zeros(n)
@@ -54,11 +54,11 @@ class OneEuro:
 @dataclass
 class TrackOptions:
     min_cutoff: float = 1.5
-    beta: float = 0.3
+    beta: float = 1.0
     d_cutoff: float = 1.0
     hold_s: float = 0.5
     relax_tau_s: float = 0.6
-    speed_fraction: float = 0.6
+    speed_fraction: float = 0.9
     smooth: bool = True
 
 

@@ -69,8 +69,18 @@ def fidelity(steps: list[Step], with_best: bool = True) -> dict[str, Any]:
     return out
 
 
+def played(res: ClipResult, every: int) -> list[np.ndarray]:
+    """The angles the robot passes through at each frame time when the keyframes are
+    played with linear interpolation (what keeping every Nth frame costs)."""
+    times, keyed = trajectory(res, every)
+    t_all = np.arange(len(res.steps)) / res.fps_clip
+    return list(np.stack([np.interp(t_all, times, keyed[:, j]) for j in range(keyed.shape[1])], axis=1))
+
+
 def report(res: ClipResult, method: str, every: int, with_best: bool = True) -> dict[str, Any]:
     n = len(res.steps)
+    play = played(res, every) if n else []
+    raw = [limb_errors(s.raw, s.limbs) for s in res.steps if s.limbs and s.raw is not None]
     return {
         "method": method,
         "frames": n,
@@ -80,6 +90,10 @@ def report(res: ClipResult, method: str, every: int, with_best: bool = True) -> 
         "duration_s": round((n - 1) / res.fps_clip, 3) if n else 0.0,
         "keyframe_every": every,
         "fidelity_deg": fidelity(res.steps, with_best),
+        # the same limbs: the frame's own mapping before smoothing / speed limit, and
+        # the keyframed trajectory as played (linear between keyframes)
+        "fidelity_raw_deg": summarize(raw),
+        "fidelity_keyframes_deg": summarize([limb_errors(a, s.limbs) for a, s in zip(play, res.steps) if s.limbs]),
     }
 
 
