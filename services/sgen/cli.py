@@ -74,7 +74,6 @@ def _read_audio(path: str):
 
 
 def _retarget(args: argparse.Namespace) -> int:
-    from common import trajfile
     from services.sgen.bvh import BVHError, read_bvh
     from services.sgen.retarget import RetargetOptions, retarget_motion
 

@@ -21,6 +21,7 @@ import numpy as np
 from services.sgen.config import Settings
 from services.sgen.embedded import EmbeddedOptions, Generated, generate
 from services.sgen.handoff import BVHInbox, write_request
+from services.sgen.prosody import AudioError
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +57,15 @@ class EmbeddedGenerator:
         self.opts = EmbeddedOptions(rate_hz=settings.rate_hz, amplitude=settings.amplitude)
 
     def generate(self, req: GestureRequest) -> Generated:
-        return generate(req.audio, req.sample_rate, req.text, seed=req.seed, duration=req.duration, opts=self.opts)
+        try:
+            return generate(req.audio, req.sample_rate, req.text, seed=req.seed, duration=req.duration,
+                            opts=self.opts)
+        except AudioError as exc:  # unusable audio: a calm rest over the sentence, and say why
+            log.warning("%s: %s; resting through the sentence", req.utterance_id, exc)
+            g = generate(np.zeros(0, np.int16), 16000, req.text, seed=req.seed, duration=req.duration,
+                         opts=self.opts)
+            g.info["audio_error"] = str(exc)
+            return g
 
 
 class BVHFolderGenerator:

@@ -41,7 +41,8 @@ def skeleton(rest: str = "tpose"):
 def bvh_text(poses: list[dict], rest: str = "tpose", order: str = "XYZ", root_yaw_deg: float = 0.0,
              frame_time: float = 1 / 60) -> str:
     """``poses``: per frame {"Left": (upper_dir, fore_dir), "Right": ..., "head_yaw": deg,
-    "lean_deg": deg}; directions in the body frame (x left, y up, z forward)."""
+    "head_pitch": deg (+: down), "lean_deg": deg (+: forward)}; directions in the body
+    frame (x left, y up, z forward)."""
     joints = skeleton(rest)
     names = [j[0] for j in joints]
     children = {n: [j[0] for j in joints if j[1] == n] for n in names}
@@ -70,7 +71,8 @@ def bvh_text(poses: list[dict], rest: str = "tpose", order: str = "XYZ", root_ya
         lean = Rotation.from_euler("x", pose.get("lean_deg", 0.0), degrees=True)
         for n in names:  # the lean is in the root: the whole trunk tilts
             glob[n] = root * lean
-        glob["Head"] = glob["Spine"] * Rotation.from_euler("y", pose.get("head_yaw", 0.0), degrees=True)
+        glob["Head"] = glob["Spine"] * Rotation.from_euler("yx", [pose.get("head_yaw", 0.0),
+                                                                 pose.get("head_pitch", 0.0)], degrees=True)
         for side in ("Left", "Right"):
             rest_d = REST_DIRS[rest][side]
             up_d, fo_d = pose.get(side, (rest_d, rest_d))

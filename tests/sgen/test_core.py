@@ -74,3 +74,12 @@ def test_trajectory_covers_the_sentence():
     assert traj.info["generator"] == "embedded" and traj.info["seed"] == seed_for("d", None)
     assert traj.info["label"] == "NEITHER"
     assert seed_for("d", 7) == 7
+
+
+def test_unusable_audio_rests_through_the_sentence():
+    from common.joints import REST_POSE
+    from services.sgen.generators import GestureRequest
+
+    req = GestureRequest("e", "hi", np.zeros(50, np.int16), 1000, 1.5, seed=0)
+    g = EmbeddedGenerator(Settings()).generate(req)
+    assert "audio_error" in g.info and np.allclose(g.angles, REST_POSE) and abs(g.times[-1] - 1.5) < 1e-9

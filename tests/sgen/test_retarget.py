@@ -72,14 +72,16 @@ def test_constructed_poses_give_expected_limb_directions(pose, rest, order, yaw)
 
 
 def test_head_yaw_and_lean():
-    text = bvh_text([{"head_yaw": 30.0}, {"lean_deg": 15.0}, {"head_yaw": -20.0, "lean_deg": -10.0}],
-                    root_yaw_deg=60.0, frame_time=1.0)
+    text = bvh_text([{"head_yaw": 30.0}, {"lean_deg": 15.0}, {"head_yaw": -20.0, "lean_deg": -10.0},
+                     {"head_pitch": 20.0}], root_yaw_deg=60.0, frame_time=1.0)
     a = retarget_motion(parse_bvh(text), RetargetOptions(rate_hz=None)).angles
     assert abs(a[0, INDEX["HeadYaw"]] - np.radians(30)) < 0.05  # turned to the left
     assert abs(a[1, INDEX["HipPitch"]] - np.radians(15)) < 0.05  # leaning forward
     assert abs(a[1, INDEX["HeadYaw"]]) < 0.05 and abs(a[0, INDEX["HipPitch"]]) < 0.05
     assert abs(a[2, INDEX["HeadYaw"]] + np.radians(20)) < 0.05
     assert abs(a[2, INDEX["HipPitch"]] + np.radians(10)) < 0.05
+    assert abs(a[3, INDEX["HeadPitch"]] - np.radians(20)) < 0.05  # looking down
+    assert abs(a[3, INDEX["HeadYaw"]]) < 0.05
 
 
 def test_every_n_keeps_true_times():
