@@ -103,7 +103,7 @@ class BVHFolderGenerator:
             text, origin = got
             try:
                 motion = parse_bvh(text)
-                r = retarget_motion(motion, RetargetOptions(skeleton=s.skeleton, rate_hz=None if s.every else 60.0,
+                r = retarget_motion(motion, RetargetOptions(skeleton=s.skeleton, rate_hz=None if s.every else s.rate_hz,
                                                             every=s.every))
             except BVHError as exc:
                 return self._fallback(req, f"bad BVH from {origin}: {exc}")
