@@ -57,6 +57,17 @@ def load_lines(shared: Path, refs: Path = REFS) -> list[Line]:
     return lines
 
 
+def load_own_lines(path: Path) -> list[Line]:
+    """A script of the user's own sentences: TSV ``text<TAB>expected`` with a header."""
+    try:
+        rows = [r.split("\t") for r in path.read_text().splitlines()[1:] if r.strip()]
+    except OSError as exc:
+        raise ConsultationError(f"cannot read {path}: {exc.strerror}") from None
+    if not rows or any(len(r) != 2 for r in rows):
+        raise ConsultationError(f"{path} must be TSV with a header and rows of text<TAB>expected")
+    return [Line(f"{path.name}:{i}", r[0].strip(), r[1].strip()) for i, r in enumerate(rows)]
+
+
 def speak(text: str, voice: str = "en-us", wpm: int = 155) -> np.ndarray:
     """espeak-ng's rendering of ``text`` as int16 at 16 kHz."""
     import soundfile as sf

@@ -34,6 +34,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--shared", default=os.environ.get("MEDGEST_SHARED", str(REPO.parent / "shared")),
                    help="the shared data folder (default ../shared, or $MEDGEST_SHARED)")
     p.add_argument("--video", default=None, help="camera clip (default shared raise_arm_thumbs_up.mp4)")
+    p.add_argument("--sentences", default=None, metavar="TSV",
+                   help="speak your own script (TSV text<TAB>expected) instead of the shared sentences")
     p.add_argument("--robot", default="pepper1", help="robot id")
     p.add_argument("--timeout", type=float, default=180.0, help="give up after this many seconds")
     p.add_argument("--no-render", action="store_true", help="skip filming the simulated robot")
@@ -97,7 +99,7 @@ def _wait(pred, timeout: float, step: float = 0.1, abort=None) -> bool:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     from common.cli import UsageError
-    from common.consultation import ConsultationError, build_track, load_lines
+    from common.consultation import ConsultationError, build_track, load_lines, load_own_lines
     from common.logs import setup_logging
 
     setup_logging(None, "demo")
@@ -108,7 +110,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     out = Path(args.out)
     (out / "logs").mkdir(parents=True, exist_ok=True)
     try:
-        lines = build_track(load_lines(shared), out / "consultation.wav")
+        script = load_own_lines(Path(args.sentences)) if args.sentences else load_lines(shared)
+        lines = build_track(script, out / "consultation.wav")
     except ConsultationError as exc:
         raise UsageError(str(exc)) from None
     (out / "script.json").write_text(json.dumps([ln.__dict__ for ln in lines], indent=2))

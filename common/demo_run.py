@@ -3,12 +3,11 @@ from __future__ import annotations
 
 import json
 import logging
+import socket
 import sys
 import threading
 import time
 from pathlib import Path
-
-import numpy as np
 
 from common import keys
 from common.bus import Bus, TransportConfig
@@ -22,6 +21,14 @@ log = logging.getLogger(__name__)
 RECORDED = (keys.AUDIO, keys.UTTERANCE, keys.LABEL, keys.MIMIC_TRAJECTORY, keys.SGEN_TRAJECTORY,
             keys.MOTION_OUTCOME, keys.MOTION_SENT, keys.MOTION_STATE, keys.MOTION_COMMAND)
 QUIET_S = 4.0  #: after the audio ends, this long without news means ASR has said everything
+
+
+def _accepts(port: int) -> bool:
+    try:
+        with socket.create_connection(("127.0.0.1", port), timeout=0.2):
+            return True
+    except OSError:
+        return False
 
 
 class DemoRun:
@@ -52,6 +59,8 @@ class DemoRun:
         transport = ["--mode", "client", "--connect", endpoint, "--robot", self.robot]
         self.procs.start("router", [py, "-m", "common", "router", "--listen", endpoint])
         started = time.monotonic()
+        if not _wait(lambda: _accepts(port), 30, 0.1, abort=self.procs.dead):
+            return self._fail(f"the router did not start; see {self.out}/logs/router.log")
         try:
             with Bus(TransportConfig(mode="client", connect=[endpoint], robot=self.robot), "demo") as bus:
                 return self._run(bus, lines, endpoint, transport, timeout, started)
@@ -142,6 +151,7 @@ class DemoRun:
         s = self.summary()
         s["script"] = [{"text": ln.text, "expected": ln.expected, "t0": ln.t0, "t1": ln.t1} for ln in lines]
         (self.out / "summary.json").write_text(json.dumps(s, indent=2))
+        self.procs.stop_all(["camera", "audio", *SERVICES, "recorder"])  # free the CPU for filming
         if self.render and self.sent:
             try:
                 self._render(self.out / "robot.mp4")
@@ -153,25 +163,7 @@ class DemoRun:
         return 0 if ok else 1
 
     def _render(self, path: Path) -> None:
-        from services.motion.render import render_video
+        from services.motion.render import render_video, timeline
 
-        fps = 25.0
-        segs = sorted(self.sent, key=lambda t: float(t.info.get("t_start", 0.0)))
-        t_first = float(segs[0].info.get("t_start", 0.0))
-        end = max(float(t.info.get("t_start", 0.0)) + float(t.times[-1]) for t in segs)
-        times = np.arange(0.0, end - t_first + 1.0, 1.0 / fps)
-        angles = np.empty((len(times), 12))
-        pose = segs[0].angles[0]
-        k = 0
-        for i, tt in enumerate(times):
-            t_abs = t_first + tt
-            while k + 1 < len(segs) and float(segs[k + 1].info.get("t_start", 0.0)) <= t_abs:
-                k += 1
-            seg = segs[k]
-            local = t_abs - float(seg.info.get("t_start", 0.0))
-            if 0.0 <= local <= float(seg.times[-1]):
-                pose = np.array([np.interp(local, seg.times, seg.angles[:, j]) for j in range(12)])
-            elif local > float(seg.times[-1]):
-                pose = seg.angles[-1]
-            angles[i] = pose
-        render_video(times, angles, path, fps=fps)
+        times, angles = timeline(self.sent)
+        render_video(times, angles, path, fps=25)
