@@ -31,3 +31,7 @@ def audio(seq: int, robot: str = "pepper1") -> AudioChunk:
 
 def frame(seq: int, robot: str = "pepper1") -> CameraFrame:
     return CameraFrame(robot=robot, seq=seq, t=float(seq), image=np.zeros((8, 8, 3), np.uint8))
+
+
+def np_full(shape, value) -> np.ndarray:
+    return np.full(shape, value)

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Start one medgest process of this host with the host's configuration.
+#
+#   deploy/run-service.sh NAME --host-config FILE [EXTRA ARGS...]
+#
+# NAME: asr | gsd | mimic | sgen | motion (runs python -m services.NAME --settings FILE),
+# or router (the Python-hosted zenoh router: python -m common router, with the TLS
+# and access control of FILE's [transport] table). FILE is a host file of
+# deploy/hosts/ (TOML: [transport] plus one table per service). EXTRA ARGS go to the
+# service (e.g. --set threshold=0.6, --log-level DEBUG). The process is exec'd, so
+# systemd (deploy/systemd/) sees and signals it directly. MEDGEST_PYTHON overrides
+# the interpreter (default: the repository's .venv).
+set -euo pipefail
+usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+name="${1:-}"
+[ $# -gt 0 ] && shift
+case "$name" in -h|--help) usage; exit 0 ;; "") usage >&2; exit 2 ;; esac
+
+config=""
+extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --host-config) [ $# -ge 2 ] || { echo "run-service: --host-config needs a FILE" >&2; exit 2; }
+                   config="$2"; shift 2 ;;
+    --host-config=*) config="${1#*=}"; shift ;;
+    *) extra+=("$1"); shift ;;
+  esac
+done
+if [ -z "$config" ]; then
+  echo "run-service: --host-config FILE is required (see deploy/hosts/)" >&2
+  exit 2
+fi
+if [ ! -f "$config" ]; then
+  echo "run-service: host config $config does not exist" >&2
+  exit 2
+fi
+config="$(cd "$(dirname "$config")" && pwd)/$(basename "$config")"
+py="${MEDGEST_PYTHON:-$repo/.venv/bin/python}"
+if [ ! -x "$py" ]; then
+  echo "run-service: no Python at $py (run deploy/setup.sh, or set MEDGEST_PYTHON)" >&2
+  exit 2
+fi
+cd "$repo"
+export PYTHONUNBUFFERED=1
+
+case "$name" in
+  asr|gsd|mimic|sgen|motion)
+    exec "$py" -m "services.$name" --settings "$config" ${extra[@]+"${extra[@]}"} ;;
+  router)
+    # medgest router takes a zenoh config file: make it from the host file (TLS,
+    # ACL, listen endpoints) in a private folder (systemd's RuntimeDirectory if set)
+    rundir="${RUNTIME_DIRECTORY:-}"
+    [ -n "$rundir" ] || rundir="$(mktemp -d "${TMPDIR:-/tmp}/medgest-router.XXXXXX")"
+    "$py" -m common.secure zenoh-config "$config" > "$rundir/router.json5"
+    exec "$py" -m common router --zenoh-config "$rundir/router.json5" ${extra[@]+"${extra[@]}"} ;;
+  *)
+    echo "run-service: unknown service '$name'; accepted: asr, gsd, mimic, sgen, motion, router" >&2
+    exit 2 ;;
+esac

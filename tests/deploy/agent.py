@@ -1,0 +1,115 @@
+"""A scriptable bus endpoint for the multi-host tests: ``python -m tests.deploy.agent``.
+
+Takes the same transport flags and ``--settings`` host file as every service, opens
+a Bus, then reads JSON commands on stdin and writes JSON events on stdout, so a test
+can play a host inside a network namespace. Commands (``op``):
+  sub {stream, robot}            subscribe (typed, with the Bus's rejection counting)
+  pub {stream, i}                publish message number i of that stream
+  series {stream, n, period, start}  publish n messages, one per period (a thread)
+  raw {stream, hex}              publish bytes as they are
+  matched {stream, robot, timeout}  wait for a subscriber of that key
+  counters / links / quit
+Events (``ev``): ready, error, recv {stream, id}, sent {stream, i}, series_done,
+matched {ok}, counters {counters}, links {routers, peers}.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import threading
+import time
+
+from common import keys
+from common.bus import Bus, add_transport_args, transport_from_args
+from common.messages import AudioChunk, CameraFrame, Label, MotionCommand, Outcome, Trajectory, Utterance
+from common.settings import add_settings_args, read_host_file
+from tests.deploy import helpers as h
+
+MODELS = {keys.UTTERANCE: Utterance, keys.LABEL: Label, keys.MIMIC_TRAJECTORY: Trajectory,
+          keys.SGEN_TRAJECTORY: Trajectory, keys.MOTION_COMMAND: MotionCommand, keys.AUDIO: AudioChunk,
+          keys.CAMERA: CameraFrame, keys.MOTION_OUTCOME: Outcome}
+_out = threading.Lock()
+
+
+def emit(**ev) -> None:
+    with _out:
+        sys.stdout.write(json.dumps(ev) + "\n")
+        sys.stdout.flush()
+
+
+def make(stream: str, i: int, robot: str):
+    uid = f"{robot}-u{i:04d}"
+    return {keys.UTTERANCE: lambda: h.utterance(i, robot), keys.LABEL: lambda: h.label(uid, robot),
+            keys.MIMIC_TRAJECTORY: lambda: h.trajectory(uid, "mimic", robot),
+            keys.SGEN_TRAJECTORY: lambda: h.trajectory(uid, "sgen", robot),
+            keys.MOTION_COMMAND: lambda: h.command("activate", robot),
+            keys.AUDIO: lambda: h.audio(i, robot), keys.CAMERA: lambda: h.frame(i, robot)}[stream]()
+
+
+def ident(msg) -> str | int:
+    return getattr(msg, "utterance_id", None) or getattr(msg, "seq", None) or getattr(msg, "command", "")
+
+
+def handle(bus: Bus, cmd: dict, robot: str) -> bool:
+    op = cmd["op"]
+    if op == "sub":
+        stream = cmd["stream"]
+        bus.subscribe(stream, MODELS[stream], lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m)),
+                      robot=cmd.get("robot"))
+    elif op == "pub":
+        bus.publish(cmd["stream"], make(cmd["stream"], cmd.get("i", 0), robot))
+        emit(ev="sent", stream=cmd["stream"], i=cmd.get("i", 0))
+    elif op == "series":
+        def series() -> None:
+            for i in range(cmd.get("start", 0), cmd.get("start", 0) + cmd["n"]):
+                bus.publish(cmd["stream"], make(cmd["stream"], i, robot))
+                emit(ev="sent", stream=cmd["stream"], i=i, t=time.time())
+                time.sleep(cmd.get("period", 0.1))
+            emit(ev="series_done")
+        threading.Thread(target=series, daemon=True).start()
+    elif op == "raw":
+        bus.publish_raw(keys.key(robot, cmd["stream"]), bytes.fromhex(cmd["hex"]))
+        emit(ev="sent", stream=cmd["stream"], i=-1)
+    elif op == "matched":
+        pub = bus.session.declare_publisher(keys.key(cmd.get("robot") or robot, cmd["stream"]))
+        deadline = time.monotonic() + cmd.get("timeout", 5.0)
+        while not pub.matching_status.matching and time.monotonic() < deadline:
+            time.sleep(0.01)
+        emit(ev="matched", ok=bool(pub.matching_status.matching))
+        pub.undeclare()
+    elif op == "counters":
+        emit(ev="counters", counters=bus.snapshot())
+    elif op == "links":
+        emit(ev="links", routers=len(list(bus.session.info.routers_zid())),
+             peers=len(list(bus.session.info.peers_zid())))
+    elif op == "quit":
+        return False
+    return True
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(prog="python -m tests.deploy.agent")
+    add_transport_args(p)
+    add_settings_args(p)
+    p.add_argument("--name", default="agent")
+    args = p.parse_args()
+    try:
+        t = transport_from_args(args, read_host_file(args.settings).get("transport"))
+        bus = Bus(t, args.name).__enter__()
+    except Exception as exc:  # noqa: BLE001 - reported to the test as an event
+        emit(ev="error", msg=str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+        return 1
+    robot = t.robot if t.robot != keys.ANY_ROBOT else "pepper1"
+    emit(ev="ready")
+    try:
+        for line in sys.stdin:
+            if line.strip() and not handle(bus, json.loads(line), robot):
+                break
+    finally:
+        bus.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

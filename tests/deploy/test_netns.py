@@ -1,0 +1,143 @@
+"""Real separate hosts on one machine: a router, a robot host, a GPU PC and a rogue
+host in their own network namespaces, joined by veth pairs that the tests create,
+cut and remove. The router is started by deploy/run-service.sh with mutual TLS and
+the site's access control."""
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from common import keys
+from common.codec import encode
+from common.netns import Lan, unavailable
+from tests.deploy import helpers as h
+from tests.deploy.harness import PORT, SecureLan
+
+_why = unavailable()
+pytestmark = [pytest.mark.netns, pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}")]
+
+ACL = {"robot-pepper1": {"role": "robot", "robots": ["pepper1"]}, "gpu-pc": {"role": "gpu", "robots": ["*"]}}
+ROBOT_UTT = keys.key("pepper1", keys.UTTERANCE)
+
+
+@pytest.fixture(scope="module")
+def lan_site(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[SecureLan]:
+    with Lan() as lan:
+        for name in ("robot", "gpu", "rogue"):
+            lan.add_host(name)
+        s = SecureLan(lan, certs, tmp_path_factory.mktemp("hosts"), ACL, lease_ms=2000)
+        s.start_router()
+        yield s
+
+
+@pytest.fixture
+def net(lan_site: SecureLan) -> Iterator[SecureLan]:
+    """The shared LAN, with this test's agents stopped after it (their caches too)."""
+    try:
+        yield lan_site
+    finally:
+        lan_site.stop_agents()
+
+
+def _pair(net: SecureLan):
+    robot = net.agent("robot", cert="robot-pepper1")
+    gpu = net.agent("gpu", cert="gpu-pc", robot="*")
+    gpu.send("sub", stream=keys.UTTERANCE, robot="*")
+    assert robot.ask("matched", "matched", stream=keys.UTTERANCE)["ok"]
+    return robot, gpu
+
+
+def _series_through_cut(net: SecureLan, cut_s: float, n: int, period: float) -> tuple[list, float, dict]:
+    robot, gpu = _pair(net)
+    robot.send("series", stream=keys.UTTERANCE, n=n, period=period)
+    assert robot.wait(lambda evs: sum(e["ev"] == "sent" for e in evs) >= 5, 10)
+    net.lan.cut("robot")
+    t_cut = time.monotonic()
+    time.sleep(cut_s)  # the fault under test: the link stays down this long
+    net.lan.restore("robot")
+    t_back = time.monotonic()
+    assert robot.wait_ev("series_done", n * period + 30)
+    want = [f"pepper1-u{i:04d}" for i in range(n)]
+    assert gpu.wait(lambda evs: len(gpu.received(keys.UTTERANCE)) >= n, 30), gpu.received(keys.UTTERANCE)
+    recovered_after = time.monotonic() - t_back
+    got = gpu.received(keys.UTTERANCE)
+    assert t_back - t_cut >= cut_s
+    return (got, recovered_after, gpu.counters()) if got[:n] == want else (got, recovered_after, {})
+
+
+def test_three_second_cut_loses_no_utterance(net):
+    got, _, counters = _series_through_cut(net, 3.0, n=40, period=0.1)
+    assert got == [f"pepper1-u{i:04d}" for i in range(40)]
+    assert counters.get("missed", 0) == 0 and counters.get("rejected", 0) == 0
+
+
+@pytest.mark.slow
+def test_cut_past_the_lease_recovers_every_utterance_from_the_cache(net):
+    """The session drops (lease 2 s, cut 5 s) and reconnects; the advanced subscriber
+    fetches what was published meanwhile from the publisher's cache, in order."""
+    got, after, counters = _series_through_cut(net, 5.0, n=60, period=0.1)
+    assert got[:60] == [f"pepper1-u{i:04d}" for i in range(60)]
+    assert counters.get("missed", 0) == 0
+
+
+def test_a_rogue_host_without_credentials_gets_nothing_and_sends_nothing(net, tmp_path):
+    robot = net.agent("robot", cert="robot-pepper1")
+    gpu = net.agent("gpu", cert="gpu-pc", robot="*")
+    robot.send("sub", stream=keys.MOTION_COMMAND)
+    gpu.send("sub", stream=keys.UTTERANCE, robot="*")
+    gw = net.lan.hosts["rogue"].gateway
+    # TLS with no client certificate (as peer and as client), and plain TCP
+    cfg = tmp_path / "rogue.json5"
+    cfg.write_text('{ connect: { endpoints: ["tls/%s:%d"] }, transport: { link: { tls: '
+                   '{ root_ca_certificate: "%s" } } } }' % (gw, PORT, net.certs / "ca.crt"))
+    attempts = (["--mode", "peer", "--zenoh-config", str(cfg)], ["--mode", "client", "--zenoh-config", str(cfg)],
+                ["--mode", "client", "--connect", f"tcp/{gw}:{PORT}"])
+    rogues = []
+    for flags in attempts:
+        try:
+            rogues.append(net.agent("rogue", config=_empty(tmp_path), flags=flags))
+        except RuntimeError as exc:  # refused at open: fine, it has nothing
+            assert "Unable to connect" in str(exc) or "cannot open" in str(exc), exc
+    for rogue in rogues:  # those that opened a session have no link to anyone
+        assert rogue.ask("links", "links") == {"ev": "links", "routers": 0, "peers": 0}
+        rogue.send("sub", stream=keys.UTTERANCE, robot="*")
+        rogue.send("pub", stream=keys.MOTION_COMMAND)
+    assert robot.ask("matched", "matched", stream=keys.UTTERANCE)["ok"]
+    robot.send("pub", stream=keys.UTTERANCE, i=1)
+    assert gpu.wait(lambda evs: gpu.received(keys.UTTERANCE), 10)
+    assert robot.ask("counters", "counters")  # the robot has handled everything sent before
+    for rogue in rogues:
+        assert rogue.received(keys.UTTERANCE) == []
+    assert robot.received(keys.MOTION_COMMAND) == []
+
+
+def _empty(folder: Path) -> Path:
+    p = folder / "empty.toml"
+    p.write_text("")
+    return p
+
+
+def test_a_credentialed_but_buggy_or_unauthorised_peer_moves_nothing(net):
+    """gpu-pc has a valid certificate: its motion command and mimic trajectory are
+    dropped by the router (not its role); its malformed sgen trajectories reach the
+    robot host, which rejects and counts each, and only the valid one is accepted."""
+    robot = net.agent("robot", cert="robot-pepper1")
+    gpu = net.agent("gpu", cert="gpu-pc", robot="*")
+    for stream in (keys.MOTION_COMMAND, keys.MIMIC_TRAJECTORY, keys.SGEN_TRAJECTORY, keys.LABEL):
+        robot.send("sub", stream=stream)
+    assert gpu.ask("matched", "matched", stream=keys.SGEN_TRAJECTORY)["ok"]
+    gpu.send("pub", stream=keys.MOTION_COMMAND)
+    gpu.send("pub", stream=keys.MIMIC_TRAJECTORY, i=1)
+    nan = h.trajectory("pepper1-u0002", "sgen").model_copy(update={"angles": h.np_full((2, 12), float("nan"))})
+    for payload in (b"\xc1garbage", encode(h.label("pepper1-u0002")), encode(nan)):
+        gpu.send("raw", stream=keys.SGEN_TRAJECTORY, hex=payload.hex())
+    gpu.send("pub", stream=keys.SGEN_TRAJECTORY, i=3)
+    gpu.send("pub", stream=keys.LABEL, i=3)
+    assert robot.wait(lambda evs: robot.received(keys.LABEL) and robot.received(keys.SGEN_TRAJECTORY), 10)
+    counters = robot.counters()
+    assert counters.get("rejected.sgen/trajectory") == 3
+    assert robot.received(keys.SGEN_TRAJECTORY) == ["pepper1-u0003"]
+    assert robot.received(keys.MOTION_COMMAND) == [] and robot.received(keys.MIMIC_TRAJECTORY) == []
