@@ -97,7 +97,7 @@ class BVHFolderGenerator:
             write_request(s.handoff_dir, req.utterance_id, req.text, req.audio, req.sample_rate,
                           req.t0, req.t1, req.robot)
         try:
-            got = self.inbox.wait(req.utterance_id, s.bvh_timeout_s, s.poll_s, self.stop)
+            got = self.inbox.wait(req.utterance_id, s.bvh_timeout_s, s.poll_s, self.stop, robot=req.robot)
             if got is None:
                 return self._fallback(req, f"no BVH within {s.bvh_timeout_s:g} s")
             text, origin = got

@@ -35,6 +35,11 @@ def file_stem(utterance_id: str) -> str:
     return "_" + stem[1:] if stem.startswith(".") else stem
 
 
+def inbox_key(robot: str, utterance_id: str) -> str:
+    """How the inbox files a BVH that came on the bus: per robot and utterance."""
+    return f"{robot}/{utterance_id}"
+
+
 def _atomic_write(path: Path, data: bytes) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_bytes(data)
@@ -79,9 +84,10 @@ class BVHInbox:
         self._items: OrderedDict[str, tuple[str, str]] = OrderedDict()
         self._cv = threading.Condition()
 
-    def put(self, utterance_id: str, text: str, origin: str = "bus") -> None:
+    def put(self, key: str, text: str, origin: str = "bus") -> None:
+        """File a BVH under ``key`` (inbox_key(robot, utterance_id))."""
         with self._cv:
-            self._items[utterance_id] = (text, origin)
+            self._items[key] = (text, origin)
             while len(self._items) > self.max_items:
                 dropped, _ = self._items.popitem(last=False)
                 log.warning("BVH inbox full: dropped the BVH of %s", dropped)
@@ -103,13 +109,15 @@ class BVHInbox:
         return text, str(path)
 
     def wait(self, utterance_id: str, timeout: float, poll_s: float = 0.05,
-             stop: threading.Event | None = None) -> tuple[str, str] | None:
-        """(BVH text, origin) once it is there, or None after ``timeout`` s."""
+             stop: threading.Event | None = None, robot: str = "pepper1") -> tuple[str, str] | None:
+        """(BVH text, origin) once it is there (bus: under inbox_key(robot, id); folder:
+        <id>.bvh), or None after ``timeout`` s."""
         deadline = time.monotonic() + timeout
+        key = inbox_key(robot, utterance_id)
         while True:
             with self._cv:
-                if utterance_id in self._items:
-                    return self._items.pop(utterance_id)
+                if key in self._items:
+                    return self._items.pop(key)
             found = self._from_folder(utterance_id)
             if found is not None:
                 return found
@@ -117,7 +125,7 @@ class BVHInbox:
             if left <= 0 or (stop is not None and stop.is_set()):
                 return None
             with self._cv:
-                self._cv.wait_for(lambda: utterance_id in self._items, min(poll_s, left))
+                self._cv.wait_for(lambda: key in self._items, min(poll_s, left))
 
     def clean(self, utterance_id: str) -> None:
         """Remove this utterance's request and answer files (unless keep_files)."""

@@ -39,7 +39,7 @@ from common.service import StatePublisher
 from services.sgen.config import Settings
 from services.sgen.core import Job, SgenCore
 from services.sgen.generators import Generator, make_generator
-from services.sgen.handoff import BVH_STREAM, MAX_BVH_BYTES, BVHInbox
+from services.sgen.handoff import BVH_STREAM, MAX_BVH_BYTES, BVHInbox, inbox_key
 
 log = logging.getLogger(__name__)
 
@@ -91,7 +91,8 @@ def serve(settings: Settings, bus: Bus, stop: threading.Event) -> SgenCore:
 
     def on_bvh(sample) -> None:
         key = str(sample.key_expr)
-        uid = key.rsplit("/", 1)[-1]
+        parts = key.split("/")  # medgest/<robot>/sgen/bvh/<utterance_id>
+        robot, uid = parts[1], "/".join(parts[4:])
         payload = sample.payload.to_bytes()
         if not payload or len(payload) > MAX_BVH_BYTES:
             bus.reject(BVH_STREAM, f"BVH payload of {len(payload)} bytes on {key}")
@@ -105,7 +106,7 @@ def serve(settings: Settings, bus: Bus, stop: threading.Event) -> SgenCore:
             bus.reject(BVH_STREAM, f"payload on {key} is not a BVH (no HIERARCHY)")
             return
         bus.counters[f"received.{BVH_STREAM}"] += 1
-        inbox.put(uid, text, origin=key)
+        inbox.put(inbox_key(robot, uid), text, origin=key)
 
     worker = threading.Thread(target=_worker, args=(core, gen, jobs, bus, lock, stop), name="sgen-gen", daemon=True)
     worker.start()

@@ -12,7 +12,7 @@ import pytest
 from common.joints import INDEX, VMAX, within_limits
 from services.sgen.config import Settings
 from services.sgen.generators import BVHFolderGenerator, GestureRequest, make_generator
-from services.sgen.handoff import BVHInbox, file_stem
+from services.sgen.handoff import BVHInbox, file_stem, inbox_key
 from tests.sgen.bvhgen import bvh_text
 
 X, Y, Z = np.eye(3)
@@ -63,7 +63,8 @@ def test_bvh_arriving_later_through_the_inbox(tmp_path):
     # the request appears, then the "generator" answers on the bus inbox
     from tests.sgen.conftest import wait_until
     assert wait_until(lambda: (tmp_path / "utt_2.json").exists())
-    inbox.put("utt/2", bvh_text([UP] * 60), origin="medgest/pepper1/sgen/bvh/utt_2")
+    inbox.put(inbox_key("pepper2", "utt/2"), bvh_text([UP] * 60), origin="other robot")  # not ours
+    inbox.put(inbox_key("pepper1", "utt/2"), bvh_text([UP] * 60), origin="medgest/pepper1/sgen/bvh/utt/2")
     assert done.wait(10)
     assert result["out"].info["origin"].startswith("medgest/")
     assert not (tmp_path / "utt_2.json").exists() and not (tmp_path / "utt_2.wav").exists()  # cleaned

@@ -92,3 +92,28 @@ def test_bvh_on_the_bus_is_used(node, speech, collector, tmp_path):
     got = collector.wait_for(1, timeout=20)
     assert len(got) == 1 and got[0].info["generator"] == "bvh-folder"
     assert got[0].info["origin"] == bvh_key("pepper1", "g1") and within_limits(got[0].angles)
+
+
+def test_one_sgen_for_every_robot(endpoint, speech, collector):
+    """The GPU host runs one sgen with robot "*" (deploy/hosts/gpu.toml)."""
+    from common.bus import Bus, TransportConfig
+
+    text, x, sr = speech[4]
+    with Bus(TransportConfig(listen=[endpoint], robot="*"), "sgen") as a, \
+            Bus(TransportConfig(connect=[endpoint], robot="pepper2"), "test") as b:
+        stop = threading.Event()
+        t = threading.Thread(target=serve, args=(Settings(), a, stop), daemon=True)
+        t.start()
+        try:
+            b.subscribe(keys.SGEN_TRAJECTORY, Trajectory, collector)
+            wait_matched(b, keys.key("pepper2", keys.LABEL))
+            wait_matched(b, keys.key("pepper2", keys.UTTERANCE))
+            wait_matched(a, keys.key("pepper2", keys.SGEN_TRAJECTORY))
+            u = utt("r2", x, sr, text).model_copy(update={"robot": "pepper2"})
+            b.publish(keys.UTTERANCE, u)
+            b.publish(keys.LABEL, lab("r2", SpeechAct.NEITHER, len(x) / sr).model_copy(update={"robot": "pepper2"}))
+            got = collector.wait_for(1, timeout=20)
+            assert len(got) == 1 and got[0].robot == "pepper2" and got[0].utterance_id == "r2"
+        finally:
+            stop.set()
+            t.join(5)
