@@ -6,6 +6,7 @@ it, waiting (bounded) for the frames up to t1 when they have not arrived yet.
 from __future__ import annotations
 
 import threading
+import time
 from collections import deque
 from dataclasses import dataclass
 
@@ -35,6 +36,7 @@ class PoseBuffer:
         self.span_s = span_s
         self._items: deque[Entry] = deque(maxlen=max_frames)
         self._cv = threading.Condition()
+        self._last_append: float | None = None  #: monotonic time of the last append
 
     def __len__(self) -> int:
         with self._cv:
@@ -56,10 +58,16 @@ class PoseBuffer:
             if self._items and entry.t <= self._items[-1].t:
                 return False
             self._items.append(entry)
+            self._last_append = time.monotonic()
             while self._items and self._items[0].t < entry.t - self.span_s:
                 self._items.popleft()
             self._cv.notify_all()
             return True
+
+    def stalled(self, quiet_s: float) -> bool:
+        """True when frames came before but none for ``quiet_s`` seconds (camera gone)."""
+        with self._cv:
+            return self._last_append is not None and time.monotonic() - self._last_append > quiet_s
 
     def wait_until(self, t: float, timeout: float) -> bool:
         """Block until a frame at or after ``t`` is stored (True) or ``timeout`` s pass."""

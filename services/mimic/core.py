@@ -64,6 +64,8 @@ class MimicCore:
         s = self.settings
         t_wait = time.perf_counter()
         wait = s.wait_for_frames_s if wait_s is None else wait_s
+        if self.buffer.stalled(wait):  # the camera has stopped: waiting would only delay
+            wait = 0.0
         complete = self.buffer.wait_until(label.t1 - s.frame_slack_s, wait)
         waited_ms = (time.perf_counter() - t_wait) * 1000
         win = self.buffer.window(label.t0, label.t1)

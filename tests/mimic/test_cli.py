@@ -97,3 +97,45 @@ def test_camera_publishes_paced_frames_on_the_bus(bus_pair, collector):
         assert f.image.dtype == np.uint8 and f.image.shape == (160, 160, 3)
         assert f.t == pytest.approx(start + f.seq / 20.0)
     assert time.time() >= start + 0.45  # paced in real time, not dumped at once
+
+
+def _tiny_clip(path, n=5, fps=50.0, size=(1280, 720)):
+    import cv2
+
+    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+    for i in range(n):
+        w.write(np.full((size[1], size[0], 3), 40 * i, np.uint8))
+    w.release()
+    return path
+
+
+def test_camera_loops_with_increasing_times_at_full_size(tmp_path, bus_pair, collector):
+    """--loop keeps counting frames (t keeps increasing) until --duration; full-size
+    1280x720 frames (2.7 MB each) cross the loopback bus."""
+    from services.mimic.camera import publish
+    from services.mimic.frames import open_source
+
+    clip = _tiny_clip(tmp_path / "tiny.mp4")
+    listener, cam = bus_pair
+    listener.subscribe(keys.CAMERA, CameraFrame, collector)
+    wait_matched(cam, keys.key("pepper1", keys.CAMERA))
+    start = time.time()
+    with open_source(str(clip)) as src:
+        assert src.fps == pytest.approx(50.0)
+        n = publish(src, cam, threading.Event(), loop=True, start_at=start, duration=0.29)
+    assert n == 15  # three passes over the 5-frame clip
+    got = collector.wait_for(1, timeout=10)
+    assert got and got[0].image.shape == (720, 1280, 3)
+    ts = [f.t for f in collector.wait_for(n, timeout=5)]
+    assert all(b > a for a, b in zip(ts, ts[1:]))
+    assert max(f.seq for f in collector.items) <= 14
+
+
+def test_service_rejects_bad_settings():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "services.mimic", "--set", "method=nope"], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 2 and "method" in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1

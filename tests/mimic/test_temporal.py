@@ -80,6 +80,14 @@ def test_buffer_window_order_and_span():
     assert len(b.window(200.0, 201.0)) == 0
 
 
+def test_buffer_stalled():
+    b = PoseBuffer()
+    assert not b.stalled(0.0)  # nothing yet: the camera may still be starting
+    b.append(Entry(1.0, np.zeros(N), True))
+    assert not b.stalled(60.0)
+    assert b.stalled(-1.0)
+
+
 def test_buffer_wait_until_is_woken_by_append():
     b = PoseBuffer()
     b.append(Entry(1.0, np.zeros(N), True))
