@@ -42,6 +42,7 @@ class WhisperTranscriber:
         self.beam_size, self.language = beam_size, language
         self.no_speech_threshold, self.logprob_threshold = no_speech_threshold, logprob_threshold
         log.info("loading whisper %s from %s (%s, %s)", self.model_name, path, device, compute_type)
+        logging.getLogger("faster_whisper").setLevel(logging.WARNING)  # it logs every segment at INFO
         self._model = WhisperModel(str(path), device=device, compute_type=compute_type,
                                    cpu_threads=cpu_threads, local_files_only=True)
         if language and not self._model.model.is_multilingual and language != "en":

@@ -95,3 +95,25 @@ def test_stream_resampler_is_used_per_chunk_rate():
     rs = StreamResampler()
     assert len(rs(np.zeros(4800, np.float32), 48000)) <= 1600
     assert len(rs(np.zeros(1600, np.float32), 16000)) == 1600
+
+
+@pytest.mark.slow
+def test_sentence_in_progress_is_finished_when_the_source_stops(bus_pair, collector, clinic_speech, tiny):
+    from services.asr.node import IDLE_FLUSH_S, AsrNode
+
+    a, b = bus_pair
+    b.subscribe(keys.UTTERANCE, Utterance, collector)
+    wait_matched(a, keys.key("pepper1", keys.UTTERANCE))
+    node = AsrNode(Settings(), a, tiny)
+    s0, s1 = clinic_speech.spans[0]
+    x = clinic_speech.samples[: int((s1 - 0.05) * 16000)]  # the source stops inside the sentence
+    for seq, i in enumerate(range(0, len(x), 1600)):
+        node.process(AudioChunk(robot="pepper1", seq=seq, t0=T0 + i / 16000, sample_rate=16000,
+                                samples=to_int16(x[i:i + 1600])))
+    assert collector.items == []
+    node.streams["pepper1"].last_audio -= IDLE_FLUSH_S + 0.1
+    node.flush_idle()
+    got = collector.wait_for(1)
+    node.close()
+    assert len(got) == 1 and similarity(got[0].text, clinic_speech.sentences[0]) >= 0.5
+    assert got[0].t1 <= T0 + len(x) / 16000 + 1e-6
