@@ -32,4 +32,5 @@ class Settings(BaseModel):
         0.75, ge=0.0, le=1.0, description="cascade: ask the LLM when the embedded confidence is below this")
     cascade_recheck_s: float = Field(
         30.0, gt=0, description="cascade: after the LLM failed, wait this long before trying it again")
+    queue_size: int = Field(64, ge=1, le=10_000, description="utterances waiting to be labelled before new ones are rejected")
     state_period_s: float = Field(1.0, gt=0, description="how often the ServiceState is published")

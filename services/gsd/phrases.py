@@ -12,11 +12,11 @@ EXAM_ACTIONS = [
     "stand up nice and tall", "raise your right arm", "lift your left arm above your head", "raise both arms out to the side",
     "lift your leg off the bed", "lift your right leg up straight", "push against my hand", "push your foot down against my hand",
     "pull me towards you", "pull your knee up to your chest", "squeeze my fingers", "squeeze my hands as tight as you can",
-    "grip my hand", "follow my finger with your eyes", "keep your head still and follow the light", "look straight ahead",
-    "look up at the ceiling", "look at my nose", "look to the left", "point to where it hurts", "point to the sore spot",
+    "grip my hand", "follow my finger with just your eyes", "keep your head still and follow the light", "look straight ahead",
+    "look up at the ceiling", "fix your gaze on my nose", "look to the left", "point to where it hurts", "point to the sore spot",
     "show me where the pain is", "open your mouth wide", "say ahh", "stick your tongue out", "close your eyes",
     "shut your eyes tight", "bend your knee", "bend your elbow", "straighten your leg", "straighten your arm out",
-    "turn your head to the left", "turn your head to the right", "roll onto your side", "roll onto your left side",
+    "turn your head towards the window", "look over your right shoulder", "roll onto your side", "roll onto your left side",
     "turn over onto your front", "relax your arm", "let your arm go floppy", "relax your tummy muscles", "cough for me",
     "give me a big cough", "swallow for me", "take a sip of water and swallow", "keep your arms out in front of you",
     "hold your arms out with your palms up", "walk to the door and back", "walk across the room for me",
@@ -46,7 +46,7 @@ TREATMENT_ACTIONS = [
     "apply the cream thinly twice a day", "apply the ointment to the patch at night", "put two drops in each eye at night",
     "put the patch on your upper arm", "drink plenty of fluids", "drink lots of water", "keep the dressing dry",
     "rest the ankle and keep it raised", "keep your leg up when you're sitting", "put some ice on it for twenty minutes",
-    "come back if it gets any worse", "come back and see me in two weeks", "book an appointment with the nurse",
+    "come back if it gets any worse", "come back to see me in a fortnight", "book an appointment with the nurse",
     "book in for a blood test next week", "call an ambulance if the chest pain comes back", "ring us if you get a fever",
     "stop taking the ibuprofen", "stop the tablets if you get a rash", "avoid heavy lifting for six weeks",
     "avoid alcohol while you're on these", "try to cut down on your drinking", "cut down on salt",
@@ -63,7 +63,7 @@ PROCEDURES = [
     "examine your chest", "have a listen to your chest", "listen to your heart", "listen to your lungs", "feel your tummy",
     "press on your tummy", "have a feel of your abdomen", "take a look at your throat", "look in your ears",
     "look in your mouth", "check your blood pressure", "take your blood pressure", "take a blood sample",
-    "take some blood", "examine your knee", "have a look at your knee", "feel the glands in your neck",
+    "take some blood", "examine your knee", "check the knee over", "feel the glands in your neck",
     "examine your back", "examine your feet", "check your pulse", "take your temperature", "check your reflexes",
     "test your reflexes with this hammer", "look at your eyes with a light", "shine a light in your eyes",
     "have a look at that rash", "take a look at the wound", "examine the lump", "do an internal examination",
@@ -78,7 +78,7 @@ PROCEDURES = [
     "lift up your top so i can see your tummy", "undo your gown at the back", "roll up your trouser leg",
     "weigh you", "measure your height", "feel your pulses in your feet", "examine your eyes", "check your ears",
     "press around your ankle", "feel your wrist", "have a look at your skin", "look at your tongue",
-    "take a urine sample", "do a quick heart tracing", "put some stickers on your chest for an ecg",
+    "take a urine sample", "run a quick heart tracing", "put some stickers on your chest for an ecg",
     "start you on some antibiotics", "book you in for the operation", "go ahead with the injection",
 ]
 CONSENT_NOUNS = [
@@ -92,10 +92,10 @@ SYMPTOM_ACTIONS = [
     "cough", "swallow", "lie flat", "lie down at night", "stand up quickly", "turn your head", "bend forward",
     "move your neck", "raise your arm above your head", "walk", "run", "eat", "open your mouth", "look at bright lights",
     "sit for a long time", "kneel", "grip things", "go to the toilet", "pass urine", "bend down", "get out of a chair",
-    "press on it", "touch it", "lie on that side", "exercise", "wake up in the morning", "turn over in bed",
+    "press on it", "touch it", "lie on that side", "exercise", "first get up", "turn over in bed",
 ]
 SYMPTOM_Q = [
-    "does it hurt when you {s}?", "is the pain worse when you {s}?", "do you get short of breath when you {s}?",
+    "does it hurt when you {s}?", "is the pain worse when you {s}?", "does your breathing get bad when you {s}?",
     "does anything happen when you {s}?", "have you noticed pain when you {s}?", "is it painful to {s}?",
     "do you find it hard to {s}?", "have you been able to {s}?", "are you able to {s} at home?",
     "can you {s} without any pain?", "does it get better when you {s}?", "does the pain come on when you {s}?",
@@ -107,17 +107,17 @@ HISTORY_Q = [
     "how long have you had the pain?", "when did it start?", "have you had any fever?", "do you smoke?",
     "how much alcohol do you drink in a week?", "any allergies to medication?", "does anything make it better?",
     "what were you doing when it started?", "have you had anything like this before?", "where exactly is the pain?",
-    "can you describe the pain for me?", "is it a sharp pain or more of a dull ache?", "does it go anywhere else?",
-    "on a scale of one to ten, how bad is it?", "are you on any regular medications?", "is there any family history of heart problems?",
+    "how would you put the pain into words?", "is it a sharp pain or more of a dull ache?", "does it go anywhere else?",
+    "out of ten, how bad would you say it is?", "are you on any regular medications?", "does heart disease run in the family?",
     "have you lost any weight recently?", "how's your appetite been?", "how are you sleeping?", "have you had any chest pain?",
-    "have you noticed any blood in your stools?", "any nausea or vomiting?", "have you been coughing anything up?",
-    "what colour is the phlegm?", "who do you live with at home?", "what do you do for work?", "how's your mood been?",
-    "have you tried anything for it?", "did the paracetamol help at all?", "is it there all the time or does it come and go?",
+    "any blood when you open your bowels?", "any nausea or vomiting?", "have you been coughing anything up?",
+    "what colour is the phlegm?", "who's at home with you?", "what do you do for work?", "how's your mood been?",
+    "have you tried anything for it?", "did the paracetamol help at all?", "is it constant, or on and off?",
     "what made you come in today?", "what brings you in today?", "how can i help you today?", "how have you been?",
     "is there anything else bothering you?", "have you had your periods as normal?", "any problems with your waterworks?",
     "has anyone else at home been unwell?", "have you travelled anywhere recently?", "do you get any headaches?",
     "tell me a bit more about the pain", "tell me about your breathing", "talk me through what happened",
-    "could you tell me a bit more about that?", "can you tell me when it started?", "could you describe it for me?",
+    "could you say a little more on that?", "can you tell me when it started?", "could you describe it for me?",
 ]
 INFO_REQ = [
     "can i get your full name please?", "could i take your date of birth?", "can you confirm your address for me?",
@@ -132,7 +132,7 @@ PLANS = [
     "we'll get some bloods done", "let me have a quick look", "i'm going to press on your tummy now",
     "i'm going to refer you to the hospital", "i'll send a letter to your gp", "we're going to do an x ray",
     "i'm just going to check your blood pressure", "next i'm going to look in your ears", "i'll examine your knee now",
-    "i'm going to write you a prescription", "we'll start you on a low dose", "i'm going to book you a follow up",
+    "i'll do you a prescription", "we'll start you on a low dose", "i'm going to book you a follow up",
     "let me just wash my hands", "i'm going to take a look at the rash", "i'll arrange a scan for you",
     "so i'm going to feel the glands in your neck", "i'm now going to test your reflexes", "i'll pop the cuff on your arm",
     "i'm going to ask you some questions about your bowels", "let me just check your notes", "i'll be gentle",
@@ -194,22 +194,22 @@ ASSISTANT_CMDS = [
 NAMES = ["john", "mary", "mr jones", "sarah", "mrs patel", "david", "emma", "ahmed", "linda", "george", "ms khan", "tom"]
 FAREWELLS = ["take care {n}", "bye {n}", "thanks {n}, take care", "look after yourself {n}", "take care now",
              "see you soon {n}", "all the best {n}", "good to see you {n}", "nice to meet you {n}", "hi {n}, come in"]
-CHECK_WRAPS = ["can i just double check, {q}", "can i just ask, {q}", "could i just check, {q}", "can i ask, {q}",
-               "may i just clarify, {q}", "sorry, can i just ask, {q}", "and can i just double check, {q}"]
+CHECK_WRAPS = ["quick check, {q}", "can i just ask, {q}", "could i just check, {q}", "can i ask, {q}",
+               "may i just clarify, {q}", "sorry, can i just ask, {q}", "and one check, {q}"]
 CHECK_ALONE = ["can i just double check?", "can i just ask?", "could i just clarify something?", "can i ask one more thing?",
                "may i ask a quick question?", "can i just check something?", "can i just recap?", "can i summarise?",
                "could i just go back to something you said?", "can i just confirm that?"]
 INFO_YOU_WRAPS = ["would it be okay if you could {i}?", "is it alright if you {i}?", "would you mind {ig}?",
                   "do you mind {ig}?", "if you could {i}, that would be great.", "is it okay if you {i} first?"]
 INFO_ACTS = ["tell me your date of birth", "give me your postcode", "confirm your surname", "spell your first name",
-             "tell me your address", "tell me a bit about what's been happening", "start by telling me what brought you in",
+             "tell me your address", "talk me through what's been going on", "begin by explaining why you've come",
              "describe the pain", "explain what you mean by dizzy", "tell me about your medications",
              "give me a contact number", "repeat that for me", "say that again", "tell me when it started"]
 SENSATIONS = ["you'll feel a sharp scratch", "you might feel a bit of pressure now", "this might be a little cold",
               "you'll hear a click", "it might sting for a second", "this can feel a bit uncomfortable",
               "you may feel a bit of warmth", "there'll be a small pinch", "it'll feel tight for a moment",
               "you might feel a bit dizzy afterwards", "the gel is a bit cold", "this won't hurt"]
-ABILITY_Q = ["how far can you walk before you get breathless?", "how long can you stand for?",
+ABILITY_Q = ["how far could you walk until you got breathless?", "how long can you stand for?",
              "can you manage the stairs at home?", "are you able to walk on the flat without stopping?",
              "how many stairs can you climb before you have to stop?", "can you still do your own shopping?",
              "are you managing to get dressed by yourself?", "can you lift the kettle okay?",
@@ -226,7 +226,7 @@ NARRATION = ["just having a listen to your chest", "just taking a look in your e
              "taking your blood pressure now", "just tapping on your back", "feeling around the joint",
              "having a look at the back of your eye", "now listening at the back", "just examining the knee"]
 TALK_PROCEDURES = [
-    "ask you a few questions", "ask you some personal questions", "go through a few yes or no questions",
+    "ask a handful of questions", "ask you some personal questions", "go through a few yes or no questions",
     "run through some quick questions", "ask a bit about your sexual health", "talk to you on your own for a moment",
     "speak to you alone", "carry on with the appointment over the phone", "record our conversation",
     "use this app to help me take notes", "have a nurse in the room with us", "tell my colleague about your case",

@@ -15,7 +15,7 @@ TIMES = ["this week", "in the last month", "since the weekend", "over the past f
 MEDS = ["metformin", "lisinopril", "amlodipine", "omeprazole", "atorvastatin", "ramipril", "sertraline", "ibuprofen",
         "paracetamol", "naproxen", "prednisolone", "amoxicillin", "levothyroxine", "the water tablet", "the inhaler",
         "the steroid cream", "the eye drops", "the nasal spray", "the blood thinner", "the vitamin d", "insulin"]
-DOSES = ["five hundred milligrams", "ten milligrams", "twenty milligrams", "forty milligrams", "one tablet", "two puffs",
+DOSES = ["250 milligrams", "ten milligrams", "twenty milligrams", "forty milligrams", "one tablet", "two puffs",
          "a small amount", "two drops", "half a tablet", "one capsule", "five mls"]
 FREQS = ["twice a day", "once a day", "every morning", "at night", "three times a day", "with meals",
          "every eight hours", "before bed", "as needed for pain", "once a week"]
@@ -27,7 +27,7 @@ CONDITIONS_DX = ["a chest infection", "a viral illness", "a urine infection", "a
                  "high blood pressure", "type two diabetes", "a trapped nerve", "a kidney stone", "sinusitis"]
 
 Q_FRAMES = [
-    "how long have you had {s}?", "has {s} been getting worse {t}?", "is {s} there all the time?",
+    "how long have you had {s}?", "has {s} got any worse {t}?", "is {s} there all the time?",
     "what makes {s} better?", "what makes {s} worse?", "does {s} wake you up at night?", "when did {s} start?",
     "have you had {s} before?", "how bad is {s} out of ten?", "does {s} come and go?", "has anything helped {s}?",
     "is {s} affecting your sleep?", "and {s}, has that changed {t}?", "any pain in your {b} {t}?",
@@ -37,7 +37,7 @@ Q_FRAMES = [
     "are you still taking the {m}?", "how are you getting on with the {m}?", "any side effects from the {m}?",
     "did the {m} help at all?", "when did you last take the {m}?", "who prescribed the {m}?",
     "have you had {x} before?", "when was your last {x}?", "did you manage to get {x} done?",
-    "how many times {t} have you had {s}?", "what were you doing when {s} started?", "is {s} worse {t}?",
+    "how often {t} has {s} bothered you?", "what were you doing when {s} started?", "is {s} worse {t}?",
 ]
 EXPLAIN_FRAMES = [
     "i think this is most likely {d}", "it sounds like {d} to me", "this could be {d}", "the most likely cause is {d}",

@@ -13,10 +13,10 @@ from services.gsd import phrases_compose as PC
 INSTR_FRAMES = [
     "{a}.", "{a} for me.", "{a} for me, please.", "can you {a}?", "can you {a} for me?", "could you {a}, please?",
     "could you just {a} for me?", "would you {a} for me?", "will you {a} for me?", "i'd like you to {a}.",
-    "i want you to {a}.", "i need you to {a}.", "i'm going to get you to {a}.", "i'm just going to get you to {a}.",
+    "i want you to {a}.", "i need you to {a}.", "i'm going to get you to {a}.", "i'm just gonna get you to {a}.",
     "if you could {a}.", "if you could just {a} for me.", "if you can {a} for me, that's great.", "would you mind {g}?",
     "do you mind {g} for me?", "just {a}.", "now {a}.", "okay, now {a}.", "please {a}.", "go ahead and {a}.",
-    "and {a} again.", "{a}, that's it.", "okay, so what i'd like you to do is {a}.", "what i want you to do is {a}.",
+    "and {a} again.", "{a}, that's it.", "right, the thing i'd like you to do is {a}.", "what i want is for you to {a}.",
     "i'll get you to {a}.", "right, {a} for me.", "lovely, and {a}.", "and then {a}.", "so first of all, {a}.",
     "{a} and then {b}.", "{a}, and {b}.", "can you {a} and {b}?", "now i'd like you to {a}.", "good, now {a}.",
     "let's get you to {a}.", "i would like you to {a} please.", "try to {a}.", "okay, can you {a} for me please?",
@@ -25,7 +25,7 @@ INSTR_FRAMES = [
 ]
 TREAT_FRAMES = [
     "{a}.", "you should {a}.", "you need to {a}.", "make sure you {a}.", "i'd like you to {a}.", "i want you to {a}.",
-    "so {a}.", "try to {a}.", "remember to {a}.", "please {a}.", "what i'd like you to do is {a}.",
+    "so {a}.", "try to {a}.", "remember to {a}.", "please {a}.", "what i'd like is for you to {a}.",
     "i'd recommend you {a}.", "you'll need to {a}.", "and {a}.", "in the meantime, {a}.", "it's important you {a}.",
     "so what you need to do is {a}.", "okay, so {a}, and {b}.", "{a} and {b}.", "you must {a}.",
     "i'd suggest you {a}.", "could you {a}?", "if you could {a}, that would be great.",
@@ -40,7 +40,7 @@ INSTR_SHORT = [
 ]
 CONSENT_FRAMES = [
     "may i {p}?", "can i {p}?", "could i {p}?", "is it okay if i {p}?", "is it alright if i {p}?",
-    "would it be alright if i {p}?", "would it be okay for me to {p}?", "do you mind if i {p}?",
+    "would it be alright if i {p}?", "would it be okay with you for me to {p}?", "do you mind if i {p}?",
     "would you mind if i {p}?", "are you happy for me to {p}?", "are you okay with me {pg}?",
     "are you comfortable with me {pg}?", "i'd like to {p}, if that's okay.", "i'd like to {p} if you're happy with that.",
     "is it okay with you if we {p}?", "would you be happy for me to {p}?", "do i have your permission to {p}?",

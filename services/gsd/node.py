@@ -1,0 +1,101 @@
+"""gsd node: one label per utterance.
+
+CONTRACT
+--------
+Reads   ``medgest/<robot>/asr/utterance``  common.messages.Utterance (its ``text``), for the
+        service's robot, or ``medgest/*/asr/utterance`` (every robot) when ``all_robots``.
+Writes  ``medgest/<utt.robot>/gsd/label``  common.messages.Label, exactly one per accepted
+        utterance, on the utterance's own robot:
+          label          CONSENT | INSTRUCTION | NEITHER (UNKNOWN only from an LLM that
+                         answered off-label or could not be reached; never from embedded)
+          confidence     [0, 1] of the backend that decided
+          backend        which backend decided (cascade: ``embedded`` or ``ollama``)
+          model          the model behind it (embedder + head id, or the Ollama model)
+          latency_ms     classification time of this sentence
+          t0, t1, text   copied from the utterance (mimic cuts its camera window from t0/t1)
+          utterance_stamp  the utterance's stamp (the arbiter measures latency from it)
+        ``medgest/<robot>/state/gsd``  common.messages.ServiceState every ``state_period_s``:
+        counters (received, published, rejected) and info (backend, model, backend_errors, queue).
+Rejects (logged, counted in bus.counters['rejected'], the service keeps running):
+        undecodable or invalid utterances (common.bus), utterances whose text has no words,
+        utterances beyond the ``queue_size`` backlog.
+Settings  services.gsd.config.Settings (table [gsd]): backend=embedded (embedded | rules |
+        ollama | cascade), all_robots=false, head_path, onnx_threads=1, ollama_host,
+        ollama_model=qwen3:8b, ollama_timeout_s=30, ollama_retries=2, cascade_threshold=0.75,
+        queue_size=64, state_period_s=1.
+The backend (and its model) loads in ``run()``, never at import.
+"""
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+
+from common import keys
+from common.bus import Bus
+from common.messages import Utterance
+from common.service import StatePublisher
+from services.gsd.backend import Backend, make_backend
+from services.gsd.config import Settings
+from services.gsd.core import Rejected, label_for
+
+log = logging.getLogger(__name__)
+
+
+class GsdNode:
+    """Zenoh callback -> bounded queue -> one worker thread that classifies and publishes."""
+
+    def __init__(self, settings: Settings, bus: Bus, backend: Backend):
+        self.settings, self.bus, self.backend = settings, bus, backend
+        self._queue: queue.Queue[Utterance] = queue.Queue(maxsize=settings.queue_size)
+        self.backend_errors = 0  #: labels that are UNKNOWN because the backend could not answer
+
+    def on_utterance(self, utt: Utterance) -> None:
+        try:
+            self._queue.put_nowait(utt)
+        except queue.Full:
+            self.bus.reject(keys.UTTERANCE, f"queue full ({self.settings.queue_size}): {utt.utterance_id} dropped")
+
+    def handle(self, utt: Utterance) -> None:
+        try:
+            label = label_for(self.backend, utt)
+        except Rejected as exc:
+            self.bus.reject(keys.UTTERANCE, str(exc))
+            return
+        if label.label.value == "UNKNOWN" and label.confidence == 0.0:
+            self.backend_errors += 1
+        self.bus.publish(keys.LABEL, label, robot=utt.robot)
+        log.info("%s %s %.2f (%s, %.1f ms): %s", utt.utterance_id, label.label.value, label.confidence,
+                 label.backend, label.latency_ms, utt.text[:80])
+
+    def work(self, stop: threading.Event) -> None:
+        while not stop.is_set():
+            try:
+                utt = self._queue.get(timeout=0.1)
+            except queue.Empty:
+                continue
+            try:
+                self.handle(utt)
+            except Exception:  # noqa: BLE001 - one bad sentence must not stop the service
+                log.exception("cannot label %s", utt.utterance_id)
+
+    def info(self) -> dict:
+        return {"backend": self.backend.name, "backend_errors": self.backend_errors, "model": getattr(self.backend, "model", ""),
+                "queue": self._queue.qsize(), "all_robots": self.settings.all_robots}
+
+
+def run(settings: Settings, bus: Bus, stop: threading.Event, backend: Backend | None = None) -> None:
+    if backend is None:
+        from services.gsd.head import HeadError
+
+        try:
+            backend = make_backend(settings.backend, settings)
+        except (HeadError, ValueError) as exc:
+            log.error("cannot start the %s backend: %s", settings.backend, exc)
+            raise SystemExit(2) from None
+    node = GsdNode(settings, bus, backend)
+    robot = keys.ANY_ROBOT if settings.all_robots else bus.robot
+    bus.subscribe(keys.UTTERANCE, Utterance, node.on_utterance, robot=robot)
+    StatePublisher(bus, settings.state_period_s, extra=node.info).start(stop)
+    log.info("gsd labelling utterances of %s with %s (%s)", robot, backend.name, getattr(backend, "model", ""))
+    node.work(stop)

@@ -1,0 +1,65 @@
+"""The committed data: our own training set (no 8-word run shared with the transcripts),
+the few-shot examples (likewise) and the evaluation references (resolvable)."""
+from __future__ import annotations
+
+import re
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from services.gsd import prompt
+from services.gsd.evalset import REFS, TRANSCRIPTS, materialise, read_refs
+from services.gsd.trainset import build
+from services.gsd.tsv import read_labelled
+
+TRAIN = Path(__file__).parents[2] / "services" / "gsd" / "data" / "train.tsv"
+needs_transcripts = pytest.mark.skipif(not TRANSCRIPTS.is_dir(), reason="shared transcripts not mounted")
+
+
+def words(text: str) -> list[str]:
+    return re.findall(r"[a-z0-9']+", text.lower().replace(" '", "'").replace(" n't", "n't"))
+
+
+def eight_grams(text: str) -> set[tuple[str, ...]]:
+    w = words(text)
+    return {tuple(w[i:i + 8]) for i in range(len(w) - 7)}
+
+
+@pytest.fixture(scope="module")
+def transcript_grams() -> set:
+    grams: set = set()
+    for p in TRANSCRIPTS.glob("*_sentences.txt"):
+        for line in p.read_text(encoding="utf-8").splitlines():
+            grams |= eight_grams(line.partition("\t")[2])
+    return grams
+
+
+def test_committed_train_set_is_what_the_builder_makes():
+    rows = read_labelled(TRAIN)
+    assert rows == [(" ".join(t.split()), lab) for t, lab in build()]
+    counts = Counter(lab for _, lab in rows)
+    assert len(rows) >= 2000 and min(counts.values()) >= 500
+
+
+@needs_transcripts
+def test_training_and_prompt_share_no_eight_word_run_with_the_transcripts(transcript_grams):
+    ours = [t for t, _ in read_labelled(TRAIN)] + [t for t, _, _ in prompt.EXAMPLES]
+    leaks = [t for t in ours if eight_grams(t) & transcript_grams]
+    assert not leaks, leaks[:5]
+
+
+def test_eval_refs_are_references_only():
+    refs = read_refs()
+    assert len(refs) >= 300
+    counts = Counter(lab for _, _, lab in refs)
+    assert counts["CONSENT"] >= 30 and counts["INSTRUCTION"] >= 100
+    assert len(read_refs(split="dev")) + len(read_refs(split="test")) == len(refs)
+    assert all(len(r) == 3 and "\t" not in r[1] for r in refs)
+    assert "text" not in REFS.read_text().splitlines()[0]
+
+
+@needs_transcripts
+def test_eval_set_materialises_from_the_transcripts():
+    rows = materialise()
+    assert len(rows) == len(read_refs()) and all(t for t, _ in rows)

@@ -1,0 +1,81 @@
+"""Pure parts: rules on the guidelines' own examples, text normalisation, metrics, TSV reading."""
+from __future__ import annotations
+
+import pytest
+
+from services.gsd import rules
+from services.gsd.evaluate import metrics
+from services.gsd.tsv import TsvError, read_labelled
+
+GUIDELINE_EXAMPLES = [
+    ("Would it be alright if I pressed on your tummy?", "CONSENT"),
+    ("May I take a look at that rash?", "CONSENT"),
+    ("I'd like to feel the glands in your neck, if you're comfortable with that.", "CONSENT"),
+    ("Are you happy for me to refer you to the clinic?", "CONSENT"),
+    ("Yes, go ahead.", "CONSENT"),
+    ("Does that make sense?", "NEITHER"),
+    ("Could I get your address?", "NEITHER"),
+    ("Breathe in slowly through your nose.", "INSTRUCTION"),
+    ("Lie back on the couch.", "INSTRUCTION"),
+    ("Follow my finger with your eyes.", "INSTRUCTION"),
+    ("Take one tablet twice a day with food.", "INSTRUCTION"),
+    ("Point to where it hurts the most.", "INSTRUCTION"),
+    ("Can you grip my hand?", "INSTRUCTION"),
+    ("Would you mind rolling onto your side?", "INSTRUCTION"),
+    ("Does it hurt when you climb stairs?", "NEITHER"),
+    ("What makes the pain worse?", "NEITHER"),
+    ("I'm going to listen to your chest", "NEITHER"),
+    ("Smoking is bad for your lungs", "NEITHER"),
+    ("Computer, open the last scan", "NEITHER"),
+    ("Is it OK if I get you to lie down?", "CONSENT"),
+    ("Could you lie down for me, please?", "INSTRUCTION"),
+]
+
+
+@pytest.mark.parametrize("text, label", GUIDELINE_EXAMPLES)
+def test_rules_label_the_guidelines_examples(text, label):
+    assert rules.RulesBackend().classify(text).label == label
+
+
+def test_normalise_undoes_tokenisation_fillers_and_restarts():
+    assert rules.normalise("um , can i , can i have a look ?") == "can i have a look?"
+    assert rules.normalise("I 'm gon na  examine you") == "i'm gonna examine you"
+    assert rules.normalise("i i i think so") == "i think so"
+
+
+def test_features_are_a_fixed_length_binary_vector():
+    f = rules.features("Could you lie down for me, please?")
+    assert f.shape == (rules.N_FEATURES,) and set(f.tolist()) <= {0.0, 1.0}
+    assert f[list(rules.FEATURE_NAMES).index("polite")] == 1.0
+    assert f[len(rules.FEATURE_NAMES) + 1] == 1.0  # the rules' own decision: INSTRUCTION
+
+
+def test_metrics_by_hand():
+    gold = ["CONSENT", "CONSENT", "INSTRUCTION", "NEITHER", "NEITHER", "NEITHER"]
+    pred = ["CONSENT", "UNKNOWN", "INSTRUCTION", "NEITHER", "INSTRUCTION", "NEITHER"]
+    m = metrics(gold, pred)
+    assert m["n"] == 6 and m["unknown"] == 1
+    assert m["accuracy"] == pytest.approx(4 / 6)
+    assert m["confusion"]["CONSENT"] == {"CONSENT": 1, "INSTRUCTION": 0, "NEITHER": 0, "UNKNOWN": 1}
+    pc = m["per_class"]
+    assert pc["CONSENT"]["recall"] == 0.5 and pc["CONSENT"]["precision"] == 1.0
+    assert pc["INSTRUCTION"]["precision"] == 0.5 and pc["INSTRUCTION"]["recall"] == 1.0
+    assert pc["NEITHER"]["f1"] == pytest.approx(0.8)
+    f1s = [2 / 3, 2 / 3, 0.8]
+    assert m["macro_f1"] == pytest.approx(sum(f1s) / 3)
+    assert m["weighted_f1"] == pytest.approx((2 * f1s[0] + f1s[1] + 3 * f1s[2]) / 6)
+    assert m["weighted_recall"] == pytest.approx(m["accuracy"])
+
+
+def test_tsv_errors_name_the_file_and_row(tmp_path):
+    p = tmp_path / "x.tsv"
+    p.write_text("text\tlabel\nLie down.\tINSTRUCTION\nHello\tGREETING\n")
+    with pytest.raises(TsvError, match=r"x.tsv:3: label 'GREETING'"):
+        read_labelled(p)
+    p.write_text("sentence,label\n")
+    with pytest.raises(TsvError, match="header"):
+        read_labelled(p)
+    with pytest.raises(TsvError, match="does not exist"):
+        read_labelled(tmp_path / "missing.tsv")
+    p.write_text("text\tlabel\nlie down\tinstruction\n\n")
+    assert read_labelled(p) == [("lie down", "INSTRUCTION")]
