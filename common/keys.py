@@ -16,6 +16,7 @@ UTTERANCE = "asr/utterance"
 LABEL = "gsd/label"
 MIMIC_TRAJECTORY = "mimic/trajectory"
 SGEN_TRAJECTORY = "sgen/trajectory"
+SGEN_BVH = "sgen/bvh"  #: medgest/<robot>/sgen/bvh/<utterance id>: BVH text from an external generator
 MOTION_COMMAND = "motion/command"
 MOTION_STATE = "motion/state"
 MOTION_SENT = "motion/sent"
@@ -23,7 +24,7 @@ MOTION_OUTCOME = "motion/outcome"
 SERVICE_STATE = "state"  #: medgest/<robot>/state/<service>
 ALIVE = "alive"  #: medgest/<robot>/alive/<service>/<instance>
 
-STREAMS = (AUDIO, CAMERA, UTTERANCE, LABEL, MIMIC_TRAJECTORY, SGEN_TRAJECTORY,
+STREAMS = (AUDIO, CAMERA, UTTERANCE, LABEL, MIMIC_TRAJECTORY, SGEN_TRAJECTORY, SGEN_BVH,
            MOTION_COMMAND, MOTION_STATE, MOTION_SENT, MOTION_OUTCOME)
 SERVICES = ("asr", "gsd", "mimic", "sgen", "motion")
 

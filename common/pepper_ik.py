@@ -19,6 +19,8 @@ from common.pepper import ELBOW_FIXED_PITCH, ELBOW_OFFSET, arm_fk, rot_y, rot_z
 _ALPHA = math.atan2(ELBOW_OFFSET[1], ELBOW_OFFSET[0])
 #: below this |sin(elbow roll)| the arm is nearly straight and elbow yaw is ill-defined
 _STRAIGHT = 0.1
+#: below this |cos| of the roll-plane angle the shoulder pitch no longer moves the upper arm
+_GIMBAL = 0.1
 
 
 def _unit(v: np.ndarray) -> np.ndarray | None:
@@ -49,7 +51,13 @@ def _shoulder_branches(side: str, m: float, u: np.ndarray) -> list[tuple[float, 
         c = math.cos(phi)
         sp = math.atan2(-u[2] / c, u[0] / c) if abs(c) > 1e-9 else math.pi / 2
         sp = (sp + math.pi) % (2 * math.pi) - math.pi
-        out.append((_clip(side, "ShoulderPitch", sp), _clip(side, "ShoulderRoll", phi - m * _ALPHA)))
+        sr = _clip(side, "ShoulderRoll", phi - m * _ALPHA)
+        out.append((_clip(side, "ShoulderPitch", sp), sr))
+        if abs(c) < _GIMBAL:
+            # the upper arm lies (nearly) on the pitch axis, so any pitch fits it:
+            # offer a sweep and let the forearm decide
+            lo, hi = _limits(side, "ShoulderPitch")
+            out += [(float(p), sr) for p in np.linspace(lo, hi, 49)]
     return out
 
 
@@ -63,7 +71,8 @@ def _solve_elbow(side: str, m: float, sp: float, sr: float, f: np.ndarray,
     # near-straight the yaw hardly changes the limb: fade towards the hint
     w = min(abs(s) / _STRAIGHT, 1.0)
     d = (ey - hint + math.pi) % (2 * math.pi) - math.pi
-    return _clip(side, "ElbowYaw", hint + w * d), _clip(side, "ElbowRoll", er)
+    ey = (hint + w * d + math.pi) % (2 * math.pi) - math.pi
+    return _clip(side, "ElbowYaw", ey), _clip(side, "ElbowRoll", er)
 
 
 def solve_arm(side: str, upper_dir: np.ndarray, fore_dir: np.ndarray,

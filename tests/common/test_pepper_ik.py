@@ -59,3 +59,13 @@ def test_solve_arms_keeps_other_joints():
     out = solve_arms({"L": (np.array([0, 0, -1.0]), np.array([0, 0, -1.0]))}, base)
     assert out[INDEX["HeadYaw"]] == 0.1 and out[INDEX["RShoulderPitch"]] == 0.1
     assert out[INDEX["LShoulderPitch"]] == pytest.approx(math.pi / 2, abs=0.1)
+
+
+def test_t_pose_forearm_is_reached_although_pitch_is_free():
+    # upper arm straight out to the side: shoulder pitch no longer moves it, the forearm decides
+    for side, y in (("L", 1.0), ("R", -1.0)):
+        for fore in ((0, y, 0), (1, 0, 0), (0, 0, 1)):
+            sol = solve_arm(side, np.array([0.0, y, 0.0]), np.array(fore, float))
+            pts = arm_fk(side, *sol)
+            assert angle_between_deg(pts.upper_dir, np.array([0.0, y, 0.0])) < 12
+            assert angle_between_deg(pts.fore_dir, np.array(fore, float)) < 12, (side, fore)
