@@ -1,0 +1,112 @@
+"""The service on a real bus (two zenoh peers on 127.0.0.1): utterances in, labels out,
+malformed and wordless utterances rejected and counted, the service keeps running."""
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+
+from common import keys
+from common.codec import encode
+from common.messages import Label, Utterance
+from services.gsd.config import Settings
+from services.gsd.core import Rejected, label_for
+from services.gsd.node import run
+from services.gsd.rules import RulesBackend
+from tests.conftest import wait_matched
+
+T0 = 1_765_700_000.0
+
+
+def utt(i: int, text: str, robot: str = "pepper1") -> Utterance:
+    return Utterance(robot=robot, utterance_id=f"{robot}-u{i}", seq=i, text=text, t0=T0 + i, t1=T0 + i + 1.5,
+                     confidence=0.9, stamp=T0 + i + 1.6)
+
+
+def test_label_copies_the_utterance_fields():
+    u = utt(3, "Lie back on the couch.")
+    lab = label_for(RulesBackend(), u)
+    assert (lab.label.value, lab.backend, lab.model) == ("INSTRUCTION", "rules", RulesBackend.model)
+    assert (lab.t0, lab.t1, lab.text, lab.utterance_stamp, lab.utterance_id) == (u.t0, u.t1, u.text, u.stamp, u.utterance_id)
+    assert lab.latency_ms >= 0 and lab.robot == "pepper1"
+    with pytest.raises(Rejected, match="no words"):
+        label_for(RulesBackend(), utt(4, " ... ?"))
+
+
+def start(settings: Settings, bus, backend=None):
+    stop = threading.Event()
+    t = threading.Thread(target=run, args=(settings, bus, stop, backend), daemon=True)
+    t.start()
+    return stop, t
+
+
+def test_service_labels_utterances_and_rejects_bad_ones(bus_pair, collector):
+    a, b = bus_pair
+    stop, worker = start(Settings(backend="rules", state_period_s=0.2), a)
+    b.subscribe(keys.LABEL, Label, collector)
+    try:
+        wait_matched(b, keys.key("pepper1", keys.UTTERANCE))
+        b.publish_raw(keys.key("pepper1", keys.UTTERANCE), b"\x93not a message")
+        wrong_t = Utterance.model_construct(robot="pepper1", utterance_id="bad", seq=0, text="hi", t0=T0 + 5, t1=T0,
+                                            language="en", confidence=0.5, sample_rate=16000, model="",
+                                            schema_version=1, stamp=T0)
+        wrong_t = encode(wrong_t)
+        b.publish_raw(keys.key("pepper1", keys.UTTERANCE), wrong_t)
+        b.publish(keys.UTTERANCE, utt(0, "..."))
+        sent = [utt(1, "May I take a look at that rash?"), utt(2, "Breathe in slowly through your nose."),
+                utt(3, "How long have you had the cough?")]
+        for u in sent:
+            b.publish(keys.UTTERANCE, u)
+        got = collector.wait_for(3)
+        deadline = time.monotonic() + 5
+        while a.snapshot().get("rejected", 0) < 3 and time.monotonic() < deadline:
+            threading.Event().wait(0.02)
+    finally:
+        stop.set()
+        worker.join(timeout=5)
+    assert [g.utterance_id for g in got] == [u.utterance_id for u in sent]
+    assert [g.label.value for g in got] == ["CONSENT", "INSTRUCTION", "NEITHER"]
+    assert all(g.t0 == u.t0 and g.t1 == u.t1 and g.text == u.text and g.utterance_stamp == u.stamp
+               for g, u in zip(got, sent))
+    counters = a.snapshot()
+    assert counters["rejected"] == 3 and counters["rejected.asr/utterance"] == 3
+    assert counters["published.gsd/label"] == 3
+
+
+def test_all_robots_mode_answers_each_robot_on_its_own_key(endpoint):
+    from common.bus import Bus, TransportConfig
+
+    svc = Bus(TransportConfig(listen=[endpoint], robot="pepper1"), "gsd")
+    cli = Bus(TransportConfig(connect=[endpoint], robot="pepper2"), "test")
+    from tests.conftest import Collector
+
+    got = Collector()
+    with svc, cli:
+        stop, worker = start(Settings(backend="rules", all_robots=True), svc)
+        cli.subscribe(keys.LABEL, Label, got, robot="*")
+        try:
+            wait_matched(cli, keys.key("pepper2", keys.UTTERANCE))
+            cli.publish(keys.UTTERANCE, utt(1, "Cough for me.", robot="pepper2"))
+            cli.publish(keys.UTTERANCE, utt(2, "Can I examine you?", robot="robot-b"))
+            labels = got.wait_for(2)
+        finally:
+            stop.set()
+            worker.join(timeout=5)
+    assert sorted((lab.robot, lab.label.value) for lab in labels) == [("pepper2", "INSTRUCTION"), ("robot-b", "CONSENT")]
+
+
+@pytest.mark.slow
+def test_service_with_the_default_embedded_backend(bus_pair, collector):
+    a, b = bus_pair
+    stop, worker = start(Settings(), a)  # embedded: the model loads in run()
+    b.subscribe(keys.LABEL, Label, collector)
+    try:
+        wait_matched(b, keys.key("pepper1", keys.UTTERANCE), timeout=30)
+        b.publish(keys.UTTERANCE, utt(1, "Could you lie down for me, please?"))
+        got = collector.wait_for(1, timeout=30)
+    finally:
+        stop.set()
+        worker.join(timeout=5)
+    assert got[0].label.value == "INSTRUCTION" and got[0].backend == "embedded"
+    assert got[0].model.startswith("minilm-int8+rules+logreg")
