@@ -3,8 +3,8 @@
 For each frame and limb (L/R upper arm, L/R forearm), the robot's limb direction
 from common.pepper's forward kinematics is compared with the person's (torso frame).
 Next to it: the best any pose inside Pepper's joint ranges can do for that frame
-(a bounded least-squares search on the 4 arm joints, started from the clipped IK
-solution), so the mapping's error is separated from what the robot cannot reach.
+(a bounded damped Gauss-Newton search on the 4 arm joints from the IK solutions and
+a few seeds), so the mapping's error is separated from what the robot cannot reach.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import numpy as np
 from common.joints import INDEX, LOWER, UPPER
 from common.pepper import angle_between_deg, arm_fk, arms_fk
 from common.pepper_ik import solve_arm
-from services.mimic.mapping import best_arm
+from services.mimic.mapping import best_arm, refine_arm
 
 LIMBS = ("L_upper", "L_fore", "R_upper", "R_fore")
 _ARM_JOINTS = ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll")
@@ -31,29 +31,29 @@ def limb_errors(angles: np.ndarray, limbs: dict[str, tuple[np.ndarray, np.ndarra
     return out
 
 
+#: extra starting poses (pitch, roll, yaw, elbow roll for the left arm; mirrored for
+#: the right) so the local search also explores the other branches of the chain
+_SEEDS = ((0.0, 0.3, -1.5, -0.5), (1.5, 0.2, -1.2, -1.0), (-1.2, 0.5, -0.5, -0.8),
+          (0.5, 1.2, 0.5, -1.2), (1.0, 0.05, 1.5, -1.3), (-0.5, 0.8, -2.0, -0.3))
+
+
 def best_reachable(side: str, u: np.ndarray, f: np.ndarray) -> tuple[float, float]:
-    """(upper, fore) error in degrees of the best in-limit arm pose for (u, f)."""
-    from scipy.optimize import minimize
-
+    """(upper, fore) error in degrees of the best in-limit arm pose found for (u, f):
+    a bounded damped Gauss-Newton search from the IK solutions and a few seeds."""
     idx = [INDEX[side + j] for j in _ARM_JOINTS]
-    bounds = list(zip(LOWER[idx], UPPER[idx]))
-
-    def cost(q: np.ndarray) -> float:
-        p = arm_fk(side, *q)
-        return (1 - float(np.dot(p.upper_dir, u))) + (1 - float(np.dot(p.fore_dir, f)))
-
+    lo, hi = LOWER[idx], UPPER[idx]
+    m = np.array([1.0, 1.0, 1.0, 1.0]) if side == "L" else np.array([1.0, -1.0, -1.0, -1.0])
     starts = [np.array(solve_arm(side, u, f)), np.array(best_arm(side, u, f, None))]
-    m = 1.0 if side == "L" else -1.0
-    starts.append(np.clip(np.array([0.0, m * 0.3, -m * 1.5, -m * 0.5]), LOWER[idx], UPPER[idx]))
+    starts += [np.clip(np.array(q) * m, lo, hi) for q in _SEEDS]
     best = None
     for q0 in starts:
-        r = minimize(cost, q0, method="L-BFGS-B", bounds=bounds)
-        q = r.x if r.fun <= cost(q0) else q0
-        c = cost(q)
-        if best is None or c < best[0]:
-            best = (c, q)
-    p = arm_fk(side, *best[1])
-    return angle_between_deg(p.upper_dir, u), angle_between_deg(p.fore_dir, f)
+        for q in (q0, refine_arm(side, q0, u, f, iters=20, tol=1e-8)):
+            p = arm_fk(side, *q)
+            eu, ef = angle_between_deg(p.upper_dir, u), angle_between_deg(p.fore_dir, f)
+            if best is None or eu + ef < best[0] + best[1]:
+                best = (eu, ef)
+    assert best is not None
+    return best
 
 
 def summarize(per_frame: list[dict[str, float]]) -> dict[str, Any]:

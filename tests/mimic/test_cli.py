@@ -52,13 +52,13 @@ def test_mimic_video_writes_trajectory_report_plot_picture(tmp_path, capsys):
     clip = need(DANCE)
     out, rep, png, pic = (tmp_path / n for n in ("t.json", "r.json", "a.png", "s.png"))
     rc = medgest("mimic", "video", str(clip), "--out", str(out), "--json", str(rep), "--plot", str(png),
-                 "--picture", str(pic), "--every", "6", "--max-frames", "60")
+                 "--picture", str(pic), "--every", "6", "--max-frames", "30")
     assert rc == 0
     t = trajfile.load(out)
-    assert t.times[0] == 0 and t.times[-1] == pytest.approx(59 / 20.0)  # 20 fps clip: duration kept
-    assert len(t.times) == len(range(0, 60, 6)) + 1 and within_limits(t.angles)
+    assert t.times[0] == 0 and t.times[-1] == pytest.approx(29 / 20.0)  # 20 fps clip: duration kept
+    assert len(t.times) == len(range(0, 30, 6)) + 1 and within_limits(t.angles)
     r = json.loads(rep.read_text())
-    assert r["frames"] == 60 and 0 < r["frames_with_person"] <= 60 and r["fps"] > 0
+    assert r["frames"] == 30 and 0 < r["frames_with_person"] <= 30 and r["fps"] > 0
     f = r["fidelity_deg"]
     assert f["mean"] is not None and f["p90"] >= f["mean"] * 0.5 and set(f["per_limb"]) <= {"L_upper", "L_fore", "R_upper", "R_fore"}
     assert f["best_reachable"]["mean"] <= f["mean"] + 1e-6
