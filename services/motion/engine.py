@@ -108,6 +108,8 @@ class Engine:
         self.last_outcomes: deque[Outcome] = deque(maxlen=10)
         self.last_upstream = time.monotonic()
         self.last_tick: float | None = None
+        self._vel = np.zeros_like(self.pose)  #: velocity of the stream sent (rad/s)
+        self._target_prev: np.ndarray | None = None
         self.idle_since = 0.0
         self._wall = (time.time() - time.monotonic()) if wall_offset is None else wall_offset
         self._out = TickOut()
@@ -243,26 +245,33 @@ class Engine:
         if cur is not None and cur.job is not None and self.cfg.heartbeat_timeout_s > 0 \
                 and now - self.last_upstream > self.cfg.heartbeat_timeout_s:
             self._stop_all("upstream silent", now, keep_pose=False, target=SAFE_POSE)
-        if self.estop or self.fault:
+        if self.estop or self.fault:  # halt: nothing is sent, the robot holds
             self.last_tick = now
+            self._vel[:] = 0.0
+            self._target_prev = None
             self._merge(out)
             return out
         cur = self.current
         if cur is not None:
             el = now - cur.t0
             switch = cur.job is not None and self.queue and el >= cur.plan.main_end
-            if el >= cur.plan.duration or switch or (cur.job is None and self.queue):
+            ended = el >= cur.plan.duration and (self._settled() or el >= cur.plan.duration + 1.0)
+            if ended or switch or (cur.job is None and self.queue):
                 if cur.job is not None:
                     self._finish(cur, "executed", "", now)
                 self._switch(None, now)
         while self.current is None and self.queue and self.active and self.connected:
             self._start(self.queue.popleft(), now)
-        if self.current is not None or self.fading is not None:
+        settling = not self._settled()
+        if self.current is not None or self.fading is not None or settling:
             out.command = self._command(now)
             if not self.stiff:
                 self.stiff = out.stiffness = True
             self.idle_since = now
-        elif self.stiff and now - self.idle_since >= self.cfg.stiffness_idle_s:
+        else:
+            self._vel[:] = 0.0
+            self._target_prev = None
+        if out.command is None and self.stiff and now - self.idle_since >= self.cfg.stiffness_idle_s:
             self.stiff, out.stiffness = False, False
             out.changed = True
         self.last_tick = now
@@ -279,21 +288,48 @@ class Engine:
 
     def _command(self, now: float) -> np.ndarray:
         cur = self.current
-        q = cur.plan.sample(now - cur.t0) if cur is not None else self.pose
+        if cur is not None:
+            q = cur.plan.sample(now - cur.t0)
+        else:  # settling onto the last target
+            q = self.pose if self._target_prev is None else self._target_prev
         if self.fading is not None:
             w = float(min_jerk(np.array((now - self.fade_start) / self.cfg.blend_s)))
             qf = self.fading.plan.sample(now - self.fading.t0)
-            q = (1.0 - w) * qf + w * q
+            q = qf if cur is None else (1.0 - w) * qf + w * q
             if w >= 1.0:
                 self.fading = None
         dt = self.cfg.dt if self.last_tick is None else min(max(now - self.last_tick, 0.0), 2 * self.cfg.dt)
-        step = self.cfg.safety.vmax * max(dt, 1e-6)
-        q = self.pose + np.clip(q - self.pose, -step, step)  # last guard: never faster than vmax
-        q = np.clip(q, self.cfg.safety.lower, self.cfg.safety.upper)
-        self.pose = q
+        q = self._track(q, max(dt, 1e-4))
         if cur is not None:
             cur.sent_t.append(now - cur.t0)
             cur.sent_q.append(q.copy())
+        return q
+
+    def _settled(self) -> bool:
+        return self._target_prev is None or (float(np.max(np.abs(self._target_prev - self.pose))) < 1e-6
+                                             and float(np.max(np.abs(self._vel))) < 1e-4)
+
+    def _track(self, target: np.ndarray, dt: float) -> np.ndarray:
+        """The last guard on the 50 Hz stream: follow ``target`` with |v| <= vmax and
+        |dv/dt| <= amax. A smooth plan is followed exactly (the feed-forward is the
+        plan's own velocity); a corner sharper than amax allows (coarse keyframes, a
+        cross-fade) is rounded, approaching the plan again on a braking curve so it
+        does not overshoot."""
+        sc = self.cfg.safety
+        v_ref = np.zeros_like(target) if self._target_prev is None else (target - self._target_prev) / dt
+        self._target_prev = target.copy()
+        err = target - self.pose - v_ref * dt  # distance from the plan, ahead of this tick's feed-forward
+        corr = np.sign(err) * np.minimum(np.abs(err) / dt, np.sqrt(sc.amax * np.abs(err)))
+        dv = sc.amax * dt
+        v = np.clip(np.clip(v_ref + corr, self._vel - dv, self._vel + dv), -sc.vmax, sc.vmax)
+        # never so fast towards a limit that braking at amax could not stop before it
+        h = sc.amax * dt  # discrete stopping distance <= v^2 / 2a + v dt
+        v_up = -h + np.sqrt(h * h + 2.0 * sc.amax * np.maximum(sc.upper - self.pose, 0.0))
+        v_down = -h + np.sqrt(h * h + 2.0 * sc.amax * np.maximum(self.pose - sc.lower, 0.0))
+        v = np.clip(v, -v_down, v_up)
+        q = np.clip(self.pose + v * dt, sc.lower, sc.upper)
+        self._vel = (q - self.pose) / dt
+        self.pose = q
         return q
 
     def _start(self, job: Job, now: float) -> None:

@@ -154,14 +154,52 @@ def _durations(t: np.ndarray, cfg: SafetyConfig) -> tuple[np.ndarray, int, int]:
 
 
 def _accel_ratio(d: np.ndarray, dq: np.ndarray, amax: np.ndarray) -> np.ndarray:
-    """Per waypoint (m+1,) the worst |accel| / amax, treating both ends as at rest."""
+    """Per waypoint (m+1,) the worst |dv| / (amax * span) with both ends at rest.
+
+    Interior span = the shorter neighbouring segment (x 0.999), so the parabolic
+    corner blend of length |dv| / amax fits in the halves of both neighbours without
+    touching the next corner's; the ends must reach speed within half a segment."""
     v = dq / d[:, None]
     zero = np.zeros((1, N_JOINTS))
     vv = np.vstack([zero, v, zero])
     dd = np.concatenate([[0.0], d, [0.0]])
-    span = (dd[1:] + dd[:-1]) / 2.0
+    span = np.minimum(dd[1:], dd[:-1]) * 0.999
+    span[0], span[-1] = d[0] / 2.0, d[-1] / 2.0
     acc = np.abs(vv[1:] - vv[:-1]) / span[:, None]
     return np.max(acc / amax, axis=1)
+
+
+def _corner_blends(t: np.ndarray, q: np.ndarray, amax: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """Replace each interior corner whose velocity change needs longer than ``dt`` at
+    amax by a parabolic blend (LSPB) sampled every ~dt: the stream then accelerates at
+    most amax and cuts the corner by |dv| * tb / 8 instead of overshooting it."""
+    if len(t) < 3:
+        return t, q, 0
+    v = np.diff(q, axis=0) / np.diff(t)[:, None]
+    dv = v[1:] - v[:-1]
+    tb_all = np.max(np.abs(dv) / amax, axis=1)
+    corner = np.zeros(len(t), dtype=bool)
+    corner[1:-1] = tb_all > dt
+    n_c = int(corner.sum())
+    if n_c == 0:
+        return t, q, 0
+    cap = 16 if n_c < 10_000 else 2  # absurd inputs: coarser blends, the player's guard does the rest
+    tb = np.zeros(len(t))
+    tb[1:-1] = tb_all
+    nb = np.where(corner, np.clip(np.ceil(tb / dt), 2, cap), 0).astype(int)
+    counts = np.where(corner, nb + 1, 1)
+    rep = np.repeat(np.arange(len(t)), counts)
+    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    k = np.arange(len(rep)) - start[rep]
+    out_t, out_q = t[rep].copy(), q[rep].copy()
+    m = corner[rep]
+    w = rep[m]
+    s = -tb[w] / 2.0 + k[m] * tb[w] / nb[w]
+    v_in = v[w - 1]
+    acc = dv[w - 1] / tb[w][:, None]
+    out_t[m] = t[w] + s
+    out_q[m] = q[w] + v_in * s[:, None] + 0.5 * acc * ((s + tb[w] / 2.0) ** 2)[:, None]
+    return out_t, out_q, n_c
 
 
 def _limit_accel(d: np.ndarray, dq: np.ndarray, amax: np.ndarray, rounds: int = 40) -> tuple[np.ndarray, float]:
@@ -241,6 +279,8 @@ def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
     out_t = np.concatenate([[0.0], np.cumsum(seg)])
     idx = np.nonzero(main_idx)[0]
     main_start, main_end = float(out_t[idx[0]]), float(out_t[idx[-1]])
+    out_t, q, report["corners_blended"] = _corner_blends(out_t, q, cfg.amax, cfg.blend_dt)
+    q = np.clip(q, cfg.lower, cfg.upper)
     report["output_frames"] = len(out_t)
     report["played_duration_s"] = float(out_t[-1])
     report["main_duration_s"] = main_end - main_start

@@ -133,7 +133,8 @@ def test_preempt_supersedes_with_a_smooth_blend():
     q = commands(outs)
     v = np.diff(q, axis=0) / DT
     assert np.all(np.abs(v) <= VMAX * 0.9 + 1e-6)
-    assert np.max(np.abs(np.diff(v, axis=0)) / DT) < 200  # no step in velocity at the switch
+    amax = e.cfg.safety.amax
+    assert np.all(np.abs(np.diff(v, axis=0)) / DT <= amax * (1 + 1e-6))  # no step in velocity at the switch
 
 
 def test_estop_halts_at_once_and_needs_release_and_activate():
@@ -216,3 +217,48 @@ def test_rejected_source_and_impossible_plan():
     e.on_trajectory(traj("r2", duration=3.0), c.t)
     (o,) = outcomes(run_until(e, c, done(1)))
     assert o.status == "dropped" and o.reason.startswith("rejected input")
+
+
+def test_coarse_keyframes_are_streamed_within_velocity_and_acceleration_limits():
+    e, c = engine()
+    t = np.arange(0, 4.01, 0.4)  # every 12th frame of a 30 fps clip: sharp corners
+    a = np.tile(REST_POSE, (len(t), 1))
+    a[:, 2] = np.where(np.arange(len(t)) % 2, -0.5, 1.0)
+    a[:, 11] = np.where(np.arange(len(t)) % 2, 0.4, -0.2)
+    tr = traj("k").model_copy(update={"times": t, "angles": a})
+    e.on_label(label("k"), c.t)
+    e.on_trajectory(tr, c.t)
+    outs = run_until(e, c, done(1))
+    (sent,) = [s for out in outs for s in out.sent]
+    v = np.diff(sent.angles, axis=0) / np.diff(sent.times)[:, None]
+    acc = np.abs(np.diff(v, axis=0)) / DT
+    assert np.all(np.abs(v) <= VMAX * 0.9 + 1e-6)
+    assert np.all(acc <= e.cfg.safety.amax * (1 + 1e-6))
+    assert np.min(sent.angles[:, 2]) < -0.4 and np.max(sent.angles[:, 2]) > 0.9  # targets still reached (nearly)
+    np.testing.assert_allclose(sent.angles[-1], REST_POSE, atol=1e-6)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from hypothesis.extra import numpy as hnp  # noqa: E402
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(1, 30).flatmap(lambda n: st.tuples(
+    hnp.arrays(np.float64, (n, 12), elements=st.floats(-3, 3)),
+    st.floats(0.01, 0.2), st.sampled_from(["queue", "preempt"]))))
+def test_stream_sent_stays_within_velocity_and_acceleration_limits(case):
+    angles, dt_frame, overlap = case
+    e, c = engine(overlap=overlap, max_duration_s=30.0)
+    times = np.arange(len(angles)) * dt_frame
+    for uid in ("s1", "s2"):
+        e.on_label(label(uid), c.t)
+        e.on_trajectory(traj(uid).model_copy(update={"times": times, "angles": angles}), c.t)
+        run_until(e, c, lambda o: False, max_s=0.3)
+    outs = run_until(e, c, lambda o: e.executing is None and not e.queued and e._settled(), max_s=60)
+    q = commands(outs)
+    sc = e.cfg.safety
+    assert np.all(q >= sc.lower - 1e-12) and np.all(q <= sc.upper + 1e-12)
+    v = np.diff(q, axis=0) / DT
+    assert np.all(np.abs(v) <= sc.vmax + 1e-9)
+    assert np.all(np.abs(np.diff(v, axis=0)) / DT <= sc.amax * (1 + 1e-6) + 1e-6)

@@ -86,7 +86,17 @@ def test_too_fast_trajectory_reaches_every_target_later():
     assert violations(fast, a)["velocity"] > 0
     out = make_safe(fast, a, CFG)
     assert_safe(out)
-    np.testing.assert_array_equal(out.angles, a)  # every frame kept
+    # every frame kept, in order, and reached later; a sharp corner is only rounded
+    j, worst = 0, 0.0
+    for i in range(len(a)):
+        dist = np.max(np.abs(out.angles[j:j + 20] - a[i]), axis=1)  # the next few frames
+        k = int(np.argmin(dist))
+        worst = max(worst, float(dist[k]))
+        j += k
+        assert out.times[j] >= fast[i] - 1e-12
+    assert worst < 0.02
+    np.testing.assert_array_equal(out.angles[-1], a[-1])
+    assert out.report["corners_blended"] < 10
     assert out.duration > fast[-1] * 2
     assert out.report["clamped_values"] == 0
 
