@@ -52,8 +52,8 @@ class TransportConfig(BaseModel):
     config: Path | None = Field(None, description="a zenoh JSON5 config file; flags override it")
     multicast_scouting: bool = Field(False, description="find peers by multicast (off: explicit endpoints)")
     robot: str = Field("pepper1", description="robot id: the <robot> in medgest/<robot>/...")
-    tls: TlsFiles | None = Field(None, description="mutual TLS with the site CA: [transport.tls] ca, cert, key; "
-                                 "then only tls/ links are used")
+    tls: TlsFiles | None = Field(None, description="mutual TLS with the site CA: a tls table with ca, cert, key; "
+                                 "then links are tls/ (tcp/ only on loopback)")
     acl: dict[str, AclHost] | None = Field(None, description="router only: certificate name -> {role, robots}; "
                                            "everything else is denied (common.secure)")
     lease_ms: int | None = Field(None, ge=500, le=600_000,
@@ -77,12 +77,20 @@ class TransportConfig(BaseModel):
     @model_validator(mode="after")
     def _tls_everywhere(self) -> "TransportConfig":
         if self.tls is not None:
-            plain = [e for e in (*self.connect, *self.listen) if not e.startswith("tls/")]
+            plain = [e for e in (*self.connect, *self.listen) if not e.startswith("tls/") and not is_loopback(e)]
             if plain:
-                raise ValueError(f"with tls set every endpoint must be tls/HOST:PORT, got {plain[0]!r}")
+                raise ValueError("with tls set every endpoint must be tls/HOST:PORT (or tcp/ on loopback, "
+                                 f"for this host's own processes), got {plain[0]!r}")
         if self.acl and self.tls is None:
             raise ValueError("acl needs tls: the router knows hosts by their certificate names")
         return self
+
+
+def is_loopback(endpoint: str) -> bool:
+    """tcp/127.x.x.x:PORT, tcp/localhost:PORT or tcp/[::1]:PORT: reachable from this host only."""
+    proto, _, rest = endpoint.partition("/")
+    host = rest.rsplit(":", 1)[0].strip("[]").split("#")[0]
+    return proto == "tcp" and (host.startswith("127.") or host in ("localhost", "::1"))
 
 
 def add_transport_args(parser: argparse.ArgumentParser) -> None:
@@ -173,7 +181,12 @@ def zenoh_config(t: TransportConfig, hub: bool = True) -> zenoh.Config:
     conf.insert_json5("timestamping/enabled", json.dumps(True))
     if t.tls is not None:
         conf.insert_json5("transport/link/tls", json.dumps(tls_json(t.tls)))
-        conf.insert_json5("transport/link/protocols", json.dumps(["tls"]))
+        # TLS between hosts; plain TCP only where the config names loopback endpoints
+        local = any(is_loopback(e) for e in (*t.connect, *t.listen))
+        conf.insert_json5("transport/link/protocols", json.dumps(["tls", "tcp"] if local else ["tls"]))
+        # no gossip: a process must not learn of, and dial, another host's loopback
+        # endpoints (or any path around the site router and its access control)
+        conf.insert_json5("scouting/gossip/enabled", json.dumps(False))
     if t.acl:
         conf.insert_json5("access_control", json.dumps(acl_json(t.acl)))
     if t.lease_ms is not None:

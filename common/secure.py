@@ -8,15 +8,20 @@ deny): each host has a *role* (below) that says which streams it may publish and
 which it may subscribe to, for which robots. A host whose name is not in the table,
 or a message its role does not allow, is dropped by the router.
 
-The host file of the router names the hosts::
+The host file of the site router names the hosts::
 
-    [transport.acl]
+    [router.acl]
     robot-pepper1 = { role = "robot", robots = ["pepper1"] }
     gpu-pc = { role = "gpu" }            # robots = ["*"]: serves every robot
 
+Each host runs its own router (the ``[router]`` table of its host file): its services
+reach it over loopback, and it alone holds the TLS link to the site router, so a
+link cut leaves a host's own processes talking, and audio and camera frames never
+leave the robot host unless a host allowed to read them subscribes.
+
 ``python -m common.secure acl FILE`` prints the access-control JSON made from a host
-file; ``python -m common.secure zenoh-config FILE`` the whole zenoh config (for a
-site that runs ``zenohd -c``).
+file; ``python -m common.secure zenoh-config FILE`` the whole zenoh config of its
+router (for a site that runs ``zenohd -c``).
 """
 from __future__ import annotations
 
@@ -175,12 +180,17 @@ def acl_json(hosts: dict[str, AclHost]) -> dict[str, Any]:
             "subjects": subjects, "policies": policies}
 
 
-def _load_transport(path: str):
+def _load_transport(path: str, table: str):
     from common.bus import transport_from_args
     from common.settings import SettingsError, read_host_file
 
     try:
-        base = read_host_file(path).get("transport", {})
+        data = read_host_file(path)
+        if table == "auto":
+            table = "router" if "router" in data else "transport"
+        base = data.get(table)
+        if not isinstance(base, dict):
+            raise SystemExit(f"secure: {path} has no [{table}] table")
         return transport_from_args(argparse.Namespace(settings=path), base)
     except SettingsError as exc:
         raise SystemExit(f"secure: {exc}") from None
@@ -195,6 +205,9 @@ def main(argv: list[str] | None = None) -> int:
     a.add_argument("file")
     z = sub.add_parser("zenoh-config", help="print the full zenoh config of a host file (for zenohd -c)")
     z.add_argument("file")
+    for q in (a, z):
+        q.add_argument("--table", default="auto",
+                       help="table of the host file to read (default: [router] if there is one, else [transport])")
     sub.add_parser("roles", help="list the roles and their streams")
     args = p.parse_args(argv)
     if args.cmd == "roles":
@@ -202,10 +215,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name}: {r.doc}\n  publish:   {', '.join(r.publish) or '-'}\n"
                   f"  subscribe: {', '.join(r.subscribe) or '-'}")
         return 0
-    t = _load_transport(args.file)
+    t = _load_transport(args.file, args.table)
     if args.cmd == "acl":
         if not t.acl:
-            raise SystemExit(f"secure: {args.file} has no [transport.acl] table")
+            raise SystemExit(f"secure: {args.file} has no acl table ([router.acl])")
         print(json.dumps(acl_json(t.acl), indent=2))
     else:
         from common.bus import zenoh_config

@@ -4,14 +4,14 @@
 #   deploy/run-service.sh NAME --host-config FILE [EXTRA ARGS...]
 #
 # NAME: asr | gsd | mimic | sgen | motion (runs python -m services.NAME --settings FILE),
-# or router (the Python-hosted zenoh router: python -m common router, with the TLS
-# and access control of FILE's [transport] table). FILE is a host file of
-# deploy/hosts/ (TOML: [transport] plus one table per service). EXTRA ARGS go to the
-# service (e.g. --set threshold=0.6, --log-level DEBUG). The process is exec'd, so
-# systemd (deploy/systemd/) sees and signals it directly. MEDGEST_PYTHON overrides
-# the interpreter (default: the repository's .venv).
+# or router (the Python-hosted zenoh router, python -m common router, with the TLS,
+# access control and endpoints of FILE's [router] table). FILE is a host file of
+# deploy/hosts/: TOML with [transport] for the services, [router] for this host's
+# router and a table per service. EXTRA ARGS go to the process (--set FIELD=VALUE,
+# --log-level DEBUG). The process is exec'd, so systemd (deploy/systemd/) sees and
+# signals it directly. MEDGEST_PYTHON overrides the interpreter (default .venv).
 set -euo pipefail
-usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 name="${1:-}"
 [ $# -gt 0 ] && shift

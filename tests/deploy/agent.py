@@ -4,12 +4,13 @@ Takes the same transport flags and ``--settings`` host file as every service, op
 a Bus, then reads JSON commands on stdin and writes JSON events on stdout, so a test
 can play a host inside a network namespace. Commands (``op``):
   sub {stream, robot}            subscribe (typed, with the Bus's rejection counting)
+  sub_plain {stream, robot}      a plain subscriber (no history/recovery), for comparison
   pub {stream, i}                publish message number i of that stream
   series {stream, n, period, start}  publish n messages, one per period (a thread)
   raw {stream, hex}              publish bytes as they are
   matched {stream, robot, timeout}  wait for a subscriber of that key
   counters / links / quit
-Events (``ev``): ready, error, recv {stream, id}, sent {stream, i}, series_done,
+Events (``ev``): ready, error, recv {stream, id}, recv_plain {stream}, sent {stream, i}, series_done,
 matched {ok}, counters {counters}, links {routers, peers}.
 """
 from __future__ import annotations
@@ -57,6 +58,10 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
         stream = cmd["stream"]
         bus.subscribe(stream, MODELS[stream], lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m)),
                       robot=cmd.get("robot"))
+    elif op == "sub_plain":  # a plain zenoh subscriber beside the Bus's: no history, no recovery
+        stream = cmd["stream"]
+        bus.subscribe_raw(keys.key(cmd.get("robot") or robot, stream),
+                          lambda s, st=stream: emit(ev="recv_plain", stream=st))
     elif op == "pub":
         bus.publish(cmd["stream"], make(cmd["stream"], cmd.get("i", 0), robot))
         emit(ev="sent", stream=cmd["stream"], i=cmd.get("i", 0))

@@ -6,7 +6,6 @@ import json
 import subprocess
 import sys
 import threading
-import time
 from pathlib import Path
 from typing import Any, Callable
 
@@ -77,64 +76,80 @@ class Agent:
         return "\n".join(self.log[-20:])
 
 
-def host_file(folder: Path, name: str, transport: dict[str, Any], extra: str = "") -> Path:
-    """A host TOML with a [transport] table (and nested tables) plus raw ``extra``."""
-    lines = ["[transport]"]
-    nested = {k: v for k, v in transport.items() if isinstance(v, dict)}
-    for k, v in transport.items():
-        if k not in nested:
-            lines.append(f"{k} = {json.dumps(v)}")
-    for table, values in nested.items():
-        lines.append(f"[transport.{table}]")
-        for k, v in values.items():
-            key = json.dumps(k) if not k.replace("_", "").isalnum() else k
-            lines.append(f"{key} = " + (json.dumps(v) if not isinstance(v, dict) else
-                                         "{ " + ", ".join(f"{a} = {json.dumps(b)}" for a, b in v.items()) + " }"))
+def _toml_value(v: Any) -> str:
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{json.dumps(k)} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    return json.dumps(v)
+
+
+def host_file(folder: Path, name: str, tables: dict[str, dict[str, Any]]) -> Path:
+    """A host TOML: ``{"transport": {...}, "router": {..., "tls": {...}}}``; one level
+    of sub-tables (tls, acl) becomes [table.sub]."""
+    lines: list[str] = []
+    for table, values in tables.items():
+        lines.append(f"[{table}]")
+        subs = {k: v for k, v in values.items() if isinstance(v, dict)}
+        lines += [f"{k} = {_toml_value(v)}" for k, v in values.items() if k not in subs]
+        for sub, sv in subs.items():
+            lines.append(f"[{table}.{sub}]")
+            lines += [f"{json.dumps(k)} = {_toml_value(v)}" for k, v in sv.items()]
     path = folder / f"{name}.toml"
-    path.write_text("\n".join(lines) + "\n" + extra)
+    path.write_text("\n".join(lines) + "\n")
     return path
 
 
 class SecureLan:
-    """A router namespace running deploy/run-service.sh router with TLS + ACL, and
-    hosts whose agents connect to it with their own certificates."""
+    """The site router in the router namespace (deploy/run-service.sh router, TLS +
+    ACL), and per host a router of its own (loopback for the host's processes, TLS
+    to the site router, with the host's certificate), as in deploy/hosts/."""
 
     def __init__(self, lan: Lan, certs: Path, folder: Path, acl: dict[str, dict], lease_ms: int = 3000):
         self.lan, self.certs, self.folder, self.lease_ms = lan, certs, folder, lease_ms
         self.acl = acl
-        self.router: subprocess.Popen | None = None
+        self.routers: dict[str, subprocess.Popen] = {}
+        self.configs: dict[str, Path] = {}
         self.agents: list[Agent] = []
 
     def tls(self, name: str) -> dict[str, str]:
         return {"ca": str(self.certs / "ca.crt"), "cert": str(self.certs / f"{name}.crt"),
                 "key": str(self.certs / f"{name}.key")}
 
+    def _router(self, where: str, config: Path, probe_from: str, ip: str, port: int, timeout: float) -> None:
+        proc = self.lan.popen(where, [str(REPO / "deploy" / "run-service.sh"), "router", "--host-config",
+                                      str(config)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        self.routers[where] = proc
+        probe = ("import socket,sys,time\nd=time.time()+float(sys.argv[3])\n"
+                 "while time.time()<d:\n try:\n  socket.create_connection((sys.argv[1],int(sys.argv[2])),0.2)"
+                 ".close();sys.exit(0)\n except OSError: time.sleep(0.05)\nsys.exit(1)")
+        r = self.lan.run(probe_from, [sys.executable, "-c", probe, ip, str(port), str(timeout)], timeout=timeout + 5)
+        if r.returncode != 0:
+            err = proc.stderr.read() if proc.poll() is not None else ""
+            raise RuntimeError(f"router in {where} did not come up: {err[-500:]}")
+
     def start_router(self, timeout: float = 20.0) -> None:
         listen = [f"tls/{h.gateway}:{PORT}" for h in self.lan.hosts.values()]
-        cfg = host_file(self.folder, "router", {"mode": "router", "listen": listen, "lease_ms": self.lease_ms,
-                                                "tls": self.tls("router"), "acl": self.acl})
-        self.router = self.lan.popen("router", [str(REPO / "deploy" / "run-service.sh"), "router",
-                                                "--host-config", str(cfg)],
-                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        # up when its port answers from a host namespace
+        cfg = host_file(self.folder, "site-router", {"router": {
+            "mode": "router", "listen": listen, "lease_ms": self.lease_ms, "tls": self.tls("router"),
+            "acl": self.acl}})
         host = next(iter(self.lan.hosts.values()))
-        probe = ("import socket,sys,time\nd=time.time()+float(sys.argv[3])\n"
-                 "while time.time()<d:\n try:\n  socket.create_connection((sys.argv[1],int(sys.argv[2])),0.2).close();"
-                 "sys.exit(0)\n except OSError: time.sleep(0.05)\nsys.exit(1)")
-        r = self.lan.run(host.name, [sys.executable, "-c", probe, host.gateway, str(PORT), str(timeout)],
-                         timeout=timeout + 5)
-        if r.returncode != 0:
-            raise RuntimeError(f"router did not come up: {self.router.stderr.read() if self.router.poll() else ''}")
+        self._router("router", cfg, host.name, host.gateway, PORT, timeout)
 
-    def host_config(self, name: str, cert: str, robot: str = "pepper1", **transport: Any) -> Path:
+    def start_host(self, name: str, cert: str, robot: str = "pepper1", timeout: float = 20.0) -> Path:
+        """This host's router (TLS to the site with ``cert``) and its host file."""
         h = self.lan.hosts[name]
-        t = {"mode": "client", "connect": [f"tls/{h.gateway}:{PORT}"], "robot": robot,
-             "lease_ms": self.lease_ms, "reconnect_max_ms": 200, **transport, "tls": self.tls(cert)}
-        return host_file(self.folder, f"{name}-{cert}", t)
+        cfg = host_file(self.folder, f"{name}-{cert}", {
+            "transport": {"mode": "client", "connect": [f"tcp/127.0.0.1:{PORT}"], "robot": robot},
+            "router": {"mode": "router", "listen": [f"tcp/127.0.0.1:{PORT}"],
+                       "connect": [f"tls/{h.gateway}:{PORT}"], "lease_ms": self.lease_ms,
+                       "reconnect_max_ms": 200, "tls": self.tls(cert)}})
+        self._router(name, cfg, name, "127.0.0.1", PORT, timeout)
+        self.configs[name] = cfg
+        return cfg
 
-    def agent(self, name: str, config: Path | None = None, cert: str | None = None, robot: str = "pepper1",
-              ready_timeout: float = 20.0, flags: list[str] | None = None) -> Agent:
-        config = config or self.host_config(name, cert or name, robot)
+    def agent(self, name: str, config: Path | None = None, ready_timeout: float = 20.0,
+              flags: list[str] | None = None) -> Agent:
+        """An agent in ``name``'s namespace, with its host file (start_host) unless given."""
+        config = config or self.configs[name]
         argv = [sys.executable, "-m", "tests.deploy.agent", "--settings", str(config), "--name", name,
                 *(flags or [])]
         proc = self.lan.popen(name, argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
@@ -155,11 +170,3 @@ class SecureLan:
                     pass
             self.lan.stop(a.proc)
         self.agents.clear()
-
-    def wait_until(self, cond: Callable[[], bool], timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if cond():
-                return True
-            time.sleep(0.02)
-        return cond()

@@ -30,6 +30,8 @@ def lan_site(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[
             lan.add_host(name)
         s = SecureLan(lan, certs, tmp_path_factory.mktemp("hosts"), ACL, lease_ms=2000)
         s.start_router()
+        s.start_host("robot", "robot-pepper1")
+        s.start_host("gpu", "gpu-pc", robot="*")
         yield s
 
 
@@ -43,9 +45,10 @@ def net(lan_site: SecureLan) -> Iterator[SecureLan]:
 
 
 def _pair(net: SecureLan):
-    robot = net.agent("robot", cert="robot-pepper1")
-    gpu = net.agent("gpu", cert="gpu-pc", robot="*")
+    robot = net.agent("robot")
+    gpu = net.agent("gpu")
     gpu.send("sub", stream=keys.UTTERANCE, robot="*")
+    gpu.send("sub_plain", stream=keys.UTTERANCE, robot="*")
     assert robot.ask("matched", "matched", stream=keys.UTTERANCE)["ok"]
     return robot, gpu
 
@@ -81,11 +84,15 @@ def test_cut_past_the_lease_recovers_every_utterance_from_the_cache(net):
     got, after, counters = _series_through_cut(net, 5.0, n=60, period=0.1)
     assert got[:60] == [f"pepper1-u{i:04d}" for i in range(60)]
     assert counters.get("missed", 0) == 0
+    # the control: a plain subscriber on the same host lost what was sent in the cut
+    plain = sum(e["ev"] == "recv_plain" for e in net.agents[1].events)
+    assert plain < 60 - 10, f"the session did not drop (plain subscriber got {plain}/60)"
+    assert after < 10.0
 
 
 def test_a_rogue_host_without_credentials_gets_nothing_and_sends_nothing(net, tmp_path):
-    robot = net.agent("robot", cert="robot-pepper1")
-    gpu = net.agent("gpu", cert="gpu-pc", robot="*")
+    robot = net.agent("robot")
+    gpu = net.agent("gpu")
     robot.send("sub", stream=keys.MOTION_COMMAND)
     gpu.send("sub", stream=keys.UTTERANCE, robot="*")
     gw = net.lan.hosts["rogue"].gateway
@@ -124,8 +131,8 @@ def test_a_credentialed_but_buggy_or_unauthorised_peer_moves_nothing(net):
     """gpu-pc has a valid certificate: its motion command and mimic trajectory are
     dropped by the router (not its role); its malformed sgen trajectories reach the
     robot host, which rejects and counts each, and only the valid one is accepted."""
-    robot = net.agent("robot", cert="robot-pepper1")
-    gpu = net.agent("gpu", cert="gpu-pc", robot="*")
+    robot = net.agent("robot")
+    gpu = net.agent("gpu")
     for stream in (keys.MOTION_COMMAND, keys.MIMIC_TRAJECTORY, keys.SGEN_TRAJECTORY, keys.LABEL):
         robot.send("sub", stream=stream)
     assert gpu.ask("matched", "matched", stream=keys.SGEN_TRAJECTORY)["ok"]

@@ -183,7 +183,11 @@ def test_settings_errors_are_one_line():
 def test_tls_config_refuses_plain_endpoints_and_acl_needs_tls(certs):
     tls = tls_for(certs, "robot-pepper1")
     with pytest.raises(ValidationError, match="must be tls/"):
-        TransportConfig(mode="client", connect=["tcp/127.0.0.1:7447"], tls=tls)
+        TransportConfig(mode="client", connect=["tcp/10.0.0.5:7447"], tls=tls)
+    # loopback stays plain: a host's own processes reach its router that way
+    local = TransportConfig(mode="router", listen=["tcp/127.0.0.1:7447"], connect=["tls/10.0.0.5:7447"], tls=tls)
+    link = json.loads(str(zenoh_config(local)))["transport"]["link"]
+    assert link["protocols"] == ["tls", "tcp"]
     with pytest.raises(ValidationError, match="acl needs tls"):
         TransportConfig(mode="router", acl={"x": AclHost(role="gpu")})
     conf = json.loads(str(zenoh_config(TransportConfig(mode="client", connect=["tls/127.0.0.1:1"], tls=tls))))
