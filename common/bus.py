@@ -187,6 +187,8 @@ def zenoh_config(t: TransportConfig, hub: bool = True) -> zenoh.Config:
         # no gossip: a process must not learn of, and dial, another host's loopback
         # endpoints (or any path around the site router and its access control)
         conf.insert_json5("scouting/gossip/enabled", json.dumps(False))
+        if not t.listen:  # zenoh's default listener is tcp/[::], which TLS-only links refuse
+            conf.insert_json5("listen/endpoints", json.dumps([]))
     if t.acl:
         conf.insert_json5("access_control", json.dumps(acl_json(t.acl)))
     if t.lease_ms is not None:

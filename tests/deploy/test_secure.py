@@ -173,6 +173,13 @@ def test_malformed_payloads_from_a_credentialed_peer_are_rejected_and_counted(si
     assert robot.counters["rejected.sgen/trajectory"] == 4
 
 
+def test_a_tls_peer_without_listen_endpoints_opens(site):
+    """zenoh's default peer listener is plain TCP; under TLS the bus must not ask for it."""
+    t = TransportConfig(mode="peer", connect=[site.endpoint], tls=tls_for(site.certs, "gpu-pc"))
+    with Bus(t, "x") as bus:
+        assert list(bus.session.info.routers_zid())
+
+
 def test_settings_errors_are_one_line():
     with pytest.raises(ValidationError, match="does not exist"):
         TransportConfig.model_validate({"tls": {"ca": "/nonexistent/ca.crt", "cert": "/x", "key": "/y"}})
