@@ -4,7 +4,9 @@
 
 1. Control loop: the arbiter's Controller driving the PyBullet Pepper at 50 Hz while
    gestures play back to back for ``--seconds``; tick period jitter = |period - 20 ms|
-   (p50 / p99 / max), and the work per tick (engine tick + backend send).
+   (p50 / p99 / max), and the work per tick (engine tick + backend send); once at normal
+   priority and once with the control thread at SCHED_FIFO 10 (``rt_priority``),
+   which a shared, loaded machine needs to hold the target.
 2. Watchdogs, each repeated 5 times on the same loop:
    - deadman (heartbeat_timeout_s=0.3): upstream silent during a gesture -> the
      gesture is dropped and the move to the safe pose starts (time from the last
@@ -54,7 +56,7 @@ def gesture(uid: str, duration: float, amp: float = 0.6) -> tuple[Label, Traject
 
 
 class Rig:
-    def __init__(self, backend, **settings):
+    def __init__(self, backend, rt_priority: int = 0, **settings):
         self.settings = Settings(auto_activate=True, **settings)
         self.engine = Engine(self.settings.engine_config("pepper1"), active=True)
         self.outs = []
@@ -69,7 +71,7 @@ class Rig:
             return r
 
         backend.send = send
-        self.ctl = Controller(self.engine, backend, self.sink, reconnect_s=0.2)
+        self.ctl = Controller(self.engine, backend, self.sink, reconnect_s=0.2, rt_priority=rt_priority)
         self.stop = threading.Event()
         self.threads = self.ctl.start(self.stop)
 
@@ -97,8 +99,8 @@ class Rig:
             t.join(5)
 
 
-def control_loop(seconds: float) -> dict:
-    rig = Rig(backends.create("pybullet", Settings()))
+def control_loop(seconds: float, rt_priority: int = 0) -> dict:
+    rig = Rig(backends.create("pybullet", Settings()), rt_priority=rt_priority)
     try:
         n = 0
         t_end = time.monotonic() + seconds
@@ -123,7 +125,7 @@ def control_loop(seconds: float) -> dict:
             if out.command is not None:
                 be.send(out.command)
             work.append((time.perf_counter() - t0) * 1000)
-    return {"ticks": int(len(j) + 1), "gestures": n, "jitter_ms_p50": float(np.percentile(j, 50)),
+    return {"rt_priority": rt_priority, "load_avg_after": os.getloadavg(), "ticks": int(len(j) + 1), "gestures": n, "jitter_ms_p50": float(np.percentile(j, 50)),
             "jitter_ms_p99": float(np.percentile(j, 99)), "jitter_ms_max": float(np.max(j)),
             "tick_work_ms_p50": float(np.percentile(work, 50)), "tick_work_ms_p99": float(np.percentile(work, 99))}
 
@@ -242,6 +244,8 @@ def main() -> int:
                        "load_avg": os.getloadavg()}}
     res["control_loop"] = control_loop(args.seconds)
     print("control loop:", json.dumps(res["control_loop"]))
+    res["control_loop_rt"] = control_loop(args.seconds, rt_priority=10)
+    print("control loop SCHED_FIFO 10:", json.dumps(res["control_loop_rt"]))
     res["deadman"] = deadman(args.heartbeat)
     print("deadman:", json.dumps(res["deadman"]))
     res["backend_silent"] = backend_silent()
@@ -251,6 +255,7 @@ def main() -> int:
     res["safety_100k"] = safety_cost()
     print("safety 100k:", json.dumps(res["safety_100k"]))
     res["targets"] = {"jitter_p99_le_5ms": res["control_loop"]["jitter_ms_p99"] <= 5.0,
+                      "jitter_p99_le_5ms_rt": res["control_loop_rt"]["jitter_ms_p99"] <= 5.0,
                       "deadman_starts_safe_le_0_5s": res["deadman"]["detect_and_start_safe_s_max"] <= 0.5,
                       "deadman_reaches_safe_le_0_5s": res["deadman"]["safe_pose_reached_s_max"] <= 0.5}
     Path(args.out).write_text(json.dumps(res, indent=2))

@@ -28,6 +28,7 @@ class Settings(BaseModel):
     margin: float = Field(0.02, ge=0, le=0.2, description="rad kept clear of every joint limit")
     vel_scale: float = Field(0.9, gt=0, le=1, description="fraction of each joint's max velocity used")
     accel_per_s: float = Field(5.0, gt=0, description="max acceleration = max velocity * this (rad/s^2)")
+    rt_priority: int = Field(0, ge=0, le=99, description="> 0: run the control loop thread at this SCHED_FIFO priority (Linux, needs CAP_SYS_NICE)")
     state_hz: float = Field(5.0, gt=0, le=50, description="MotionState publication rate")
     watchdog_s: float = Field(0.3, gt=0, description="the control loop or backend silent this long during motion is a fault")
     reconnect_s: float = Field(2.0, gt=0, description="retry a lost backend this often")

@@ -10,6 +10,7 @@ through ``on_label`` / ``on_trajectory`` / ``on_command`` under one lock.
 from __future__ import annotations
 
 import logging
+import os
 import threading
 import time
 from collections import deque
@@ -27,12 +28,13 @@ log = logging.getLogger(__name__)
 class Controller:
     def __init__(self, engine: Engine, backend: Backend, sink: Callable[[TickOut], None],
                  connect_timeout_s: float = 3.0, watchdog_s: float = 0.3, reconnect_s: float = 2.0,
-                 clock: Callable[[], float] = time.monotonic):
+                 clock: Callable[[], float] = time.monotonic, rt_priority: int = 0):
         self.engine, self.backend, self.sink = engine, backend, sink
         engine.connected = False  # set on the first successful connect
         self.dt = engine.cfg.dt
         self.connect_timeout_s, self.watchdog_s, self.reconnect_s = connect_timeout_s, watchdog_s, reconnect_s
         self.clock = clock
+        self.rt_priority = rt_priority
         self.lock = threading.Lock()
         self.tick_starts: deque[float] = deque(maxlen=20000)
         self.last_tick_done = clock()
@@ -120,7 +122,18 @@ class Controller:
                 pass
 
     # -- loops ------------------------------------------------------------------------
+    def _realtime(self) -> None:
+        """SCHED_FIFO for this thread only (Linux; needs CAP_SYS_NICE), when asked."""
+        if self.rt_priority <= 0:
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.rt_priority))
+            log.info("control loop at SCHED_FIFO priority %d", self.rt_priority)
+        except (AttributeError, OSError) as exc:
+            log.warning("cannot raise the control loop's priority: %s", exc)
+
     def loop(self, stop: threading.Event) -> None:
+        self._realtime()
         next_t = self.clock()
         try:
             while not stop.is_set():

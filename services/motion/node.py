@@ -53,7 +53,8 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
     backend = backends.create(settings.backend, settings)
     outq: queue.Queue[TickOut] = queue.Queue()
     ctl = Controller(engine, backend, outq.put, connect_timeout_s=settings.connect_timeout_s,
-                     watchdog_s=settings.watchdog_s, reconnect_s=settings.reconnect_s)
+                     watchdog_s=settings.watchdog_s, reconnect_s=settings.reconnect_s,
+                     rt_priority=settings.rt_priority)
 
     def on_traj(stream: str, expected: str):
         def handler(msg: Trajectory) -> None:
