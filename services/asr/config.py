@@ -32,6 +32,9 @@ class Settings(BaseModel):
     sentence_pad_s: float = Field(0.1, ge=0.0, le=1.0, description="margin around a sentence's words in [t0, t1]")
     hold_s: float = Field(0.8, ge=0.0, le=10.0, description="how long an unfinished sentence waits for "
                           "more speech before it is published as it is (0: never wait)")
+    confirm_s: float = Field(0.0, ge=0.0, le=10.0, description="how long a sentence that ends in '.' "
+                             "waits for a lower-case continuation (0 in streaming: no added latency; "
+                             "`medgest asr transcribe` uses 2.0)")
     max_words: int = Field(40, ge=4, le=500, description="a longer sentence is split (run-on)")
     max_sentence_s: float = Field(12.0, ge=1.0, le=60.0, description="a longer sentence is split (run-on)")
     min_confidence: float = Field(0.0, ge=0.0, le=1.0, description="sentences below this mean word "
@@ -55,7 +58,8 @@ class Settings(BaseModel):
         return StreamOptions(
             min_silence_s=self.min_silence_s, pause_s=self.pause_s, threshold=self.threshold,
             min_speech_s=self.min_speech_s, max_segment_s=self.max_segment_s, pad_s=self.pad_s,
-            sentence_pad_s=self.sentence_pad_s, hold_s=self.hold_s, max_words=self.max_words,
+            sentence_pad_s=self.sentence_pad_s, hold_s=self.hold_s, confirm_s=self.confirm_s,
+            max_words=self.max_words,
             max_sentence_s=self.max_sentence_s, min_confidence=self.min_confidence,
             max_gap_s=self.max_gap_s, speculate=self.speculate if speculate is None else speculate)
 

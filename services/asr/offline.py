@@ -2,7 +2,8 @@
 
 The file is decoded to 16 kHz and fed to ``StreamingASR`` in chunks of ``chunk_ms``
 with t0 = offset in seconds (plus ``start``), exactly as the service would see it
-from the bus, then flushed. Speculation is off (there is no latency to hide).
+from the bus, then flushed. Speculation is off (there is no latency to hide) and a sentence that ends
+in "." waits for a lower-case continuation (``confirm_s``, see services.asr.stream).
 """
 from __future__ import annotations
 
@@ -39,9 +40,17 @@ def run_samples(core: StreamingASR, x: np.ndarray, chunk_ms: int = 100,
     return out
 
 
+OFFLINE_CONFIRM_S = 2.0
+
+
 def transcribe_file(path: str | Path, settings: Settings, chunk_ms: int = 100,
                     transcriber: WhisperTranscriber | None = None) -> dict:
-    """``{"sentences": [...], "model", "rtf", ...}`` for one file (AudioFileError if unreadable)."""
+    """``{"sentences": [...], "model", "rtf", ...}`` for one file (AudioFileError if unreadable).
+
+    Unless ``settings.confirm_s`` is set, sentences ending in "." wait up to
+    OFFLINE_CONFIRM_S for a lower-case continuation (no latency to keep here)."""
+    if settings.confirm_s == 0:
+        settings = settings.model_copy(update={"confirm_s": OFFLINE_CONFIRM_S})
     x = load_file(path)
     core = build_core(settings, speculate=False, transcriber=transcriber)
     try:

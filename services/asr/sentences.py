@@ -86,6 +86,13 @@ def ends_sentence(word: str) -> bool:
     return True
 
 
+def continues(word: str) -> bool:
+    """True when ``word`` (the first of a new speech segment) reads as the continuation
+    of a sentence: it starts in lower case ("ask not...", "on your tummy")."""
+    m = re.search(r"[A-Za-z]", word)
+    return bool(m) and m.group(0).islower()
+
+
 def split_sentences(words: list[Word], max_words: int = 40, max_s: float = 12.0,
                     min_gap_s: float = 0.3, rate: int = 16000) -> list[Sentence]:
     """Cut ``words`` into sentences (terminal punctuation, then run-on splitting).

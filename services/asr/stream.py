@@ -13,7 +13,11 @@ sentences that became final during this block. Inside:
    is discarded; this hides most of the transcription time inside the silence the
    segmenter must wait for anyway;
 4. the words are cut into sentences (services.asr.sentences); a last piece without
-   terminal punctuation waits ``hold_s`` for the next segment and is merged with it;
+   terminal punctuation waits ``hold_s`` for the next segment and is merged with it.
+   With ``confirm_s > 0`` (offline
+   transcription) a last sentence ending in "." also waits, because Whisper puts a
+   period at the end of every clip: if the next segment starts in lower case it
+   continues the sentence (the period is dropped), otherwise it stands;
 5. each sentence gets [t0, t1] from its word times (plus ``sentence_pad_s``) and the
    int16 samples of exactly that span.
 
@@ -26,13 +30,13 @@ from __future__ import annotations
 import bisect
 import logging
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
 
 from services.asr.audio import to_int16
-from services.asr.sentences import Sentence, Word, split_sentences
+from services.asr.sentences import Sentence, Word, continues, split_sentences
 from services.asr.vad import WINDOW, Segmenter, VadEvent, VadModel
 
 log = logging.getLogger(__name__)
@@ -61,6 +65,7 @@ class StreamOptions:
     pad_s: float = 0.2
     sentence_pad_s: float = 0.1
     hold_s: float = 0.8
+    confirm_s: float = 0.0
     max_words: int = 40
     max_sentence_s: float = 12.0
     min_confidence: float = 0.0
@@ -118,6 +123,7 @@ class StreamingASR:
         self._prev_clip_end = 0
         self._tail: list[Word] = []
         self._tail_seen = 0  #: sample index where the held tail's segment ended
+        self._tail_provisional = False  #: the tail ends with "." but may go on (confirm_s)
         self._language = ""
         self._spec: _Spec | None = None
         self._pool = ThreadPoolExecutor(1, thread_name_prefix="asr-spec") if options.speculate else None
@@ -224,7 +230,17 @@ class StreamingASR:
         self.stats.transcribe_s += transcript.seconds
         if transcript.language:
             self._language = transcript.language
-        return self._on_words(transcript.words, e)
+        return self._on_words(self._clamp(transcript.words, ev.start, ev.end), e)
+
+    def _clamp(self, words: list[Word], start: int, end: int) -> list[Word]:
+        """Keep word times within the VAD segment (plus a small margin): Whisper tends to
+        start the first word at the clip's start, inside the padding."""
+        lo, hi = start - int(0.05 * RATE), end + int(0.05 * RATE)
+        out = []
+        for w in words:
+            s = min(max(w.start, lo), hi - 1)
+            out.append(replace(w, start=s, end=max(s + 1, min(w.end, hi))))
+        return out
 
     def _cancel_spec(self) -> None:
         if self._spec is not None:
@@ -233,19 +249,32 @@ class StreamingASR:
 
     # -- sentences --------------------------------------------------------------
     def _on_words(self, words: list[Word], seen_to: int) -> list[HeardSentence]:
-        sentences = split_sentences(self._tail + words, self.opt.max_words, self.opt.max_sentence_s)
-        self._tail = []
-        if sentences and not sentences[-1].is_complete() and self.opt.hold_s > 0:
-            self._tail = sentences.pop().words
+        out: list[HeardSentence] = []
+        tail = self._tail
+        if tail and self._tail_provisional:
+            if words and continues(words[0].text):  # "...Americans." + "ask not" -> one sentence
+                tail = tail[:-1] + [replace(tail[-1], text=tail[-1].text.rstrip().rstrip("."))]
+            else:
+                out += self._emit([Sentence(tail)])
+                tail = []
+        self._tail, self._tail_provisional = [], False
+        sentences = split_sentences(tail + words, self.opt.max_words, self.opt.max_sentence_s)
+        if sentences:
+            last = sentences[-1]
+            if not last.is_complete() and self.opt.hold_s > 0:
+                self._tail = sentences.pop().words
+            elif self.opt.confirm_s > 0 and last.words[-1].text.rstrip().endswith("."):
+                self._tail, self._tail_provisional = sentences.pop().words, True
             self._tail_seen = seen_to
-        return self._emit(sentences)
+        return out + self._emit(sentences)
 
     def _check_hold(self) -> list[HeardSentence]:
         if not self._tail or self.seg.in_speech:
             return []
-        if self._n - self._tail_seen < int(self.opt.hold_s * RATE):
+        wait = self.opt.confirm_s if self._tail_provisional else self.opt.hold_s
+        if self._n - self._tail_seen < int(wait * RATE):
             return []
-        tail, self._tail = self._tail, []
+        tail, self._tail, self._tail_provisional = self._tail, [], False
         return self._emit([Sentence(tail)])
 
     def _emit(self, sentences: list[Sentence]) -> list[HeardSentence]:

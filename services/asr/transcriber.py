@@ -1,7 +1,7 @@
 """faster-whisper on one speech segment -> timed words (the only model code).
 
 ``WhisperTranscriber`` loads the CTranslate2 model named in the settings (see
-services.asr.models) when it is built, never at import. ``transcribe(clip, offset)``
+services.asr.models) when it is built, never at import. ``transcribe(clip, offset, prompt)``
 returns the words with absolute sample indices (``offset`` = index of the clip's
 first sample on the core's 16 kHz timeline). Segments Whisper itself marks as
 no-speech (``no_speech_prob`` high and ``avg_logprob`` low, Whisper's own rule) are
@@ -53,14 +53,14 @@ class WhisperTranscriber:
         t = np.arange(RATE // 2) / RATE
         self.transcribe((0.05 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), 0)
 
-    def transcribe(self, clip: np.ndarray, offset: int) -> Transcript:
+    def transcribe(self, clip: np.ndarray, offset: int, prompt: str | None = None) -> Transcript:
         import time
 
         t_start = time.perf_counter()
         segments, info = self._model.transcribe(
             np.asarray(clip, np.float32), language=self.language, beam_size=self.beam_size,
             word_timestamps=True, vad_filter=False, condition_on_previous_text=False,
-            temperature=0.0, without_timestamps=False)
+            temperature=0.0, without_timestamps=False, initial_prompt=prompt or None)
         words: list[Word] = []
         for seg in segments:
             if seg.no_speech_prob > self.no_speech_threshold and seg.avg_logprob < self.logprob_threshold:

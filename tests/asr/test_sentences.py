@@ -81,3 +81,10 @@ def test_empty_words_are_skipped_and_text_is_normalised():
     assert len(s) == 1 and s[0].text == "Hello, there."
     assert normalise_text("  a   b  ?") == "a b?"
     assert split_sentences([]) == []
+
+
+def test_a_lower_case_start_continues_a_sentence():
+    from services.asr.sentences import continues
+
+    assert continues(" ask not") and continues(' "and then')
+    assert not continues(" Ask") and not continues(" I") and not continues(" 42")

@@ -92,3 +92,22 @@ def test_overlapping_chunk_is_refused(tiny):
     with pytest.raises(ChunkRejected, match="overlaps"):
         c.feed(np.zeros(1600, np.float32), T0 + 0.02)
     assert c.feed(np.zeros(1600, np.float32), T0 + 0.1) == []
+
+
+def test_sentence_broken_by_a_pause_is_rebuilt_when_confirming(tiny, tmp_path):
+    """Whisper ends every clip with '.', so a mid-sentence pause splits the sentence in
+    streaming mode; with confirm_s (offline) the lower-case continuation is merged back."""
+    from tests.asr.conftest import espeak
+
+    a = espeak("I am going to gently press", tmp_path / "a.wav")
+    b = espeak("on your tummy now.", tmp_path / "b.wav")
+    gap = np.zeros(int(0.5 * R), np.float32)
+    x = np.concatenate([gap, a, gap, b, gap, gap])
+    merged = run_samples(core(tiny, speculate=False, confirm_s=2.0), x)
+    assert len(merged) == 1, [h.text for h in merged]
+    assert similarity(merged[0].text, "I am going to gently press on your tummy now.") >= 0.8
+    voiced = np.nonzero(np.abs(x) > 0.01)[0] / R
+    assert abs(merged[0].t0 - voiced[0]) < 0.25 and abs(merged[0].t1 - voiced[-1]) < 0.3
+    assert abs(len(merged[0].audio) - (merged[0].t1 - merged[0].t0) * R) <= 1
+    split = run_samples(core(tiny, speculate=False), x)
+    assert 1 <= len(split) <= 2
