@@ -16,7 +16,13 @@ by ``medgest motion check`` offline. Steps, in order:
 6. acceleration: segments around waypoints that accelerate too hard are stretched,
    with a uniform slow-down as the guaranteed last resort (a uniform scale k divides
    every discrete acceleration by k**2);
-7. a final check; a violation there is a bug and raises ``SafetyError``.
+7. corners whose velocity change needs more than one control period at amax get a
+   parabolic blend (sampled every ``blend_dt``), so the 50 Hz stream accelerates at
+   most amax; such a corner is cut by at most |dv| * tb / 8 instead of overshot;
+8. a final check; a violation there is a bug and raises ``SafetyError``.
+
+The player (services.motion.engine) adds one more guard on what it streams: an
+acceleration- and limit-aware tracker that follows a smooth plan exactly.
 """
 from __future__ import annotations
 
@@ -287,16 +293,20 @@ def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
     report["blend_in_s"] = main_start
     report["blend_out_s"] = float(out_t[-1]) - main_end
     bad = violations(out_t, q, limit_lower=cfg.lower - 1e-9, limit_upper=cfg.upper + 1e-9, vmax=VMAX,
-                     amax=cfg.amax * (1.0 + 1e-4))
+                     amax=cfg.amax * (1.0 + 1e-4), dt=cfg.blend_dt)
     if any(bad.values()):
         raise SafetyError(f"internal: output still violates limits {bad}")
     return SafeTrajectory(out_t, q, main_start, main_end, report)
 
 
 def violations(times: Any, angles: Any, limit_lower: np.ndarray = LOWER, limit_upper: np.ndarray = UPPER,
-               vmax: np.ndarray = VMAX, amax: np.ndarray | None = None) -> dict[str, int]:
+               vmax: np.ndarray = VMAX, amax: np.ndarray | None = None, dt: float = 0.02) -> dict[str, int]:
     """Counts of (frame, joint) positions outside the limits, and of (segment, joint)
-    velocities / (waypoint, joint) accelerations above them, over the finite parts."""
+    velocities / (waypoint, joint) accelerations above them, over the finite parts.
+
+    Acceleration at a waypoint is its velocity change over the mean of the two
+    segments, but never over less than one control period ``dt``: a trajectory is
+    streamed at 1/dt, so a step in velocity takes at least one tick."""
     t = np.asarray(times, dtype=float)
     a = np.asarray(angles, dtype=float)
     amax = VMAX * SafetyConfig().accel_per_s if amax is None else amax
@@ -316,7 +326,7 @@ def violations(times: Any, angles: Any, limit_lower: np.ndarray = LOWER, limit_u
         v = np.where(np.isnan(v), 0.0, v)
         out["velocity"] = int(np.count_nonzero(np.abs(v) > vmax))
         if len(d) >= 2:
-            span = (d[1:] + d[:-1]) / 2.0
+            span = np.maximum((d[1:] + d[:-1]) / 2.0, dt)
             with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
                 acc = np.abs(v[1:] - v[:-1]) / span[:, None]
             acc = np.where(np.isnan(acc), 0.0, acc)
