@@ -9,6 +9,14 @@ from pathlib import Path
 from common.cli import UsageError
 
 
+COMMANDS = {
+    "activate": "let the arbiter move the robot",
+    "deactivate": "stop gesturing, return to rest, stiffness off",
+    "estop": "emergency stop: halt at once (needs release, then activate)",
+    "release": "clear an emergency stop (the robot stays inactive until activate)",
+}
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("motion", help="the motion arbiter: safety stage, backends, simulated Pepper")
     acts = p.add_subparsers(dest="action", metavar="ACTION")
@@ -44,13 +52,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_service_args(g)
     g.set_defaults(func=_bridge)
 
-    m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
-    m.add_argument("command", choices=["activate", "deactivate", "estop", "release"])
-    m.add_argument("--reason", default="operator")
     from common.bus import add_transport_args
 
+    m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
+    m.add_argument("command", choices=COMMANDS)
+    m.add_argument("--reason", default="operator")
     add_transport_args(m)
     m.set_defaults(func=_command)
+    for name, text in COMMANDS.items():  # the same, one word: medgest motion estop
+        a = acts.add_parser(name, help=text)
+        a.add_argument("--reason", default="operator")
+        add_transport_args(a)
+        a.set_defaults(func=_command, command=name)
 
 
 def _safety_args(p: argparse.ArgumentParser) -> None:

@@ -94,3 +94,18 @@ def test_timeline_places_sent_trajectories_by_their_start():
     times, angles = timeline([m2, m1])
     assert times[0] == 0.0 and abs(times[-1] - 4.0) < 1e-9 and np.all(np.diff(times) > 0)
     assert angles.shape == (52, 12)
+
+
+def test_estop_command_reaches_the_arbiter(medgest, endpoint, capsys):
+    from common import keys
+    from common.bus import Bus, TransportConfig
+    from common.messages import MotionCommand
+    from tests.conftest import Collector
+
+    got = Collector()
+    with Bus(TransportConfig(listen=[endpoint]), "motion") as arbiter:
+        arbiter.subscribe(keys.MOTION_COMMAND, MotionCommand, got)
+        assert medgest(["motion", "estop", "--connect", endpoint, "--reason", "test"]) == 0
+        (cmd,) = got.wait_for(1, 10)
+    assert cmd.command == "estop" and cmd.reason == "test"
+    assert "sent estop" in capsys.readouterr().out
