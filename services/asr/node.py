@@ -30,8 +30,8 @@ Rejects (logged, counted in bus.counters['rejected'], the service keeps running)
         Silence and noise without speech publish nothing.
 Settings  services.asr.config.Settings (table [asr]): model=tiny.en, device=cpu,
         compute_type=int8, beam_size=1, vad=silero, min_silence_s=0.3, pause_s=0.12,
-        hold_s=0.8, max_segment_s=20, speculate=true, ... (`medgest asr run --help`,
-        each field documented in config.py).
+        hold_s=0.8, confirm_s=0 (no wait for sentences that end in "."), max_segment_s=20,
+        speculate=true, ... (each field documented in services/asr/config.py).
 The model loads in ``run()`` (never at import), from disk only. When no audio has come
 for ``idle_flush_s`` the sentence in progress is finished (the source stopped).
 """
@@ -139,7 +139,8 @@ class AsrNode:
             s = st.core.stats
             info[robot] = {"audio_s": round(s.audio_s, 2), "segments": s.segments, "sentences": s.sentences,
                            "transcribe_s": round(s.transcribe_s, 2), "speculations": s.speculations,
-                           "speculations_used": s.speculations_used, "clock_gaps": s.gaps}
+                           "speculations_used": s.speculations_used,
+                           "speculations_skipped": s.speculations_skipped, "clock_gaps": s.gaps}
         return info
 
     def loop(self, stop: threading.Event) -> None:

@@ -101,6 +101,7 @@ class StreamStats:
     transcribe_s: float = 0.0
     speculations: int = 0
     speculations_used: int = 0
+    speculations_skipped: int = 0
     gaps: int = 0
     extra: dict = field(default_factory=dict)
 
@@ -126,6 +127,7 @@ class StreamingASR:
         self._tail_provisional = False  #: the tail ends with "." but may go on (confirm_s)
         self._language = ""
         self._spec: _Spec | None = None
+        self._running: Future | None = None  #: the last speculative transcription submitted
         self._pool = ThreadPoolExecutor(1, thread_name_prefix="asr-spec") if options.speculate else None
 
     # -- clock ------------------------------------------------------------------
@@ -205,9 +207,13 @@ class StreamingASR:
     def _on_event(self, ev: VadEvent) -> list[HeardSentence]:
         if ev.kind == "pause" and self._pool is not None:
             self._cancel_spec()
+            if self._running is not None and not self._running.done():
+                self.stats.speculations_skipped += 1  # behind: a wasted one still runs
+                return []
             s, e = self._clip_bounds(ev.start, ev.end)
             clip = self._buf[s - self._buf_start:e - self._buf_start].copy()
-            self._spec = _Spec(ev.start, ev.end, s, self._pool.submit(self.tr.transcribe, clip, s))
+            self._running = self._pool.submit(self.tr.transcribe, clip, s)
+            self._spec = _Spec(ev.start, ev.end, s, self._running)
             self.stats.speculations += 1
             return []
         if ev.kind == "resume":
