@@ -8,7 +8,7 @@ EXAM_ACTIONS = [
     "take a deep breath in", "take a big breath in and hold it", "breathe out slowly", "breathe in through your nose",
     "breathe out through your mouth", "breathe normally", "take some nice deep breaths", "hold your breath",
     "breathe in and out quite deeply", "lie back on the bed", "lie flat on your back", "lie down on the couch",
-    "sit up straight", "sit forward a little", "sit on the edge of the bed", "stand up", "stand with your feet together",
+    "sit up straight", "sit forward a little", "sit on the side of the bed", "stand up", "stand with your feet together",
     "stand up nice and tall", "raise your right arm", "lift your left arm above your head", "raise both arms out to the side",
     "lift your leg off the bed", "lift your right leg up straight", "push against my hand", "push your foot down against my hand",
     "pull me towards you", "pull your knee up to your chest", "squeeze my fingers", "squeeze my hands as tight as you can",

@@ -70,3 +70,41 @@ TREAT_FRAMES_C = [
     "i want you to get {x} done before you leave", "call me if {s} gets any worse", "come back in two weeks after {x}",
     "if {s} comes back, i want you to call the office", "try to keep the {b} moving gently",
 ]
+
+# -- round three: longer, messier NEITHER talk and preambles -------------------
+PREAMBLES = ["okay thank you for explaining all that", "right, that's really helpful", "okay, great, thanks",
+             "so, um, from what you've said", "alright, i've got all that written down", "okay, lovely",
+             "that's fine, no problem", "okay so, just to recap a little", "right, thanks for bearing with me",
+             "good, okay", "alright then, moving on", "okay, i hear you", "sure, that makes sense"]
+SUMMARIES = ["so just to summarise, you've had {s} {t} and it's getting worse",
+             "so you've been taking the {m} and it hasn't really helped", "okay, so you live with your partner",
+             "so {s} started {t}, and you've also noticed {s2}", "and you said {s} is worse {t}",
+             "so no history of {d} in the family", "right, so you've never had {x} before",
+             "okay, so you work from home mostly", "so you stopped the {m} about a week ago"]
+TRANSITIONS = ["let's talk about your medications", "okay, moving on to your family history", "now a few questions about {s}",
+               "let's go back to {s} for a second", "okay, i'm just going to write that down", "let me just make a note of that",
+               "i'll just type that into the system", "so the next thing i want to ask about is {s}",
+               "let's turn to your social history", "okay, so now some general questions"]
+FINDINGS = ["on exam, there's some tenderness over the {b}", "your {b} has a full range of movement",
+            "there's no swelling around the {b}", "the {b} looks a bit red and warm", "your pulse is regular",
+            "your lungs sound clear on both sides", "there's a soft murmur but nothing new", "reflexes are normal",
+            "your tummy is soft and not tender", "i can feel a small lump in the {b}", "no rash that i can see",
+            "the {b} is tender when i press on it", "sensation is normal in both feet"]
+SOFT_PLANS = ["if it doesn't get better, we can try {x}", "we might think about the {m} later on",
+              "we could look at {x} if things don't settle", "there's the option of {x} down the line",
+              "the physio can help with your {b}", "we'll see how you go with the {m}", "we can review it in a month",
+              "hopefully the {m} will help with {s}", "i'll leave the {m} as it is for now",
+              "you can get the {m} over the counter", "you can always ring us if you're worried",
+              "some people do find {x} helpful", "we may need to increase the {m} at some point"]
+EXAM_NARRATED = ["and {a}, and does that hurt?", "{a} for me, does that bother you?", "go ahead and {a}, any pain there?",
+                 "now {a}, and tell me if it's sore", "i'm going to hold your {b}, and i want you to {a}",
+                 "okay i'll press here, {a}", "{a}, okay, and now relax", "just {a} while i check your {b}"]
+PARENT_DIRECTIVES = ["give him half a teaspoon of the syrup at night", "make sure she drinks plenty of fluids",
+                     "keep him off school until the rash settles", "bring her back if the fever goes up again",
+                     "sit him up when he's coughing", "give her the drops twice a day", "put the cream on his knees",
+                     "keep an eye on his temperature tonight"]
+CONSENT_EXTRA = ["if you're fine with it, i would like to {p}", "so if that's alright, i'd like to {p}",
+                 "okay if we carry on and {p}?", "are you comfortable with me going ahead?",
+                 "i'd like to {p}, would that be all right with you?", "before i {p}, is that okay?",
+                 "i'm going to need to {p}, are you okay with that?", "so what i'd like to do, if you agree, is {p}",
+                 "thanks, so with your okay, i'll {p} now", "if you're alright with it, i'll {p}"]

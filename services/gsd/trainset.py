@@ -50,7 +50,7 @@ CONSENT_FRAMES = [
     "i'd like to {p}, is that alright?", "would it be okay if i {p} now?", "so, may i {p}?", "do you give me permission to {p}?",
     "is it fine if i {p}?", "are you alright with me {pg}?", "i'm going to {p} if that's alright with you.",
     "with your permission, i'd like to {p}.", "would you be okay with me {pg}?", "i was hoping to {p}, if that's alright?",
-    "are you happy for us to {p}?", "shall i go ahead and {p}?", "would you like me to {p}?",
+    "are you happy for us to {p}?", "shall i now {p}?", "would you like me to {p}?",
 ]
 CONSENT_NOUN_FRAMES = [
     "are you happy to go ahead with {n}?", "are you okay to have {n}?", "do you agree to {n}?", "do you consent to {n}?",
@@ -202,7 +202,7 @@ def _composed(rng: random.Random, n_neither: int = 1400, n_instruction: int = 45
     def fill(frame: str) -> str:
         return frame.format(s=rng.choice(PC.SYMPTOMS), t=rng.choice(PC.TIMES), b=rng.choice(PC.BODY),
                             m=rng.choice(PC.MEDS), x=rng.choice(PC.TESTS), d=rng.choice(PC.CONDITIONS_DX),
-                            dose=rng.choice(PC.DOSES), f=rng.choice(PC.FREQS))
+                            dose=rng.choice(PC.DOSES), f=rng.choice(PC.FREQS), s2=rng.choice(PC.SYMPTOMS))
     out = []
     for _ in range(n_neither):
         r = rng.random()
@@ -214,7 +214,39 @@ def _composed(rng: random.Random, n_neither: int = 1400, n_instruction: int = 45
             out.append((fill(rng.choice(PC.PLAN_FRAMES)) + rng.choice([".", ".", " next.", " today."]), "NEITHER"))
     for _ in range(n_instruction):
         out.append((fill(rng.choice(PC.TREAT_FRAMES_C)) + rng.choice([".", ".", ", okay.", " for me."]), "INSTRUCTION"))
-    return out
+    return out + _round_three(rng, fill)
+
+
+def _round_three(rng: random.Random, fill) -> list[tuple[str, str]]:
+    """Longer talk: summaries, transitions, findings, soft plans (NEITHER); narrated exam
+    directives and directions to a parent (INSTRUCTION); more consent forms."""
+    out = []
+    neither = PC.SUMMARIES + PC.TRANSITIONS + PC.FINDINGS + PC.SOFT_PLANS
+    for _ in range(700):
+        text = fill(rng.choice(neither))
+        out.append((text + rng.choice([".", ".", ", okay.", "?"]) if text[-1] != "?" else text, "NEITHER"))
+    for _ in range(160):
+        a = rng.choice(P.EXAM_ACTIONS)
+        out.append((rng.choice(PC.EXAM_NARRATED).format(a=a, b=rng.choice(PC.BODY)), "INSTRUCTION"))
+    out += [(s + ".", "INSTRUCTION") for s in PC.PARENT_DIRECTIVES for _ in range(2)]
+    for _ in range(160):
+        p = rng.choice(P.PROCEDURES + P.TALK_PROCEDURES)
+        text = rng.choice(PC.CONSENT_EXTRA).format(p=p)
+        out.append((text if text.endswith("?") else text + ".", "CONSENT"))
+    # preamble + main act: the label is the main act's (ASR often merges a lead-in)
+    combined = []
+    for text, label in out + [(x, lab) for x, lab in _samples(rng)]:
+        if rng.random() < 0.25:
+            combined.append((f"{rng.choice(PC.PREAMBLES)}, {text}", label))
+    return out + combined
+
+
+def _samples(rng: random.Random) -> list[tuple[str, str]]:
+    acts = [(f"{a}.", "INSTRUCTION") for a in rng.sample(P.EXAM_ACTIONS, 60)]
+    cons = [(f"{f.format(p=p, pg=gerund(p))}", "CONSENT")
+            for f, p in zip(rng.choices(CONSENT_FRAMES, k=60), rng.choices(P.PROCEDURES, k=60))]
+    neit = [(q, "NEITHER") for q in rng.sample(P.HISTORY_Q, 30)]
+    return acts + cons + neit
 
 
 def build(seed: int = 7, n_instruction: int = 1000, n_consent: int = 700, n_neither: int = 1500) -> list[tuple[str, str]]:
