@@ -277,7 +277,8 @@ class StreamingASR:
     def _check_hold(self) -> list[HeardSentence]:
         if not self._tail or self.seg.in_speech:
             return []
-        wait = self.opt.confirm_s if self._tail_provisional else self.opt.hold_s
+        # an unfinished sentence waits at least as long as a finished-looking one
+        wait = self.opt.confirm_s if self._tail_provisional else max(self.opt.hold_s, self.opt.confirm_s)
         if self._n - self._tail_seen < int(wait * RATE):
             return []
         tail, self._tail, self._tail_provisional = self._tail, [], False
