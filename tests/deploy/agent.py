@@ -9,9 +9,10 @@ can play a host inside a network namespace. Commands (``op``):
   series {stream, n, period, start}  publish n messages, one per period (a thread)
   raw {stream, hex}              publish bytes as they are
   matched {stream, robot, timeout}  wait for a subscriber of that key
+  alive {timeout}               the services alive on the bus, per robot
   counters / links / quit
 Events (``ev``): ready, error, recv {stream, id}, recv_plain {stream}, sent {stream, i}, series_done,
-matched {ok}, counters {counters}, links {routers, peers}.
+matched {ok}, alive {robots}, counters {counters}, links {routers, peers}.
 """
 from __future__ import annotations
 
@@ -52,11 +53,23 @@ def ident(msg) -> str | int:
     return getattr(msg, "utterance_id", None) or getattr(msg, "seq", None) or getattr(msg, "command", "")
 
 
+def details(msg) -> dict:
+    """What a test may want beside the id: a label's act and backend, an outcome's status."""
+    if isinstance(msg, Label):
+        return {"label": msg.label.value, "backend": msg.backend}
+    if isinstance(msg, Outcome):
+        return {"status": msg.status, "reason": msg.reason, "source": msg.source}
+    if isinstance(msg, Utterance):
+        return {"seq": msg.seq, "text": msg.text}
+    return {}
+
+
 def handle(bus: Bus, cmd: dict, robot: str) -> bool:
     op = cmd["op"]
     if op == "sub":
         stream = cmd["stream"]
-        bus.subscribe(stream, MODELS[stream], lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m)),
+        bus.subscribe(stream, MODELS[stream],
+                      lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m), **details(m)),
                       robot=cmd.get("robot"))
     elif op == "sub_plain":  # a plain zenoh subscriber beside the Bus's: no history, no recovery
         stream = cmd["stream"]
@@ -83,6 +96,10 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
             time.sleep(0.01)
         emit(ev="matched", ok=bool(pub.matching_status.matching))
         pub.undeclare()
+    elif op == "alive":
+        from common.tools import alive_services
+
+        emit(ev="alive", robots=alive_services(bus, cmd.get("timeout", 1.0)))
     elif op == "counters":
         emit(ev="counters", counters=bus.snapshot())
     elif op == "links":

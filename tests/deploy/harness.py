@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 from typing import Any, Callable
 
@@ -32,6 +33,7 @@ class Agent:
                 ev = json.loads(line)
             except json.JSONDecodeError:
                 continue
+            ev["_t"] = time.monotonic()  # when the test saw it
             with self._cv:
                 self.events.append(ev)
                 self._cv.notify_all()
