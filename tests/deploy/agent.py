@@ -10,9 +10,10 @@ can play a host inside a network namespace. Commands (``op``):
   raw {stream, hex}              publish bytes as they are
   matched {stream, robot, timeout}  wait for a subscriber of that key
   alive {timeout}               the services alive on the bus, per robot
+  announce / presence {services} declare this agent's token / report services coming and going
   counters / links / quit
 Events (``ev``): ready, error, recv {stream, id}, recv_plain {stream}, sent {stream, i}, series_done,
-matched {ok}, alive {robots}, counters {counters}, links {routers, peers}.
+matched {ok}, alive {robots}, announced, presence {service, up}, counters {counters}, links {routers, peers}.
 """
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ MODELS = {keys.UTTERANCE: Utterance, keys.LABEL: Label, keys.MIMIC_TRAJECTORY: T
           keys.SGEN_TRAJECTORY: Trajectory, keys.MOTION_COMMAND: MotionCommand, keys.AUDIO: AudioChunk,
           keys.CAMERA: CameraFrame, keys.MOTION_OUTCOME: Outcome}
 _out = threading.Lock()
+_presence = None  #: kept alive while the agent runs
 
 
 def emit(**ev) -> None:
@@ -100,6 +102,15 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
         from common.tools import alive_services
 
         emit(ev="alive", robots=alive_services(bus, cmd.get("timeout", 1.0)))
+    elif op == "announce":
+        bus.announce()
+        emit(ev="announced")
+    elif op == "presence":  # report when the named services come and go
+        from common.presence import Presence
+
+        global _presence
+        _presence = Presence(bus, cmd["services"], on_change=lambda svc, up: emit(ev="presence", service=svc,
+                                                                                  up=up)).start()
     elif op == "counters":
         emit(ev="counters", counters=bus.snapshot())
     elif op == "links":

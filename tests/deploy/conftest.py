@@ -18,6 +18,7 @@ MAKE_CERTS = REPO / "deploy" / "make-certs.sh"
 #: the site used by the tests: names as in deploy/hosts/, plus a credentialed stranger
 SITE_ACL = {
     "robot-pepper1": AclHost(role="robot", robots=["pepper1"]),
+    "robot-pepper2": AclHost(role="robot", robots=["pepper2"]),
     "gpu-pc": AclHost(role="gpu"),
 }
 
@@ -30,9 +31,9 @@ def make_certs(out: Path, *hosts: str, ca_cn: str = "medgest site CA") -> Path:
 
 @pytest.fixture(scope="session")
 def certs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Site CA + router (127.0.0.1 and the netns addresses), robot-pepper1, gpu-pc, intruder."""
+    """Site CA + router (127.0.0.1 and the netns addresses), two robot hosts, gpu-pc, intruder."""
     return make_certs(tmp_path_factory.mktemp("certs"), "router:127.0.0.1,10.77.1.1,10.77.2.1,10.77.3.1",
-                      "robot-pepper1", "gpu-pc", "intruder")
+                      "robot-pepper1", "robot-pepper2", "gpu-pc", "intruder")
 
 
 @pytest.fixture(scope="session")

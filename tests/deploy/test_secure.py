@@ -157,6 +157,28 @@ def test_acl_keeps_a_robot_host_to_its_own_robot(site):
     assert [u.robot for u in got.items] == ["pepper1"]
 
 
+def test_one_gpu_pc_serves_two_robots_that_cannot_read_each_other(site):
+    r1 = site.host("robot-pepper1", "asr", robot="pepper1")
+    r2 = site.host("robot-pepper2", "asr", robot="pepper2")
+    gpu = site.host("gpu-pc", "gsd", robot="*")
+    heard, l1, l2, spy = Collector(), Collector(), Collector(), Collector()
+    gpu.subscribe(keys.UTTERANCE, Utterance, heard, robot="*")
+    r1.subscribe(keys.LABEL, Label, l1)
+    r2.subscribe(keys.LABEL, Label, l2)
+    r2.subscribe(keys.UTTERANCE, Utterance, spy, robot="pepper1")  # a robot host reading another's
+    wait_matched(r1, keys.key("pepper1", keys.UTTERANCE))
+    wait_matched(r2, keys.key("pepper2", keys.UTTERANCE))
+    r1.publish(keys.UTTERANCE, h.utterance(1, robot="pepper1"))
+    r2.publish(keys.UTTERANCE, h.utterance(2, robot="pepper2"))
+    assert sorted(u.robot for u in heard.wait_for(2)) == ["pepper1", "pepper2"]
+    for u in heard.items:  # the classifier answers each robot on its own key
+        gpu.publish(keys.LABEL, h.label(u.utterance_id, robot=u.robot))
+    assert [m.robot for m in l1.wait_for(1)] == ["pepper1"]
+    assert [m.robot for m in l2.wait_for(1)] == ["pepper2"]
+    time.sleep(ABSENCE_S)
+    assert spy.items == [] and len(l1.items) == 1 and len(l2.items) == 1
+
+
 def test_malformed_payloads_from_a_credentialed_peer_are_rejected_and_counted(site):
     robot = site.host("robot-pepper1", "motion")
     gpu = site.host("gpu-pc", "sgen", robot="*")
