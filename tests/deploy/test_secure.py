@@ -114,6 +114,22 @@ def test_acl_denies_a_credentialed_stranger_everything(site):
     assert not [m for m in heard.items if isinstance(m, (Utterance, AudioChunk)) and m.seq != 99]
 
 
+def test_a_stranger_cannot_pull_the_history_either(site):
+    """The publisher's cache answers a late joiner with the right role, not a stranger."""
+    robot = site.host("robot-pepper1", "asr")
+    first = Collector()
+    site.host("gpu-pc", "gsd", robot="*").subscribe(keys.UTTERANCE, Utterance, first, robot="*")
+    wait_matched(robot, keys.key("pepper1", keys.UTTERANCE))
+    robot.publish(keys.UTTERANCE, h.utterance(7))
+    assert first.wait_for(1)  # now it is in the cache
+    stolen, late = Collector(), Collector()
+    site.host("intruder", "x", robot="*").subscribe(keys.UTTERANCE, Utterance, stolen, robot="*")
+    site.host("gpu-pc", "gsd", robot="*").subscribe(keys.UTTERANCE, Utterance, late, robot="*")
+    assert [u.utterance_id for u in late.wait_for(1)] == ["pepper1-u0007"]
+    time.sleep(ABSENCE_S)
+    assert stolen.items == []
+
+
 def test_acl_keeps_the_gpu_pc_to_its_role(site):
     """gpu-pc may read sentences and publish labels and sgen trajectories, but not
     publish mimic trajectories or motion commands, nor read audio or camera frames."""
