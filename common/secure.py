@@ -180,22 +180,29 @@ def acl_json(hosts: dict[str, AclHost]) -> dict[str, Any]:
             "subjects": subjects, "policies": policies}
 
 
+class _ConfigError(Exception):
+    """A host file that cannot be used; one line."""
+
+
 def _load_transport(path: str, table: str):
-    from common.bus import transport_from_args
-    from common.settings import SettingsError, read_host_file
+    from pydantic import ValidationError
+
+    from common.bus import TransportConfig, transport_from_args
+    from common.settings import SettingsError, describe_error, read_host_file
 
     try:
         data = read_host_file(path)
-        if table == "auto":
-            table = "router" if "router" in data else "transport"
-        base = data.get(table)
-        if not isinstance(base, dict):
-            raise SystemExit(f"secure: {path} has no [{table}] table")
-        return transport_from_args(argparse.Namespace(settings=path), base)
     except SettingsError as exc:
-        raise SystemExit(f"secure: {exc}") from None
-    except ValueError as exc:  # pydantic ValidationError
-        raise SystemExit(f"secure: {path}: {str(exc).splitlines()[-1].strip()}") from None
+        raise _ConfigError(str(exc)) from None
+    if table == "auto":
+        table = "router" if "router" in data else "transport"
+    base = data.get(table)
+    if not isinstance(base, dict):
+        raise _ConfigError(f"{path} has no [{table}] table")
+    try:
+        return transport_from_args(argparse.Namespace(settings=path), base)
+    except ValidationError as exc:
+        raise _ConfigError(f"{path}: {describe_error(TransportConfig, exc, table)}") from None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -215,10 +222,14 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name}: {r.doc}\n  publish:   {', '.join(r.publish) or '-'}\n"
                   f"  subscribe: {', '.join(r.subscribe) or '-'}")
         return 0
-    t = _load_transport(args.file, args.table)
+    try:
+        t = _load_transport(args.file, args.table)
+        if args.cmd == "acl" and not t.acl:
+            raise _ConfigError(f"{args.file} has no acl table ([router.acl])")
+    except _ConfigError as exc:
+        print(f"secure: {exc}", file=sys.stderr)
+        return 2
     if args.cmd == "acl":
-        if not t.acl:
-            raise SystemExit(f"secure: {args.file} has no acl table ([router.acl])")
         print(json.dumps(acl_json(t.acl), indent=2))
     else:
         from common.bus import zenoh_config

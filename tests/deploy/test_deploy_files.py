@@ -100,6 +100,14 @@ def test_run_service_refuses_bad_arguments_in_one_line(argv, message):
     assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
+def test_a_router_without_its_certificates_says_so_in_one_line(tmp_path):
+    shutil.copytree(HOSTS, tmp_path / "hosts")  # no certs/ beside it
+    r = subprocess.run([str(REPO / "deploy" / "run-service.sh"), "router", "--host-config",
+                        str(tmp_path / "hosts" / "router.toml")], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "ca.crt does not exist" in r.stderr and "make-certs" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
 def test_systemd_units_render_for_a_host(tmp_path):
     r = subprocess.run([str(REPO / "deploy" / "systemd" / "install.sh"), "--host-config", str(HOSTS / "gpu.toml"),
                         "--dest", str(tmp_path), "--no-enable"], capture_output=True, text=True)
