@@ -59,10 +59,12 @@ def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.
 
 def publish_file(bus: Bus, path: str | Path, robot: str, start_at: float | None = None,
                  realtime: bool = True, chunk_ms: int = 100, tail_silence_s: float = 0.0,
-                 stop: threading.Event | None = None, wait_s: float = 5.0) -> dict:
-    """Publish a file's audio; returns {"chunks", "duration_s", "start", "end"}."""
+                 stop: threading.Event | None = None, wait_s: float = 5.0,
+                 samples: np.ndarray | None = None) -> dict:
+    """Publish a file's audio (``samples``: already decoded by load_file); returns
+    {"chunks", "duration_s", "start", "end"}."""
     stop = stop or threading.Event()
-    x = load_file(path)  # AudioFileError before anything is published
+    x = load_file(path) if samples is None else samples  # AudioFileError before anything is published
     if not wait_for_subscriber(bus, robot, wait_s, stop):
         log.warning("no subscriber for %s after %.1f s; publishing anyway", keys.key(robot, keys.AUDIO), wait_s)
     start = time.time() if start_at is None else float(start_at)

@@ -44,11 +44,12 @@ def _publish(args: argparse.Namespace) -> int:
         raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
     if transport.robot == "*":
         raise UsageError("--robot must name one robot to publish for")
+    samples = None
     if args.file is not None:
         from services.asr.audio import load_file
 
         try:
-            load_file(args.file)  # fail with one line before joining the bus
+            samples = load_file(args.file)  # fail with one line before joining the bus
         except AudioFileError as exc:
             raise UsageError(str(exc)) from None
     stop = threading.Event()
@@ -61,7 +62,7 @@ def _publish(args: argparse.Namespace) -> int:
                 print(f"published {n} microphone chunks")
             else:
                 r = publish_file(bus, args.file, transport.robot, args.start_at, not args.no_realtime,
-                                 args.chunk_ms, args.tail_silence, stop, args.wait)
+                                 args.chunk_ms, args.tail_silence, stop, args.wait, samples)
                 print(json.dumps(r))
     except (AudioFileError, MicUnavailable) as exc:
         raise UsageError(str(exc)) from None
