@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import subprocess
 import sys
@@ -40,7 +41,8 @@ def main() -> int:
     ap.add_argument("--transcripts", default="/work/shared/data/transcripts")
     ap.add_argument("--plots", default=None, help="folder for confusion-matrix PNGs")
     args = ap.parse_args()
-    results: dict = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine()},
+    results: dict = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),
+                                 "cores": os.cpu_count(), "loadavg_before": os.getloadavg()},
                      "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
         for split in args.splits.split(","):
@@ -53,6 +55,9 @@ def main() -> int:
                 r = json.loads(out.read_text())
                 r.update(split=split, input=f"eval_refs.tsv[{split}]")
                 results["runs"].append(r)
+    results["machine"]["loadavg_after"] = os.getloadavg()
+    print(f"load average before/after: {results['machine']['loadavg_before'][0]:.2f} / "
+          f"{results['machine']['loadavg_after'][0]:.2f} on {os.cpu_count()} cores (latency rises with other load)")
     print(f"{'backend':10s} {'split':5s} " + " ".join(f"{k:>18s}" for k in KEYS))
     for r in results["runs"]:
         cells = [f"{r[k]:18.3f}" if isinstance(r[k], float) else f"{r[k]:18d}" for k in KEYS]
