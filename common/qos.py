@@ -12,8 +12,11 @@ gaps from the sequence numbers and fetches what it missed. So a restarted servic
 or one whose link dropped past the session lease, catches up on what it missed
 (at least once: a consumer that restarts may see a sample it already handled, and
 must ignore an utterance id it has seen); a gap that cannot be filled is counted
-as ``missed.<stream>``. Motion commands deliberately keep no history: a restarted
-arbiter must never act on an old ``activate``.
+as ``missed.<stream>``. How far back a restarted subscriber reaches is set per
+stream: two minutes of sentences (a classifier that was down labels them all), but
+only 20 s of labels and trajectories (a restarted arbiter must not replay a minute
+of gestures). Motion commands keep no history at all: a restarted arbiter must
+never act on an old ``activate``.
 """
 from __future__ import annotations
 
@@ -44,20 +47,23 @@ class QoS:
 
 
 _RELIABLE = QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA)
-#: sentences and what follows from them: kept for a restarting consumer (2 min)
-_RECOVERABLE = QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA, history=64, max_age_s=120.0)
+#: sentences and outcomes: a restarted classifier or generator catches up on 2 minutes
+_CATCH_UP = QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA, history=64, max_age_s=120.0)
+#: what the arbiter turns into motion: a restarted arbiter is offered only the last
+#: 20 s (an older gesture is no use, and must not replay a minute of them)
+_FRESH = QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA, history=16, max_age_s=20.0)
 
 QOS: dict[str, QoS] = {
     keys.CAMERA: QoS(zenoh.CongestionControl.DROP, zenoh.Priority.DATA_LOW, queue=2),
     keys.AUDIO: QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA_HIGH, queue=1024),
-    keys.UTTERANCE: _RECOVERABLE,
-    keys.LABEL: _RECOVERABLE,
-    keys.MIMIC_TRAJECTORY: _RECOVERABLE,
-    keys.SGEN_TRAJECTORY: _RECOVERABLE,
+    keys.UTTERANCE: _CATCH_UP,
+    keys.LABEL: _FRESH,
+    keys.MIMIC_TRAJECTORY: _FRESH,
+    keys.SGEN_TRAJECTORY: _FRESH,
     keys.MOTION_COMMAND: QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.REAL_TIME, express=True),
     keys.MOTION_STATE: QoS(zenoh.CongestionControl.DROP, zenoh.Priority.DATA_LOW, queue=8),
     keys.MOTION_SENT: QoS(zenoh.CongestionControl.BLOCK, zenoh.Priority.DATA_LOW),
-    keys.MOTION_OUTCOME: _RECOVERABLE,
+    keys.MOTION_OUTCOME: _CATCH_UP,
 }
 
 

@@ -14,6 +14,10 @@ def test_the_reliable_streams_are_recoverable_and_commands_are_not():
         assert qos_for(s).recoverable, s
     assert not qos_for(keys.MOTION_COMMAND).recoverable
     assert not qos_for(keys.CAMERA).recoverable
+    # a classifier that was down catches up on minutes of sentences, while a restarted
+    # arbiter is offered only recent gestures
+    assert qos_for(keys.UTTERANCE).max_age_s >= 60
+    assert all(qos_for(s).max_age_s <= 30 for s in (keys.LABEL, keys.MIMIC_TRAJECTORY, keys.SGEN_TRAJECTORY))
 
 
 def _restart_consumer(make_consumer, producer: Bus, robot_sub: str) -> list[str]:
