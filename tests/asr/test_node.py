@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from common import keys
-from common.codec import encode
-from common.messages import AudioChunk, Utterance
+from common.codec import decode, encode
+from common.messages import AudioChunk, ServiceState, Utterance
 from services.asr.audio import StreamResampler, to_int16
 from services.asr.bridge import publish_file
 from services.asr.config import Settings
@@ -40,6 +40,9 @@ def test_chunks_in_utterances_out_and_bad_chunks_rejected(bus_pair, collector, c
     worker = threading.Thread(target=run, args=(settings, a, stop), daemon=True)
     worker.start()
     b.subscribe(keys.UTTERANCE, Utterance, collector)
+    states: list[ServiceState] = []
+    b.subscribe_raw(keys.state_key("pepper1", a.service), lambda smp: states.append(
+        decode(smp.payload.to_bytes(), ServiceState)))
     try:
         wait_matched(b, keys.key("pepper1", keys.AUDIO), timeout=30)
         # three bad ones first: undecodable bytes, NaN floats, a clipped block
@@ -54,6 +57,10 @@ def test_chunks_in_utterances_out_and_bad_chunks_rejected(bus_pair, collector, c
         for chunk in sent:
             b.publish(keys.AUDIO, chunk)
         got = collector.wait_for(5, timeout=60)
+        deadline = time.monotonic() + 5  # a state published after the fifth sentence
+        while time.monotonic() < deadline and not (
+                states and states[-1].counters.get("published.asr/utterance", 0) >= 5):
+            stop.wait(0.05)
     finally:
         stop.set()
         worker.join(timeout=10)
@@ -67,6 +74,9 @@ def test_chunks_in_utterances_out_and_bad_chunks_rejected(bus_pair, collector, c
         assert u.sample_rate == 16000 and u.audio.dtype == np.int16
         assert abs(len(u.audio) - (u.t1 - u.t0) * 16000) <= 2
         assert u.model == "tiny.en" and u.language == "en" and 0 <= u.confidence <= 1
+    last = states[-1]
+    assert last.service == a.service and last.counters.get("rejected") == 3 and "clipped" in last.last_reject
+    assert last.info["model"] == "tiny.en" and last.info["pepper1"]["segments"] >= 5
     counters = a.snapshot()
     assert counters["rejected.audio/chunk"] == 3
     assert counters["published.asr/utterance"] == 5
