@@ -121,3 +121,12 @@ def test_systemd_units_render_for_a_host(tmp_path):
         v = subprocess.run(["systemd-analyze", "verify", "--man=no", str(tmp_path / "medgest-router.service"),
                             str(tmp_path / "medgest@gsd.service")], capture_output=True, text=True, timeout=60)
         assert v.returncode == 0, v.stderr
+
+
+def test_netns_says_why_it_cannot_run(monkeypatch):
+    from common import netns
+
+    monkeypatch.setattr(netns.os, "geteuid", lambda: 1000)
+    assert netns.unavailable() == "network namespaces need root"
+    monkeypatch.setattr(netns.shutil, "which", lambda _name: None)
+    assert "iproute2" in netns.unavailable()
