@@ -25,13 +25,15 @@ import time
 
 from common import keys
 from common.bus import Bus, add_transport_args, transport_from_args
-from common.messages import AudioChunk, CameraFrame, Label, MotionCommand, Outcome, Trajectory, Utterance
+from common.messages import (AudioChunk, CameraFrame, Label, MotionCommand, MotionState, Outcome, Trajectory,
+                             Utterance)
 from common.settings import add_settings_args, read_host_file
 from tests.deploy import helpers as h
 
 MODELS = {keys.UTTERANCE: Utterance, keys.LABEL: Label, keys.MIMIC_TRAJECTORY: Trajectory,
           keys.SGEN_TRAJECTORY: Trajectory, keys.MOTION_COMMAND: MotionCommand, keys.AUDIO: AudioChunk,
-          keys.CAMERA: CameraFrame, keys.MOTION_OUTCOME: Outcome}
+          keys.CAMERA: CameraFrame, keys.MOTION_OUTCOME: Outcome, keys.MOTION_STATE: MotionState,
+          keys.MOTION_SENT: Trajectory}
 _out = threading.Lock()
 _presence = None  #: kept alive while the agent runs
 
@@ -61,6 +63,8 @@ def details(msg) -> dict:
         return {"label": msg.label.value, "backend": msg.backend}
     if isinstance(msg, Outcome):
         return {"status": msg.status, "reason": msg.reason, "source": msg.source}
+    if isinstance(msg, MotionState):
+        return {"rejected": int(msg.counters.get("rejected", 0)), "executing": msg.executing}
     if isinstance(msg, Utterance):
         return {"seq": msg.seq, "text": msg.text}
     return {}

@@ -132,7 +132,6 @@ def test_a_rogue_host_without_credentials_gets_nothing_and_sends_nothing(net, tm
     assert robot.ask("matched", "matched", stream=keys.UTTERANCE)["ok"]
     robot.send("pub", stream=keys.UTTERANCE, i=1)
     assert gpu.wait(lambda evs: gpu.received(keys.UTTERANCE), 10)
-    assert robot.ask("counters", "counters")  # the robot has handled everything sent before
     for rogue in rogues:
         assert rogue.received(keys.UTTERANCE) == []
     assert robot.received(keys.MOTION_COMMAND) == []

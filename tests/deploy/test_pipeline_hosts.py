@@ -2,7 +2,9 @@
 gsd and sgen on the GPU PC, each host with its own router and the site router with
 TLS and access control between them, all started by deploy/run-service.sh in their
 own network namespaces. The classifier is killed mid-consultation and restarted:
-every utterance still gets its label, in order, and ends executed."""
+every utterance still gets its label, in order, and ends executed. Then the GPU PC,
+credentialed but buggy, sends malformed trajectories: the arbiter rejects and counts
+them, and nothing moves."""
 from __future__ import annotations
 
 import os
@@ -16,7 +18,9 @@ from pathlib import Path
 import pytest
 
 from common import keys
+from common.codec import encode
 from common.netns import Lan, unavailable
+from tests.deploy import helpers as h
 from tests.deploy.harness import REPO, SecureLan
 
 _why = unavailable()
@@ -67,7 +71,7 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
     logs = work / "logs"
     logs.mkdir()
     watch = net.agent("robot")
-    for stream in (keys.UTTERANCE, keys.LABEL, keys.MOTION_OUTCOME):
+    for stream in (keys.UTTERANCE, keys.LABEL, keys.MOTION_OUTCOME, keys.MOTION_SENT, keys.MOTION_STATE):
         watch.send("sub", stream=stream)
     motion_rec = work / "motion.jsonl"
     procs = {
@@ -128,5 +132,21 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
     assert all(outcomes[u]["status"] == "executed" for u in order), outcomes
     assert {outcomes[u]["source"] for u in order} & {"mimic", "sgen"}
     assert all(e["backend"] for e in labels)
+
+    # a credentialed but buggy GPU PC: malformed trajectories reach the arbiter, which
+    # rejects and counts each; a mimic trajectory is not its to send (dropped by the router)
+    def motion_rejected() -> int:
+        states = [e for e in watch.events if e.get("stream") == keys.MOTION_STATE and e["ev"] == "recv"]
+        return states[-1]["rejected"] if states else -1
+
+    base, n_sent = motion_rejected(), len(watch.received(keys.MOTION_SENT))
+    buggy = net.agent("gpu")
+    nan = encode(h.trajectory("pepper1-u0900", "sgen")).replace(b"\x00" * 8, b"\x00\x00\x00\x00\x00\x00\xf8\x7f", 1)
+    for payload in (b"\x93not a trajectory", encode(h.label("pepper1-u0900")), nan):
+        buggy.send("raw", stream=keys.SGEN_TRAJECTORY, hex=payload.hex())
+    buggy.send("pub", stream=keys.MIMIC_TRAJECTORY, i=901)
+    assert watch.wait(lambda evs: motion_rejected() >= base + 3, 20), (base, motion_rejected())
+    assert len(watch.received(keys.MOTION_SENT)) == n_sent  # nothing moved
+    assert motion_rejected() == base + 3
     for p in procs.values():
         net.lan.stop(p)
