@@ -71,3 +71,29 @@ def test_commands_are_never_replayed_to_a_restarted_arbiter(endpoint):
             cli.publish(keys.LABEL, h.label("u1"))
             assert labels.wait_for(1)
             assert again.items == []
+
+
+def test_a_router_restart_loses_nothing(endpoint):
+    """The services of a host reach its router on loopback: when it restarts they
+    reconnect by themselves, and what was published meanwhile is recovered."""
+    def router() -> Bus:
+        return Bus(TransportConfig(mode="router", listen=[endpoint]), "router").__enter__()
+
+    r = router()
+    got = Collector()
+    with Bus(TransportConfig(mode="client", connect=[endpoint]), "gsd") as gsd, \
+            Bus(TransportConfig(mode="client", connect=[endpoint]), "asr") as asr:
+        gsd.subscribe(keys.UTTERANCE, Utterance, got)
+        wait_matched(asr, keys.key("pepper1", keys.UTTERANCE))
+        asr.publish(keys.UTTERANCE, h.utterance(0))
+        assert got.wait_for(1)
+        r.close()
+        for i in range(1, 4):  # said while the router is down
+            asr.publish(keys.UTTERANCE, h.utterance(i))
+        r = router()
+        try:
+            wait_matched(asr, keys.key("pepper1", keys.UTTERANCE))
+            asr.publish(keys.UTTERANCE, h.utterance(4))
+            assert [u.seq for u in got.wait_for(5)] == [0, 1, 2, 3, 4]
+        finally:
+            r.close()
