@@ -31,12 +31,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from common.paths import shared_data
 from services.asr.audio import load_file  # noqa: E402
 from services.asr.config import Settings  # noqa: E402
 from services.asr.metrics import wer  # noqa: E402
 
 RATE = 16000
-JFK = ROOT.parent / "shared" / "data" / "audio" / "jfk.flac"
+JFK = shared_data("audio", "jfk.flac")
 #: our own clinician-style sentences (none from the shared transcripts)
 CLINIC = (
     "Is it okay if I listen to your chest?",
@@ -87,13 +88,13 @@ def offline(path: Path, settings: Settings, reference: str, transcriber) -> dict
 
 
 def streaming(path: Path, spans: list[tuple[float, float]], settings: Settings) -> dict:
+    import socket
+
     from common import keys
     from common.bus import Bus, TransportConfig
     from common.messages import Utterance
     from services.asr.bridge import publish_file
     from services.asr.node import run
-
-    import socket
 
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -145,9 +146,8 @@ def main() -> int:
     import logging
 
     logging.basicConfig(level=logging.WARNING)
-    from services.asr.transcriber import WhisperTranscriber
-
     from common.settings import load_settings
+    from services.asr.transcriber import WhisperTranscriber
 
     base = load_settings(Settings, "asr", None, [f"model={json.dumps(args.model)}", *args.overrides], env={})
     if args.models_dir:

@@ -25,6 +25,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from common.paths import shared_data
+
 KEYS = ("n", "accuracy", "weighted_precision", "weighted_f1", "macro_f1", "unknown", "latency_ms_p50",
         "latency_ms_p95", "peak_rss_mb")
 
@@ -38,7 +40,7 @@ def main() -> int:
     ap.add_argument("--out", default="gsd_bench.json")
     ap.add_argument("--backends", default="embedded,rules", help="comma-separated (embedded, rules, ollama, cascade)")
     ap.add_argument("--splits", default="test,dev,all", help="comma-separated: test, dev, all")
-    ap.add_argument("--transcripts", default="/work/shared/data/transcripts")
+    ap.add_argument("--transcripts", default=str(shared_data("transcripts")))
     ap.add_argument("--plots", default=None, help="folder for confusion-matrix PNGs")
     args = ap.parse_args()
     results: dict = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),

@@ -21,9 +21,11 @@ from pathlib import Path
 
 import numpy as np
 
+from common.paths import shared_data
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-VIDEO = Path("/work/shared/data/video")
+VIDEO = shared_data("video")
 
 
 def load_frames(path: Path, width: int | None = None) -> tuple[list[np.ndarray], float]:

@@ -24,6 +24,7 @@ import soundfile as sf
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from common.joints import VMAX, within_limits  # noqa: E402
+from common.paths import shared_data
 from services.sgen.bvh import read_bvh  # noqa: E402
 from services.sgen.embedded import generate  # noqa: E402
 from services.sgen.metrics import report  # noqa: E402
@@ -44,7 +45,7 @@ SENTENCES = [
     "She painted the fence white and the door a bright shade of green.",
     "There is a small bakery on the corner that sells wonderful almond cake.",
 ]
-BVH_DIR = Path("/work/shared/data/bvh")
+BVH_DIR = shared_data("bvh")
 
 
 def speak(text: str, wav: Path, speed: int) -> tuple[np.ndarray, int]:

@@ -16,12 +16,11 @@ import os
 import signal
 import socket
 import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
 
-from common import keys
+from common.paths import shared_dir
 
 log = logging.getLogger(__name__)
 SERVICES = ("motion", "mimic", "sgen", "gsd", "asr")
@@ -31,7 +30,7 @@ REPO = Path(__file__).resolve().parent.parent
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="run the whole pipeline on one machine on a sample consultation")
     p.add_argument("--out", default="demo-out", help="output folder (default ./demo-out)")
-    p.add_argument("--shared", default=os.environ.get("MEDGEST_SHARED", str(REPO.parent / "shared")),
+    p.add_argument("--shared", default=str(shared_dir()),
                    help="the shared data folder (default ../shared, or $MEDGEST_SHARED)")
     p.add_argument("--video", default=None, help="camera clip (default shared raise_arm_thumbs_up.mp4)")
     p.add_argument("--sentences", default=None, metavar="TSV",
@@ -99,7 +98,12 @@ def _wait(pred, timeout: float, step: float = 0.1, abort=None) -> bool:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     from common.cli import UsageError
-    from common.consultation import ConsultationError, build_track, load_lines, load_own_lines
+    from common.consultation import (
+        ConsultationError,
+        build_track,
+        load_lines,
+        load_own_lines,
+    )
     from common.logs import setup_logging
 
     setup_logging(None, "demo")

@@ -62,8 +62,9 @@ def alive_services(bus: Bus, timeout: float = 1.5, robot: str = keys.ANY_ROBOT) 
 
 
 def _transport(args: argparse.Namespace):
-    from common.cli import UsageError
     from pydantic import ValidationError
+
+    from common.cli import UsageError
 
     try:
         return transport_from_args(args)
@@ -147,7 +148,7 @@ def cmd_router(args: argparse.Namespace) -> int:
     t = _transport(args)
     stop = threading.Event()
     install_stop_handlers(stop)
-    with Bus(t, "router") as bus:
+    with Bus(t, "router"):
         log.info("router up, listening on %s", ", ".join(t.listen) or "zenoh defaults")
         stop.wait()
     return 0

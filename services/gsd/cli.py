@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from common.cli import UsageError
+from common.paths import shared_data
 from common.service import add_service_args
 
 BACKEND_NAMES = ("embedded", "rules", "ollama", "cascade")
@@ -44,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     s = acts.add_parser("eval-set", help="materialise the hand-labelled evaluation set from the transcripts")
     s.add_argument("--out", required=True, help="TSV to write (text<TAB>label); keep it out of git")
-    s.add_argument("--transcripts", default="/work/shared/data/transcripts", help="shared transcripts folder")
+    s.add_argument("--transcripts", default=str(shared_data("transcripts")), help="shared transcripts folder")
     s.add_argument("--split", default="all", choices=("dev", "test", "all"),
                    help="dev (error analysis), test (held out), all (default)")
     s.set_defaults(func=_eval_set)

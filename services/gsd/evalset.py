@@ -7,10 +7,11 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from common.paths import shared_data
 from services.gsd.backend import LABELS
 
 REFS = Path(__file__).parent / "data" / "eval_refs.tsv"
-TRANSCRIPTS = Path("/work/shared/data/transcripts")
+TRANSCRIPTS = shared_data("transcripts")
 
 
 class EvalSetError(ValueError):

@@ -18,7 +18,19 @@ import numpy as np
 from common.joints import INDEX, LOWER, N_JOINTS, UPPER
 from common.pepper import arm_fk
 from common.pepper_ik import solve_arm
-from services.mimic.landmarks import ARM, HEAD, HIPS, L_EAR, L_HIP, L_SHOULDER, NOSE, R_EAR, R_HIP, R_SHOULDER, PoseObs
+from services.mimic.landmarks import (
+    ARM,
+    HEAD,
+    HIPS,
+    L_EAR,
+    L_HIP,
+    L_SHOULDER,
+    NOSE,
+    R_EAR,
+    R_HIP,
+    R_SHOULDER,
+    PoseObs,
+)
 
 GROUPS = {
     "head": (INDEX["HeadYaw"], INDEX["HeadPitch"]),

@@ -17,7 +17,15 @@ import math
 import numpy as np
 
 from common.joints import INDEX, LOWER, N_JOINTS, UPPER
-from services.mimic.landmarks import ARM, L_HIP, L_SHOULDER, NOSE, R_HIP, R_SHOULDER, PoseObs
+from services.mimic.landmarks import (
+    ARM,
+    L_HIP,
+    L_SHOULDER,
+    NOSE,
+    R_HIP,
+    R_SHOULDER,
+    PoseObs,
+)
 
 
 def _ratios(px: np.ndarray) -> dict[str, float]:

@@ -8,7 +8,6 @@ from pathlib import Path
 
 from common.cli import UsageError
 
-
 COMMANDS = {
     "activate": "let the arbiter move the robot",
     "deactivate": "stop gesturing, return to rest, stiffness off",

@@ -17,7 +17,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-
 from scipy.optimize import minimize
 
 from common.joints import INDEX, LOWER, N_JOINTS, REST_POSE, UPPER

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from common.joints import LOWER, UPPER, VMAX, REST_POSE, clamp
+from common.joints import LOWER, REST_POSE, UPPER, VMAX, clamp
 
 #: commanded speeds stay below this fraction of each joint's VMAX
 VMAX_FRACTION = 0.9

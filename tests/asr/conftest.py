@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from common.paths import shared_data
+
 RATE = 16000
-JFK = Path(__file__).resolve().parents[3] / "shared" / "data" / "audio" / "jfk.flac"
-if not JFK.is_file():
-    JFK = Path("/work/shared/data/audio/jfk.flac")
+JFK = shared_data("audio", "jfk.flac")
 
 #: our own clinician-style sentences (not from the shared transcripts)
 CLINIC = (

@@ -5,7 +5,14 @@ import numpy as np
 import pytest
 import soundfile as sf
 
-from services.asr.audio import AudioFileError, StreamResampler, check_chunk, load_file, resample, to_int16
+from services.asr.audio import (
+    AudioFileError,
+    StreamResampler,
+    check_chunk,
+    load_file,
+    resample,
+    to_int16,
+)
 from services.asr.bridge import file_blocks
 
 R = 16000

@@ -8,7 +8,14 @@ from hypothesis import strategies as st
 
 from common.codec import DecodeError, decode, encode
 from common.messages import (
-    AudioChunk, CameraFrame, Label, MotionState, Outcome, SpeechAct, Trajectory, Utterance,
+    AudioChunk,
+    CameraFrame,
+    Label,
+    MotionState,
+    Outcome,
+    SpeechAct,
+    Trajectory,
+    Utterance,
 )
 
 

@@ -25,8 +25,16 @@ import time
 
 from common import keys
 from common.bus import Bus, add_transport_args, transport_from_args
-from common.messages import (AudioChunk, CameraFrame, Label, MotionCommand, MotionState, Outcome, Trajectory,
-                             Utterance)
+from common.messages import (
+    AudioChunk,
+    CameraFrame,
+    Label,
+    MotionCommand,
+    MotionState,
+    Outcome,
+    Trajectory,
+    Utterance,
+)
 from common.settings import add_settings_args, read_host_file
 from tests.deploy import helpers as h
 

@@ -3,7 +3,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from common.messages import AudioChunk, CameraFrame, Label, MotionCommand, SpeechAct, Trajectory, Utterance
+from common.messages import (
+    AudioChunk,
+    CameraFrame,
+    Label,
+    MotionCommand,
+    SpeechAct,
+    Trajectory,
+    Utterance,
+)
 
 
 def utterance(i: int, robot: str = "pepper1") -> Utterance:

@@ -20,12 +20,13 @@ import pytest
 from common import keys
 from common.codec import encode
 from common.netns import Lan, unavailable
+from common.paths import shared_data
 from tests.deploy import helpers as h
 from tests.deploy.harness import REPO, SecureLan
 
 _why = unavailable()
 _missing = [s for s in ("asr", "gsd", "mimic", "sgen", "motion") if not (REPO / "services" / s / "node.py").is_file()]
-VIDEO = REPO.parent / "shared" / "data" / "video" / "raise_arm_thumbs_up.mp4"
+VIDEO = shared_data("video", "raise_arm_thumbs_up.mp4")
 pytestmark = [
     pytest.mark.netns, pytest.mark.slow,
     pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}"),

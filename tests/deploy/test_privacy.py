@@ -7,9 +7,10 @@ import subprocess
 
 import pytest
 
+from common.paths import shared_data
 from tests.deploy.conftest import REPO
 
-VIDEO = REPO.parent / "shared" / "data" / "video" / "raise_arm_thumbs_up.mp4"
+VIDEO = shared_data("video", "raise_arm_thumbs_up.mp4")
 
 
 @pytest.mark.slow

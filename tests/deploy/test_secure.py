@@ -11,7 +11,14 @@ from pydantic import ValidationError
 from common import keys
 from common.bus import Bus, TransportConfig, zenoh_config
 from common.codec import encode
-from common.messages import AudioChunk, CameraFrame, Label, MotionCommand, Trajectory, Utterance
+from common.messages import (
+    AudioChunk,
+    CameraFrame,
+    Label,
+    MotionCommand,
+    Trajectory,
+    Utterance,
+)
 from common.secure import ROLES, AclHost, acl_json
 from tests.conftest import Collector, wait_matched
 from tests.deploy import helpers as h

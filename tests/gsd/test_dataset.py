@@ -10,9 +10,10 @@ from pathlib import Path
 import pytest
 
 from common.cli import UsageError
+from common.paths import shared_data
 from services.gsd.dataset import DatasetError, find_media, resolve
 
-SHARED_AUDIO = Path("/work/shared/data/audio/jfk.flac")
+SHARED_AUDIO = shared_data("audio", "jfk.flac")
 
 
 def write_tsv(path: Path, rows: list[list[str]]) -> None:

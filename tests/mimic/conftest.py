@@ -5,7 +5,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-DATA = Path("/work/shared/data")
+from common.paths import shared_data
+
+DATA = shared_data()
 RAISE = DATA / "video" / "raise_arm_thumbs_up.mp4"
 DANCE = DATA / "video" / "dancing_man.mp4"
 SITTING = DATA / "images" / "sitting_woman.jpg"

@@ -3,8 +3,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from services.mimic.landmarks import (L_EAR, L_ELBOW, L_HIP, L_SHOULDER, L_WRIST, NOSE, R_EAR, R_ELBOW,
-                                      R_HIP, R_SHOULDER, R_WRIST, from_facing)
+from services.mimic.landmarks import (
+    L_EAR,
+    L_ELBOW,
+    L_HIP,
+    L_SHOULDER,
+    L_WRIST,
+    NOSE,
+    R_EAR,
+    R_ELBOW,
+    R_HIP,
+    R_SHOULDER,
+    R_WRIST,
+    from_facing,
+)
 
 DIRS = {
     "down": np.array([0.0, 0, -1]),

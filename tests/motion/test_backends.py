@@ -6,7 +6,12 @@ import pytest
 
 from common.joints import JOINT_NAMES, REST_POSE, SAFE_POSE
 from services.motion import backends
-from services.motion.backends.base import Backend, BackendError, BackendTimeout, call_with_deadline
+from services.motion.backends.base import (
+    Backend,
+    BackendError,
+    BackendTimeout,
+    call_with_deadline,
+)
 from services.motion.backends.record import read_record
 from services.motion.config import Settings
 from services.motion.controller import Controller

@@ -4,8 +4,15 @@ import numpy as np
 
 from common import keys
 from common.messages import AudioChunk, CameraFrame
-from services.motion.bridges import (RGB, ALAudioDeviceLike, ALVideoDeviceLike, AudioBridge, Bridge, BridgeSettings,
-                                     image_to_frame)
+from services.motion.bridges import (
+    RGB,
+    ALAudioDeviceLike,
+    ALVideoDeviceLike,
+    AudioBridge,
+    Bridge,
+    BridgeSettings,
+    image_to_frame,
+)
 from tests.conftest import Collector, wait_matched
 
 

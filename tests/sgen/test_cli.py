@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,9 +10,10 @@ import soundfile as sf
 from common import trajfile
 from common.cli import main
 from common.joints import within_limits
+from common.paths import shared_data
 from tests.sgen.bvhgen import bvh_text
 
-CMU = Path("/work/shared/data/bvh/cmu_141_16_wave_hello.bvh")
+CMU = shared_data("bvh", "cmu_141_16_wave_hello.bvh")
 X, Y, Z = np.eye(3)
 
 

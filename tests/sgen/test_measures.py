@@ -5,7 +5,13 @@ import numpy as np
 import pytest
 
 from common.joints import LOWER, REST_POSE, UPPER, VMAX
-from services.sgen.metrics import align_score, mean_abs_jerk, motion_beats, random_baseline, report
+from services.sgen.metrics import (
+    align_score,
+    mean_abs_jerk,
+    motion_beats,
+    random_baseline,
+    report,
+)
 from services.sgen.prosody import AudioError, analyse
 
 SR = 16000

@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 
 from common.joints import INDEX, VMAX, within_limits
+from common.paths import shared_data
 from common.pepper import angle_between_deg, arms_fk
 from services.sgen.bvh import BVHError, parse_bvh, read_bvh
 from services.sgen.retarget import RetargetOptions, retarget_motion
 from tests.sgen.bvhgen import bvh_text
 
-BVH_DIR = Path("/work/shared/data/bvh")
+BVH_DIR = shared_data("bvh")
 SHARED = sorted(glob.glob(str(BVH_DIR / "*.bvh")))
 EXPECTED_SKELETON = {"cmu": "cmu", "bandai": "bandai", "trinity": "trinity"}
 
