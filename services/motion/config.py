@@ -23,6 +23,10 @@ class Settings(BaseModel):
     max_queue: int = Field(8, ge=1, description="gestures waiting at most; the oldest is dropped beyond")
     max_duration_s: float = Field(120.0, gt=0, description="a gesture longer than this after the safety stage is rejected")
     heartbeat_timeout_s: float = Field(0.0, ge=0, description="> 0: deadman; while moving, some upstream message (label, trajectory, command) must arrive this often, else go to the safe pose")
+    watch_services: list[str] = Field(
+        default_factory=list,
+        description="services (e.g. [\"asr\", \"gsd\", \"mimic\", \"sgen\"]) whose liveliness the arbiter watches: "
+                    "once seen, losing one (crash, link cut past the lease) sends the robot to the safe pose until it is back")
     stiffness_idle_s: float = Field(1.0, ge=0, description="stiffness goes off this long after the robot stops moving")
     control_hz: float = Field(50.0, gt=0, le=200, description="control loop rate (ALMotion runs at 50 Hz)")
     margin: float = Field(0.02, ge=0, le=0.2, description="rad kept clear of every joint limit")

@@ -55,6 +55,10 @@ class Controller:
         with self.lock:
             return self.engine.on_trajectory(msg, self.clock())
 
+    def on_upstream(self, missing: list[str]) -> None:
+        with self.lock:
+            self.engine.on_upstream(missing, self.clock())
+
     def on_command(self, msg: MotionCommand) -> None:
         with self.lock:
             self.engine.on_command(msg.command, self.clock(), msg.reason)

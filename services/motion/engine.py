@@ -50,6 +50,7 @@ class Engine:
         self.connected = connected  #: jobs wait in the queue until the backend is connected
         self.estop = False
         self.fault: str | None = None
+        self.upstream_lost: str | None = None  #: watched services out of reach (None: all there)
         self.pose = np.clip(REST_POSE if pose is None else np.asarray(pose, float), cfg.safety.lower, cfg.safety.upper)
         self.stiff = False
         self.pending: dict[str, Pending] = {}
@@ -123,6 +124,21 @@ class Engine:
                 self._stop_all("deactivated", now, keep_pose=False)
         self._out.changed = True
 
+    def on_upstream(self, missing: list[str], now: float) -> None:
+        """Watched upstream services went out of reach (a link cut, a crash): drop
+        what is planned and go to the safe pose; when they are back, accept work again."""
+        lost = ", ".join(sorted(missing)) or None
+        if lost == self.upstream_lost:
+            return
+        was, self.upstream_lost = self.upstream_lost, lost
+        self._out.changed = True
+        if lost is None:
+            log.info("upstream back (%s): accepting gestures again", was)
+            return
+        self.counters["upstream_lost"] += 1
+        log.warning("upstream lost (%s): to the safe pose", lost)
+        self._stop_all(f"upstream lost: {lost}", now, keep_pose=not self.active, target=SAFE_POSE)
+
     def on_backend_fault(self, reason: str, now: float) -> None:
         if self.fault is None:
             log.error("backend fault: %s", reason)
@@ -175,8 +191,9 @@ class Engine:
 
     def _ready(self, job: Job, now: float) -> None:
         self._out.changed = True
-        if self.estop or not self.active or self.fault:
-            reason = "estop active" if self.estop else ("inactive" if not self.active else f"backend fault: {self.fault}")
+        if self.estop or not self.active or self.fault or self.upstream_lost:
+            reason = ("estop active" if self.estop else "inactive" if not self.active
+                      else f"backend fault: {self.fault}" if self.fault else f"upstream lost: {self.upstream_lost}")
             self._drop_label(job.label, job.source, reason)
             return
         if self.cfg.overlap == "preempt":

@@ -16,6 +16,9 @@ Writes:
 - ServiceState on medgest/<robot>/state/motion (StatePublisher)
 Settings: services/motion/config.py (backend, auto_activate, unknown_policy, join_timeout_s,
 overlap, blend_s, heartbeat_timeout_s, control_hz, margin, vel_scale, accel_per_s, ...).
+With ``watch_services`` set, losing one of them (seen once, then its liveliness gone:
+a crash or a link cut past the lease) drops what is planned and sends the robot to
+the safe pose; gestures are accepted again when it is back.
 Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts at
 once and needs ``release`` then ``activate``. A trajectory whose source does not match
 its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
@@ -30,6 +33,7 @@ import time
 from common import keys
 from common.bus import Bus
 from common.messages import Label, MotionCommand, MotionState, Trajectory
+from common.presence import Presence
 from common.service import StatePublisher
 from services.motion import backends
 from services.motion.config import Settings
@@ -45,6 +49,27 @@ def state_message(engine: Engine, backend: str, extra: dict[str, int]) -> Motion
     return MotionState(robot=engine.cfg.robot, active=engine.active, estop=engine.estop, backend=backend,
                        pose=engine.pose.copy(), executing=engine.executing, queued=engine.queued,
                        counters=counters, last_outcomes=list(engine.last_outcomes))
+
+
+def watch_upstream(bus: Bus, services: list[str], ctl: Controller) -> Presence | None:
+    """Tell the engine which watched services are missing -- only those seen once, so
+    starting the arbiter before the others is not a loss."""
+    if not services:
+        return None
+    seen: set[str] = set()
+    lock = threading.Lock()
+    presence: Presence
+
+    def changed(svc: str, up: bool) -> None:
+        with lock:
+            if up:
+                seen.add(svc)
+            missing = [s for s in presence.missing() if s in seen]
+        ctl.on_upstream(missing)
+
+    presence = Presence(bus, services, on_change=changed)
+    presence.start()
+    return presence
 
 
 def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
@@ -77,6 +102,7 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
                     "fault": engine.fault or "", "executing": engine.executing or "", **dict(engine.counters)}
 
     StatePublisher(bus, extra=extra).start(stop)
+    presence = watch_upstream(bus, settings.watch_services, ctl)
     threads = ctl.start(stop)
     period = 1.0 / settings.state_hz
     last_state = 0.0
@@ -102,6 +128,8 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
                 break
     finally:
         stop.set()
+        if presence is not None:
+            presence.close()
         for t in threads:
             t.join(timeout=5.0)
         # whatever the loop produced while stopping
