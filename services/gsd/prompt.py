@@ -41,7 +41,7 @@ EXAMPLES = (
      "A question about symptoms; it mentions a movement but asks the patient to do nothing."),
     ("Could you give me your date of birth and your home postcode?", "NEITHER",
      "A request for personal details, not an action or a permission."),
-    ("I'm going to listen to your heart now, then your back.", "NEITHER",
+    ("Next I'll listen to your heart, then your back.", "NEITHER",
      "The clinician states what they will do; no permission is asked."),
 )
 assert [c for _, c, _ in EXAMPLES].count("INSTRUCTION") == 4

@@ -13,7 +13,7 @@ from services.gsd import phrases_compose as PC
 INSTR_FRAMES = [
     "{a}.", "{a} for me.", "{a} for me, please.", "can you {a}?", "can you {a} for me?", "could you {a}, please?",
     "could you just {a} for me?", "would you {a} for me?", "will you {a} for me?", "i'd like you to {a}.",
-    "i want you to {a}.", "i need you to {a}.", "i'm going to get you to {a}.", "i'm just gonna get you to {a}.",
+    "i want you to {a}.", "i need you to {a}.", "i'm gonna get you to {a}.", "i'm just gonna get you to {a}.",
     "if you could {a}.", "if you could just {a} for me.", "if you can {a} for me, that's great.", "would you mind {g}?",
     "do you mind {g} for me?", "just {a}.", "now {a}.", "okay, now {a}.", "please {a}.", "go ahead and {a}.",
     "and {a} again.", "{a}, that's it.", "right, the thing i'd like you to do is {a}.", "what i want is for you to {a}.",

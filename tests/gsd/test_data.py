@@ -21,6 +21,11 @@ def words(text: str) -> list[str]:
     return re.findall(r"[a-z0-9']+", text.lower().replace(" '", "'").replace(" n't", "n't"))
 
 
+def letter_words(text: str) -> list[str]:
+    """Letters only, as the project's before-stop scan reads text ("i'm" is two words)."""
+    return re.sub(r"[^a-z ]", " ", text.lower()).split()
+
+
 def eight_grams(text: str) -> set[tuple[str, ...]]:
     w = words(text)
     return {tuple(w[i:i + 8]) for i in range(len(w) - 7)}
@@ -63,3 +68,20 @@ def test_eval_refs_are_references_only():
 def test_eval_set_materialises_from_the_transcripts():
     rows = materialise()
     assert len(rows) == len(read_refs()) and all(t for t, _ in rows)
+
+
+@needs_transcripts
+def test_no_committed_gsd_file_carries_a_transcript_opening():
+    """The before-stop scan's rule, over whole files (words run on across lines): no
+    transcript sentence's first eight words appear anywhere in what the classifier learns from."""
+    openings = set()
+    for p in TRANSCRIPTS.glob("*_sentences.txt"):
+        for line in p.read_text(encoding="utf-8").splitlines():
+            w = letter_words(line.partition("\t")[2])
+            if len(w) >= 8:
+                openings.add(tuple(w[:8]))
+    gsd = Path(__file__).parents[2] / "services" / "gsd"
+    for f in [TRAIN, *sorted(gsd.glob("*.py"))]:
+        w = letter_words(f.read_text(encoding="utf-8", errors="ignore"))
+        hits = {" ".join(w[i:i + 8]) for i in range(len(w) - 7) if tuple(w[i:i + 8]) in openings}
+        assert not hits, (f.name, sorted(hits)[:3])
