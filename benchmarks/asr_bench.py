@@ -87,7 +87,7 @@ def offline(path: Path, settings: Settings, reference: str, transcriber) -> dict
             "sentences": len(r["sentences"]), "segments": r["segments"], "text": [s["text"] for s in r["sentences"]]}
 
 
-def streaming(path: Path, spans: list[tuple[float, float]], settings: Settings) -> dict:
+def streaming(path: Path, spans: list[tuple[float, float]], settings: Settings, chunk_ms: int = 100) -> dict:
     import socket
 
     from common import keys
@@ -113,7 +113,7 @@ def streaming(path: Path, spans: list[tuple[float, float]], settings: Settings) 
         worker.start()
         b.subscribe(keys.UTTERANCE, Utterance, on_utt)
         start = time.time() + 1.0
-        publish_file(b, path, "pepper1", start_at=start, realtime=True, chunk_ms=100, tail_silence_s=1.0, wait_s=30)
+        publish_file(b, path, "pepper1", start_at=start, realtime=True, chunk_ms=chunk_ms, tail_silence_s=1.0, wait_s=30)
         deadline = time.time() + 5
         while time.time() < deadline and len(got) < len(spans):
             time.sleep(0.05)
@@ -140,6 +140,7 @@ def main() -> int:
     ap.add_argument("--out", default="asr_bench.json")
     ap.add_argument("--no-stream", action="store_true", help="skip the real-time streaming runs")
     ap.add_argument("--stream-only", action="store_true", help="only the streaming runs")
+    ap.add_argument("--chunk-ms", type=int, default=100, help="audio chunk length the bridge publishes")
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
                     help="an asr setting for every run (as `medgest asr run --set`)")
     args = ap.parse_args()
@@ -171,7 +172,7 @@ def main() -> int:
                       f"sentences={r['sentences']} (of {len(CLINIC) if name == 'clinic' else 1})")
         if not args.no_stream:
             for spec in (True, False):
-                r = streaming(clinic, spans, base.model_copy(update={"speculate": spec}))
+                r = streaming(clinic, spans, base.model_copy(update={"speculate": spec}), args.chunk_ms)
                 result["streaming"].append(r)
                 print(f"stream speculate={spec!s:5s} utterances={r['utterances']}/{r['expected']} latency "
                       f"mean={r['latency_mean_s']:.3f}s p50={r['latency_p50_s']:.3f}s max={r['latency_max_s']:.3f}s")

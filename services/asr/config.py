@@ -24,7 +24,7 @@ class Settings(BaseModel):
                                              "from faster-whisper) or energy (level over noise floor)")
     threshold: float = Field(0.5, gt=0.0, lt=1.0, description="speech probability that starts a segment")
     min_silence_s: float = Field(0.3, gt=0.0, le=5.0, description="silence that ends a segment")
-    pause_s: float = Field(0.12, gt=0.0, le=5.0, description="silence after which the segment is "
+    pause_s: float = Field(0.06, gt=0.0, le=5.0, description="silence after which the segment is "
                            "transcribed speculatively (and trailing audio kept per clip)")
     min_speech_s: float = Field(0.25, ge=0.0, le=5.0, description="shorter segments are ignored")
     max_segment_s: float = Field(20.0, ge=2.0, le=28.0, description="longer speech is cut at its quietest point")
