@@ -66,10 +66,13 @@ def _transport(args: argparse.Namespace):
 
     from common.cli import UsageError
 
+    from common.bus import TransportConfig
+    from common.settings import describe_error
+
     try:
         return transport_from_args(args)
     except ValidationError as exc:
-        raise UsageError(str(exc).splitlines()[-1].strip()) from None
+        raise UsageError(describe_error(TransportConfig, exc, "transport")) from None
 
 
 def cmd_status(args: argparse.Namespace) -> int:
