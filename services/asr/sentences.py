@@ -7,7 +7,8 @@ and work on the flat list of timed words:
 
 1. ``split_sentences`` cuts after every word that ends with terminal punctuation
    (``.``, ``?``, ``!``, also inside closing quotes), but not after a known
-   abbreviation ("Dr.", "e.g.") or a decimal number.
+   abbreviation ("Dr.", "e.g.") or a decimal number, nor after an ellipsis ("Can I...":
+   a speaker restarting, which the held piece joins to what follows).
 2. A run-on (longer than ``max_words`` words or ``max_s`` seconds) is cut again at
    its longest pause between words if that pause is at least ``min_gap_s``,
    otherwise after its most central comma, otherwise in the middle; recursively.
@@ -23,6 +24,7 @@ import re
 from dataclasses import dataclass, field
 
 _TERMINAL = re.compile(r"[.?!\u2026]+[\"'\u201d\u2019)\]]*$")
+_TRAILING_OFF = re.compile(r"(\.\.\.|\u2026)[\"'\u201d\u2019)\]]*$")
 _ABBREV = {
     "dr.", "mr.", "mrs.", "ms.", "prof.", "st.", "vs.", "etc.", "e.g.", "i.e.", "approx.",
     "no.", "mg.", "ml.", "jr.", "sr.", "a.m.", "p.m.",
@@ -82,6 +84,8 @@ def ends_sentence(word: str) -> bool:
     if w.lower() in _ABBREV:
         return False
     if re.fullmatch(r"\d+\.", w):  # "3." of "3.5" split by the tokenizer
+        return False
+    if _TRAILING_OFF.search(w):  # "Can I..." trails off: the sentence goes on after the pause
         return False
     return True
 

@@ -88,3 +88,12 @@ def test_a_lower_case_start_continues_a_sentence():
 
     assert continues(" ask not") and continues(' "and then')
     assert not continues(" Ask") and not continues(" I") and not continues(" 42")
+
+
+def test_a_speaker_restarting_after_an_ellipsis_stays_one_sentence():
+    assert not ends_sentence(" I...") and not ends_sentence(" I\u2026")
+    first = seq("Can I...", 0.0)
+    s = split_sentences(first)
+    assert len(s) == 1 and not s[0].is_complete()
+    merged = split_sentences(s[0].words + seq("can I check your name, please?", 1.5))
+    assert len(merged) == 1 and merged[0].text.endswith("please?") and merged[0].text.startswith("Can I")
