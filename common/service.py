@@ -9,6 +9,7 @@ A service provides ``Settings`` (a pydantic model) and ``run(settings, bus, stop
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import signal
 import sys
@@ -38,6 +39,26 @@ def add_service_args(parser: argparse.ArgumentParser) -> None:
     add_transport_args(parser)
     add_settings_args(parser)
     parser.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
+
+
+def add_service_parser(sub: argparse._SubParsersAction, name: str, help: str, run_help: str = "",
+                       description: str | None = None) -> argparse._SubParsersAction:
+    """``medgest <name>`` with its ``run`` action (the service: Settings from
+    services.<name>.config and run() from services.<name>.node, imported only when it
+    runs); returns the sub-actions so the service can add its own commands."""
+    p = sub.add_parser(name, help=help, description=description)
+    acts = p.add_subparsers(dest="action", metavar="ACTION")
+    acts.required = True
+    r = acts.add_parser("run", help=run_help or f"run the {name} service on the bus")
+    add_service_args(r)
+    r.set_defaults(func=lambda args: run_service(args, name))
+    return acts
+
+
+def run_service(args: argparse.Namespace, name: str) -> int:
+    config = importlib.import_module(f"services.{name}.config")
+    node = importlib.import_module(f"services.{name}.node")
+    return run_from_args(args, name, config.Settings, node.run)
 
 
 def build_parser(name: str, description: str) -> argparse.ArgumentParser:

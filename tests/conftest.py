@@ -65,3 +65,15 @@ def wait_matched(bus: Bus, key: str, timeout: float = 5.0) -> None:
             done.wait(0.01)
     finally:
         pub.undeclare()
+
+
+@pytest.fixture(autouse=True)
+def _isolated_logging():
+    """Commands run in-process call setup_logging(); give each test the root logger it found."""
+    import logging
+
+    root = logging.getLogger()
+    handlers, level = list(root.handlers), root.level
+    yield
+    root.handlers[:] = handlers
+    root.setLevel(level)

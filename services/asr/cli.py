@@ -14,14 +14,7 @@ from pathlib import Path
 from common.bus import add_transport_args, transport_from_args
 from common.cli import UsageError
 from common.logs import setup_logging
-from common.service import add_service_args, install_stop_handlers, run_from_args
-
-
-def _run(args: argparse.Namespace) -> int:
-    from services.asr.config import Settings
-    from services.asr.node import run
-
-    return run_from_args(args, "asr", Settings, run)
+from common.service import add_service_parser, install_stop_handlers
 
 
 def _publish(args: argparse.Namespace) -> int:
@@ -121,14 +114,9 @@ def _setup_models(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("asr", help="speech to sentences (faster-whisper, streaming)",
-                       description="speech to sentences: the asr service and its tools")
-    acts = p.add_subparsers(dest="action", metavar="ACTION")
-    acts.required = True
-
-    r = acts.add_parser("run", help="run the asr service (AudioChunk in, Utterance out)")
-    add_service_args(r)
-    r.set_defaults(func=_run)
+    acts = add_service_parser(sub, "asr", help="speech to sentences (faster-whisper, streaming)",
+                              description="speech to sentences: the asr service and its tools",
+                              run_help="run the asr service (AudioChunk in, Utterance out)")
 
     pub = acts.add_parser("publish", help="publish a file's (or the microphone's) audio as AudioChunks")
     pub.add_argument("file", nargs="?", default=None, help="wav/flac/mp3 or a video file")

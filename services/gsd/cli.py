@@ -10,19 +10,15 @@ from pathlib import Path
 
 from common.cli import UsageError
 from common.paths import shared_data
-from common.service import add_service_args
+from common.service import add_service_parser
 
 BACKEND_NAMES = ("embedded", "rules", "ollama", "cascade")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("gsd", help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER")
-    acts = p.add_subparsers(dest="action", metavar="ACTION")
-    acts.required = True
+    acts = add_service_parser(sub, "gsd", help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER",
+                              run_help="run the gsd service on the bus")
 
-    r = acts.add_parser("run", help="run the gsd service on the bus")
-    add_service_args(r)
-    r.set_defaults(func=_run)
 
     t = acts.add_parser("train", help="train the embedded backend's head on a text<TAB>label TSV")
     t.add_argument("--input", required=True, help="TSV with header text<TAB>label")
@@ -58,14 +54,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     from services.gsd.dataset_cli import register_dataset
 
     register_dataset(acts)
-
-
-def _run(args: argparse.Namespace) -> int:
-    from common.service import run_from_args
-    from services.gsd.config import Settings
-    from services.gsd.node import run
-
-    return run_from_args(args, "gsd", Settings, run)
 
 
 def _train(args: argparse.Namespace) -> int:

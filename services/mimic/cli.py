@@ -14,15 +14,12 @@ METHODS = ("world-3d", "reference-2d")
 
 def register(sub: argparse._SubParsersAction) -> None:
     from common.bus import add_transport_args
-    from common.service import add_service_args
+    from common.service import add_service_parser
 
-    p = sub.add_parser("mimic", help="re-enact the clinician's gesture from the camera (pose -> 12 Pepper angles)")
-    acts = p.add_subparsers(dest="action", metavar="ACTION")
-    acts.required = True
+    acts = add_service_parser(sub, "mimic",
+                              help="re-enact the clinician's gesture from the camera (pose -> 12 Pepper angles)",
+                              run_help="run the mimic service")
 
-    r = acts.add_parser("run", help="run the mimic service")
-    add_service_args(r)
-    r.set_defaults(func=_run)
 
     v = acts.add_parser("video", help="map a whole video file to a trajectory file (+ report, plot)")
     v.add_argument("file", metavar="FILE", help="video file")
@@ -50,14 +47,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--log-level", default=None)
     add_transport_args(c)
     c.set_defaults(func=_camera)
-
-
-def _run(args: argparse.Namespace) -> int:
-    from common.service import run_from_args
-    from services.mimic.config import Settings
-    from services.mimic.node import run
-
-    return run_from_args(args, "mimic", Settings, run)
 
 
 def _open(spec: str):

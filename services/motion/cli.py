@@ -17,15 +17,11 @@ COMMANDS = {
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("motion", help="the motion arbiter: safety stage, backends, simulated Pepper")
-    acts = p.add_subparsers(dest="action", metavar="ACTION")
-    acts.required = True
+    from common.service import add_service_args, add_service_parser
 
-    from common.service import add_service_args
+    acts = add_service_parser(sub, "motion", help="the motion arbiter: safety stage, backends, simulated Pepper",
+                              run_help="run the arbiter service")
 
-    r = acts.add_parser("run", help="run the arbiter service")
-    add_service_args(r)
-    r.set_defaults(func=_run)
 
     c = acts.add_parser("check", help="run the safety stage offline on a trajectory file")
     c.add_argument("traj", metavar="TRAJ.json")
@@ -69,14 +65,6 @@ def _safety_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--margin", type=float, default=0.02, help="rad kept clear of every limit (default 0.02)")
     p.add_argument("--vel-scale", type=float, default=0.9, help="fraction of max velocity used (default 0.9)")
     p.add_argument("--accel-per-s", type=float, default=5.0, help="max accel = vmax * this (default 5)")
-
-
-def _run(args: argparse.Namespace) -> int:
-    from common.service import run_from_args
-    from services.motion.config import Settings
-    from services.motion.node import run
-
-    return run_from_args(args, "motion", Settings, run)
 
 
 def _bridge(args: argparse.Namespace) -> int:

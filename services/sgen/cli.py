@@ -10,15 +10,11 @@ from common.cli import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from common.service import add_service_args
+    from common.service import add_service_parser
 
-    p = sub.add_parser("sgen", help="co-speech gestures: BVH retargeting, the embedded generator, measures")
-    acts = p.add_subparsers(dest="action", metavar="ACTION")
-    acts.required = True
+    acts = add_service_parser(sub, "sgen", help="co-speech gestures: BVH retargeting, the embedded generator, measures",
+                              run_help="run the sgen service")
 
-    r = acts.add_parser("run", help="run the sgen service")
-    add_service_args(r)
-    r.set_defaults(func=_run)
 
     t = acts.add_parser("retarget", help="retarget a BVH file (any humanoid skeleton) to Pepper's 12 joints")
     t.add_argument("file", metavar="FILE.bvh")
@@ -46,14 +42,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     rep.add_argument("--audio", metavar="WAV", help="the speech the trajectory goes with (for beat alignment)")
     rep.add_argument("--json", dest="json_out", metavar="OUT", help="also write the report here")
     rep.set_defaults(func=_report)
-
-
-def _run(args: argparse.Namespace) -> int:
-    from common.service import run_from_args
-    from services.sgen.config import Settings
-    from services.sgen.node import run
-
-    return run_from_args(args, "sgen", Settings, run)
 
 
 def _read_audio(path: str):
