@@ -38,17 +38,9 @@ from services.asr.metrics import wer  # noqa: E402
 
 RATE = 16000
 JFK = shared_data("audio", "jfk.flac")
-#: our own clinician-style sentences (none from the shared transcripts)
-CLINIC = (
-    "Is it okay if I listen to your chest?",
-    "Please take a deep breath in and hold it.",
-    "Do you have any pain when you cough?",
-    "I would like to check your blood pressure next.",
-    "Can you lift your right arm above your head?",
-    "Tell me where it hurts the most.",
-    "Could you roll up your sleeve for me, please?",
-    "Now slowly bend your knee towards your chest.",
-)
+#: our own clinician-style sentences (none from the shared transcripts), shared with tests/asr
+CLINIC = tuple(ln for ln in (ROOT / "tests" / "asr" / "clinic_sentences.txt").read_text().splitlines()
+               if ln.strip() and not ln.startswith("#"))
 
 
 def jfk_reference() -> str:

@@ -16,14 +16,17 @@ from common.paths import shared_data
 RATE = 16000
 JFK = shared_data("audio", "jfk.flac")
 
-#: our own clinician-style sentences (not from the shared transcripts)
-CLINIC = (
-    "Is it okay if I listen to your chest?",
-    "Please take a deep breath in and hold it.",
-    "Do you have any pain when you cough?",
-    "I would like to check your blood pressure next.",
-    "Can you lift your right arm above your head?",
-)
+OWN_SENTENCES = Path(__file__).with_name("clinic_sentences.txt")
+
+
+def own_sentences() -> tuple[str, ...]:
+    """Our own clinician-style sentences (none from the shared transcripts)."""
+    lines = OWN_SENTENCES.read_text().splitlines()
+    return tuple(ln for ln in lines if ln.strip() and not ln.startswith("#"))
+
+
+#: the first five, spoken by the tests
+CLINIC = own_sentences()[:5]
 
 
 def words(text: str) -> list[str]:

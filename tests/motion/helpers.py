@@ -25,3 +25,21 @@ def label(uid: str, act: str = "CONSENT", stamp: float | None = None, robot: str
 def traj(uid: str, source: str = "mimic", duration: float = 1.0, robot: str = "pepper1") -> Trajectory:
     t, a = gesture(duration)
     return Trajectory(robot=robot, utterance_id=uid, source=source, times=t, angles=a)
+
+
+def start_playing(backend, uid: str, duration: float = 3.0):
+    """A controller on ``backend`` playing a ``duration`` s gesture for ``uid``:
+    (engine, controller, outputs, stop event, threads). Stop with stop.set() + join."""
+    import threading
+
+    from services.motion.controller import Controller
+    from services.motion.engine import Engine, EngineConfig
+
+    outs: list = []
+    e = Engine(EngineConfig(), active=True)
+    ctl = Controller(e, backend, outs.append, reconnect_s=0.1)
+    stop = threading.Event()
+    threads = ctl.start(stop)
+    ctl.on_label(label(uid))
+    ctl.on_trajectory(traj(uid, duration=duration))
+    return e, ctl, outs, stop, threads

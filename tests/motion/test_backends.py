@@ -17,7 +17,7 @@ from services.motion.config import Settings
 from services.motion.controller import Controller
 from services.motion.engine import Engine, EngineConfig
 from services.motion.model import URDF_PATH, urdf_text
-from tests.motion.helpers import label, traj
+from tests.motion.helpers import label, start_playing, traj
 
 
 def test_committed_urdf_is_the_generated_one():
@@ -161,14 +161,8 @@ def test_hanging_connect_never_hangs_the_arbiter():
 
 def test_backend_that_stops_answering_faults_then_recovers_to_safe_pose():
     b = FlakyBackend()
-    outs = []
-    e = Engine(EngineConfig(), active=True)
-    ctl = Controller(e, b, outs.append, reconnect_s=0.1)
-    stop = threading.Event()
-    threads = ctl.start(stop)
+    e, ctl, outs, stop, threads = start_playing(b, "b1")
     try:
-        ctl.on_label(label("b1"))
-        ctl.on_trajectory(traj("b1", duration=3.0))
         assert _wait(lambda: len(b.sent) > 10)
         b.hang.set()
         t_fail = time.monotonic()

@@ -7,9 +7,7 @@ import pytest
 from common.joints import JOINT_NAMES, REST_POSE
 from services.motion.backends.base import BackendError, BackendTimeout
 from services.motion.backends.naoqi import ALMotionLike, NaoqiBackend
-from services.motion.controller import Controller
-from services.motion.engine import Engine, EngineConfig
-from tests.motion.helpers import label, traj
+from tests.motion.helpers import start_playing
 
 
 class FakeALMotion:
@@ -92,14 +90,8 @@ def test_real_qi_connection_refused_is_a_backend_error():
 def test_robot_that_stops_answering_faults_the_arbiter():
     fake = FakeALMotion()
     b = NaoqiBackend("tcp://robot:9559", call_timeout_s=0.1, factory=lambda url: (fake, None))
-    outs = []
-    e = Engine(EngineConfig(), active=True)
-    ctl = Controller(e, b, outs.append, reconnect_s=0.1)
-    stop = threading.Event()
-    threads = ctl.start(stop)
+    e, ctl, outs, stop, threads = start_playing(b, "r1")
     try:
-        ctl.on_label(label("r1"))
-        ctl.on_trajectory(traj("r1", duration=3.0))
         end = time.monotonic() + 5
         while time.monotonic() < end and sum(c[0] == "setAngles" for c in fake.calls) < 10:
             stop.wait(0.01)
