@@ -58,7 +58,7 @@ class StreamOptions:
     """Knobs of the core (services.asr.config.Settings carries them with docs)."""
 
     min_silence_s: float = 0.3
-    pause_s: float = 0.06
+    pause_s: float = 0.12
     threshold: float = 0.5
     min_speech_s: float = 0.25
     max_segment_s: float = 20.0
