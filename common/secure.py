@@ -93,11 +93,14 @@ ROLES: dict[str, Role] = {
         subscribe=(keys.AUDIO, keys.CAMERA, keys.UTTERANCE, keys.LABEL, keys.MIMIC_TRAJECTORY,
                    keys.SGEN_TRAJECTORY, keys.MOTION_COMMAND, *_MOTION_OUT),
         doc="robot host: audio/camera bridge, asr, mimic, motion, operator commands"),
-    # the GPU PC: the classifier and the gesture generator (utterances carry their audio)
+    # the GPU PC: the classifier and the gesture generator (utterances carry their audio);
+    # an external generator (services/sgen/HANDOFF.md), on this host or another GPU host
+    # of this role, answers sgen with BVH text on sgen/bvh/<utterance id>
     "gpu": Role(
-        publish=(keys.LABEL, keys.SGEN_TRAJECTORY),
-        subscribe=(keys.UTTERANCE, keys.LABEL, keys.MOTION_OUTCOME),
-        doc="GPU PC: gsd and sgen; reads sentences, never raw audio or camera"),
+        publish=(keys.LABEL, keys.SGEN_TRAJECTORY, keys.SGEN_BVH),
+        subscribe=(keys.UTTERANCE, keys.LABEL, keys.SGEN_BVH, keys.MOTION_OUTCOME),
+        doc="GPU PC: gsd, sgen and an external gesture generator's BVH; reads sentences, never raw audio "
+            "or camera"),
     # a dashboard: how motions ended, nothing clinical
     "monitor": Role(
         publish=(),
@@ -137,8 +140,13 @@ class AclHost(BaseModel):
         return [keys.check_robot(r, allow_any=True) for r in v]
 
 
+#: streams whose samples live below the stream's key (medgest/<robot>/sgen/bvh/<utterance id>)
+_KEYED = frozenset({keys.SGEN_BVH})
+
+
 def _keys_for(robots: list[str], streams: tuple[str, ...], any_robot: bool = False) -> list[str]:
-    """Keys of ``streams`` for ``robots`` and their advanced pub/sub side keys. With
+    """Keys of ``streams`` for ``robots`` and their advanced pub/sub side keys (for a
+    stream keyed by utterance, everything below its key). With
     ``any_robot`` also the ``*`` forms: a rule only applies to keys it includes, so
     the subscription of a service for every robot (``medgest/*/...``) must be listed
     as such to be announced to a robot host's publisher."""
@@ -146,7 +154,7 @@ def _keys_for(robots: list[str], streams: tuple[str, ...], any_robot: bool = Fal
     for r in ([*robots, keys.ANY_ROBOT] if any_robot and keys.ANY_ROBOT not in robots else robots):
         for s in streams:
             k = keys.key(r, s)
-            out += [k, f"{k}/@adv/**"]
+            out += [f"{k}/**"] if s in _KEYED else [k, f"{k}/@adv/**"]
     return out
 
 

@@ -202,6 +202,37 @@ def test_one_gpu_pc_serves_two_robots_that_cannot_read_each_other(site):
     assert spy.items == [] and len(l1.items) == 1 and len(l2.items) == 1
 
 
+def test_an_external_generator_on_a_gpu_host_answers_sgen_with_bvh_and_nobody_else_can(site):
+    """sgen/bvh/<id> (HANDOFF.md): a GPU-role host may put BVH text for sgen, which
+    listens with its own key expression for every robot; a robot host may neither put
+    one nor read them, and a stranger gets nothing."""
+    from services.sgen.node import bvh_key
+
+    sgen = site.host("gpu-pc", "sgen", robot="*")
+    generator = site.host("gpu-pc", "generator", robot="*")
+    robot = site.host("robot-pepper1", "motion")
+    intruder = site.host("intruder", "x")
+    got, robot_heard, intruder_heard = Collector(), Collector(), Collector()
+    sgen.subscribe_raw(bvh_key("*"), got)
+    robot.subscribe_raw(bvh_key("pepper1"), robot_heard)
+    intruder.subscribe_raw(bvh_key("*"), intruder_heard)
+    wait_matched(generator, bvh_key("pepper1", "pepper1-u0001"))
+    robot.session.put(bvh_key("pepper1", "pepper1-u0002"), b"HIERARCHY from the robot host")
+    intruder.session.put(bvh_key("pepper1", "pepper1-u0003"), b"HIERARCHY from a stranger")
+    generator.session.put(bvh_key("pepper1", "pepper1-u0001"), b"HIERARCHY\nROOT Hips")
+    generator.session.put(bvh_key("pepper2", "pepper2-u0001"), b"HIERARCHY\nROOT Hips")
+    assert sorted(str(s.key_expr) for s in got.wait_for(2)) == [bvh_key("pepper1", "pepper1-u0001"),
+                                                                 bvh_key("pepper2", "pepper2-u0001")]
+    time.sleep(ABSENCE_S)
+    assert len(got.items) == 2
+    # each hears only its own put, delivered inside its own session
+    assert [str(s.key_expr) for s in robot_heard.items] == [bvh_key("pepper1", "pepper1-u0002")]
+    assert [str(s.key_expr) for s in intruder_heard.items] == [bvh_key("pepper1", "pepper1-u0003")]
+    rules = {r["id"]: r for r in acl_json({"gpu-pc": AclHost(role="gpu")})["rules"]}
+    assert "medgest/*/sgen/bvh/**" in rules["gpu-pc/pub-in"]["key_exprs"]
+    assert keys.SGEN_BVH not in ROLES["robot"].publish + ROLES["robot"].subscribe + ROLES["monitor"].subscribe
+
+
 def test_malformed_payloads_from_a_credentialed_peer_are_rejected_and_counted(site):
     robot = site.host("robot-pepper1", "motion")
     gpu = site.host("gpu-pc", "sgen", robot="*")
