@@ -18,12 +18,14 @@ class EvalSetError(ValueError):
     """Missing transcripts or a reference that no longer resolves; one line."""
 
 
-SPLITS = ("dev", "test", "all")
+#: dev: error analysis while building; test: held out, only ever scored; random: a uniform random
+#: sample of sentences of 4-40 words at the corpora's real class balance (seen while building, like dev)
+PARTS = ("dev", "test", "random")
+SPLITS = PARTS + ("all",)
 
 
 def read_refs(path: str | Path = REFS, split: str = "all") -> list[tuple[str, str, str]]:
-    """(file, id, label) of the references in ``split``: dev (for error analysis while
-    building), test (held out: only ever scored), or all."""
+    """(file, id, label) of the references in ``split`` (one of SPLITS)."""
     if split not in SPLITS:
         raise EvalSetError(f"split {split!r} is not one of {', '.join(SPLITS)}")
     path = Path(path)
@@ -36,8 +38,8 @@ def read_refs(path: str | Path = REFS, split: str = "all") -> list[tuple[str, st
         raise EvalSetError(f"{path}: header must be file<TAB>id<TAB>label<TAB>split")
     out = []
     for i, row in enumerate(rows[1:], start=2):
-        if len(row) != 4 or row[2] not in LABELS or row[3] not in ("dev", "test"):
-            raise EvalSetError(f"{path}:{i}: need file<TAB>id<TAB>{'|'.join(LABELS)}<TAB>dev|test")
+        if len(row) != 4 or row[2] not in LABELS or row[3] not in PARTS:
+            raise EvalSetError(f"{path}:{i}: need file<TAB>id<TAB>{'|'.join(LABELS)}<TAB>{'|'.join(PARTS)}")
         if split in ("all", row[3]):
             out.append((row[0], row[1], row[2]))
     return out
