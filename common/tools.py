@@ -1,4 +1,10 @@
-"""Bus tools: ``medgest status``, ``record``, ``replay`` and ``router``."""
+"""Bus tools: ``medgest status``, ``record``, ``replay`` and ``router``.
+
+Each takes the transport flags of every service and ``--settings FILE``, a host file
+of deploy/hosts/: status, record and replay join the bus as that host's services do
+(its ``[transport]`` table), the router runs as that host's router (its ``[router]``
+table: endpoints, TLS, access control, lease). Flags override the file.
+"""
 from __future__ import annotations
 
 import argparse
@@ -16,23 +22,30 @@ from common.service import install_stop_handlers
 log = logging.getLogger(__name__)
 
 
+def _add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
+    add_transport_args(p)
+    p.add_argument("--settings", default=None, metavar="FILE",
+                   help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("status", help="list the medgest services alive on the bus, per robot")
-    add_transport_args(p)
+    _add_bus_args(p)
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--timeout", type=float, default=1.5, help="seconds to wait for answers")
     p.set_defaults(func=cmd_status)
 
     p = sub.add_parser("record", help="record bus traffic into an MCAP file")
-    add_transport_args(p)
+    _add_bus_args(p)
     p.add_argument("--out", required=True, help="output .mcap file")
     p.add_argument("keyexprs", nargs="*", default=None, metavar="KEYEXPR",
-                   help="key expressions to record (default medgest/**)")
+                   help="key expressions to record (default: every stream and service state of --robot, "
+                        "'*' for every robot; what a site router's ACL lets this host read)")
     p.add_argument("--duration", type=float, default=None, help="stop after S seconds (default: on signal)")
     p.set_defaults(func=cmd_record)
 
     p = sub.add_parser("replay", help="publish an MCAP recording back with its original timing")
-    add_transport_args(p)
+    _add_bus_args(p)
     p.add_argument("file", help=".mcap file made by medgest record")
     p.add_argument("--speed", type=float, default=1.0, help="time factor (2 = twice as fast, 0 = no waits)")
     p.add_argument("--topic", action="append", default=None, help="only this key (repeatable)")
@@ -41,7 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("router", help="run a zenoh router (Python-hosted) for a LAN")
-    add_transport_args(p)
+    _add_bus_args(p, "router")
     p.set_defaults(func=cmd_router)
 
 
@@ -61,18 +74,38 @@ def alive_services(bus: Bus, timeout: float = 1.5, robot: str = keys.ANY_ROBOT) 
     return out
 
 
-def _transport(args: argparse.Namespace):
+def record_keys(robot: str) -> list[str]:
+    """What ``medgest record`` records by default: one key expression per stream of
+    ``robot`` ("*": every robot) and the service states. A site router's access
+    control matches each against the host's role, so the host records every stream
+    it may read; a single medgest/** would match no rule and be denied as a whole."""
+    out = [keys.key(robot, s) for s in keys.STREAMS if s != keys.SGEN_BVH]
+    return [*out, f"{keys.key(robot, keys.SGEN_BVH)}/*", keys.state_key(robot, "*")]
+
+
+def _transport(args: argparse.Namespace, table: str = "transport"):
+    """The transport of a tool: its ``table`` of ``--settings`` (if given), then flags."""
     from pydantic import ValidationError
 
-    from common.cli import UsageError
-
     from common.bus import TransportConfig
-    from common.settings import describe_error
+    from common.cli import UsageError
+    from common.settings import SettingsError, describe_error, read_host_file
 
+    settings = getattr(args, "settings", None)
     try:
-        return transport_from_args(args)
+        base = read_host_file(settings).get(table)
+    except SettingsError as exc:
+        raise UsageError(str(exc)) from None
+    if settings is not None and base is None and table == "router":
+        raise UsageError(f"{settings} has no [router] table (this host's router: deploy/hosts/)")
+    if base is not None and not isinstance(base, dict):
+        raise UsageError(f"[{table}] in {settings} must be a table")
+    if table == "router":
+        base = {"mode": "router", **(base or {})}
+    try:
+        return transport_from_args(args, base)
     except ValidationError as exc:
-        raise UsageError(describe_error(TransportConfig, exc, "transport")) from None
+        raise UsageError(describe_error(TransportConfig, exc, table)) from None
 
 
 def cmd_status(args: argparse.Namespace) -> int:
@@ -98,7 +131,7 @@ def cmd_record(args: argparse.Namespace) -> int:
 
     setup_logging(None, "record")
     t = _transport(args)
-    exprs = args.keyexprs or [f"{keys.PREFIX}/**"]
+    exprs = args.keyexprs or record_keys(t.robot)
     stop = threading.Event()
     install_stop_handlers(stop)
     try:
@@ -146,12 +179,12 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 def cmd_router(args: argparse.Namespace) -> int:
     setup_logging(None, "router")
-    if args.mode is None:
-        args.mode = "router"
-    t = _transport(args)
+    t = _transport(args, "router")
     stop = threading.Event()
     install_stop_handlers(stop)
     with Bus(t, "router"):
-        log.info("router up, listening on %s", ", ".join(t.listen) or "zenoh defaults")
+        log.info("router up, listening on %s%s%s", ", ".join(t.listen) or "zenoh defaults",
+                 f", connected to {', '.join(t.connect)}" if t.connect else "",
+                 f", TLS, access control for {', '.join(sorted(t.acl))}" if t.acl else ", TLS" if t.tls else "")
         stop.wait()
     return 0

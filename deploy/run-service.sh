@@ -4,10 +4,10 @@
 #   deploy/run-service.sh NAME --host-config FILE [EXTRA ARGS...]
 #
 # NAME: asr | gsd | mimic | sgen | motion (runs python -m services.NAME --settings FILE),
-# or router (the Python-hosted zenoh router, python -m common router, with the TLS,
-# access control and endpoints of FILE's [router] table). FILE is a host file of
-# deploy/hosts/: TOML with [transport] for the services, [router] for this host's
-# router and a table per service. EXTRA ARGS go to the process (--set FIELD=VALUE,
+# or router (the Python-hosted zenoh router: python -m common router --settings FILE,
+# with the endpoints, TLS, access control and lease of FILE's [router] table).
+# FILE is a host file of deploy/hosts/: TOML with [transport] for the services,
+# [router] for this host's router and a table per service. EXTRA ARGS go to the process (--set FIELD=VALUE,
 # --log-level DEBUG). The process is exec'd, so systemd (deploy/systemd/) sees and
 # signals it directly. MEDGEST_PYTHON overrides the interpreter (default .venv).
 set -euo pipefail
@@ -48,12 +48,8 @@ case "$name" in
   asr|gsd|mimic|sgen|motion)
     exec "$py" -m "services.$name" --settings "$config" ${extra[@]+"${extra[@]}"} ;;
   router)
-    # medgest router takes a zenoh config file: make it from the host file (TLS,
-    # ACL, listen endpoints) in a private folder (systemd's RuntimeDirectory if set)
-    rundir="${RUNTIME_DIRECTORY:-}"
-    [ -n "$rundir" ] || rundir="$(mktemp -d "${TMPDIR:-/tmp}/medgest-router.XXXXXX")"
-    "$py" -m common.secure zenoh-config "$config" > "$rundir/router.json5"
-    exec "$py" -m common router --zenoh-config "$rundir/router.json5" ${extra[@]+"${extra[@]}"} ;;
+    # the host file's [router] table: endpoints, TLS, access control, lease
+    exec "$py" -m common router --settings "$config" ${extra[@]+"${extra[@]}"} ;;
   *)
     echo "run-service: unknown service '$name'; accepted: asr, gsd, mimic, sgen, motion, router" >&2
     exit 2 ;;
