@@ -8,12 +8,15 @@ can play a host inside a network namespace. Commands (``op``):
   pub {stream, i}                publish message number i of that stream
   series {stream, n, period, start}  publish n messages, one per period (a thread)
   raw {stream, hex}              publish bytes as they are
+  say {i, text, seconds, pose}   asr (and mimic) of a robot host: an utterance with speech-like audio of
+                                 that length, after a mimic trajectory holding pose (12 angles) if given
   matched {stream, robot, timeout}  wait for a subscriber of that key
   alive {timeout}               the services alive on the bus, per robot
   announce / presence {services} declare this agent's token / report services coming and going
   counters / links / quit
-Events (``ev``): ready, error, recv {stream, id}, recv_plain {stream}, sent {stream, i}, series_done,
-matched {ok}, alive {robots}, announced, presence {service, up}, counters {counters}, links {routers, peers}.
+Events (``ev``): ready, error, recv {stream, id, stamp}, recv_plain {stream}, sent {stream, i}, said {id},
+series_done, matched {ok}, alive {robots}, announced, presence {service, up}, counters {counters},
+links {routers, peers}. Every event has ``t``, the agent's wall time when it happened.
 """
 from __future__ import annotations
 
@@ -47,6 +50,7 @@ _presence = None  #: kept alive while the agent runs
 
 
 def emit(**ev) -> None:
+    ev["t"] = time.time()
     with _out:
         sys.stdout.write(json.dumps(ev) + "\n")
         sys.stdout.flush()
@@ -72,7 +76,9 @@ def details(msg) -> dict:
     if isinstance(msg, Outcome):
         return {"status": msg.status, "reason": msg.reason, "source": msg.source}
     if isinstance(msg, MotionState):
-        return {"rejected": int(msg.counters.get("rejected", 0)), "executing": msg.executing}
+        return {"rejected": int(msg.counters.get("rejected", 0)), "executing": msg.executing,
+                "upstream_lost": int(msg.counters.get("upstream_lost", 0)),
+                "pose": [round(float(a), 5) for a in msg.pose]}
     if isinstance(msg, Utterance):
         return {"seq": msg.seq, "text": msg.text}
     return {}
@@ -83,7 +89,8 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
     if op == "sub":
         stream = cmd["stream"]
         bus.subscribe(stream, MODELS[stream],
-                      lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m), **details(m)),
+                      lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m), robot=m.robot, stamp=m.stamp,
+                                               **details(m)),
                       robot=cmd.get("robot"))
     elif op == "sub_plain":  # a plain zenoh subscriber beside the Bus's: no history, no recovery
         stream = cmd["stream"]
@@ -100,6 +107,13 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
                 time.sleep(cmd.get("period", 0.1))
             emit(ev="series_done")
         threading.Thread(target=series, daemon=True).start()
+    elif op == "say":
+        i, seconds = cmd["i"], cmd.get("seconds", 2.0)
+        utt = h.spoken(i, cmd["text"], seconds, robot)
+        if cmd.get("pose") is not None:
+            bus.publish(keys.MIMIC_TRAJECTORY, h.hold(utt.utterance_id, cmd["pose"], seconds, robot))
+        bus.publish(keys.UTTERANCE, utt)
+        emit(ev="said", id=utt.utterance_id)
     elif op == "raw":
         bus.publish_raw(keys.key(robot, cmd["stream"]), bytes.fromhex(cmd["hex"]))
         emit(ev="sent", stream=cmd["stream"], i=-1)

@@ -11,9 +11,22 @@ from pathlib import Path
 from typing import Any, Callable
 
 from common.netns import Lan
+from common.settings import read_host_file
 
 REPO = Path(__file__).resolve().parents[2]
+HOSTS = REPO / "deploy" / "hosts"
 PORT = 7447
+
+
+def deployed(host: str) -> dict[str, Any]:
+    """A host file of deploy/hosts/ (robot, gpu, router), as a site runs it."""
+    return read_host_file(HOSTS / f"{host}.toml")
+
+
+def deployed_link() -> dict[str, int]:
+    """The lease and reconnect period of the robot host's link, as deployed."""
+    r = deployed("robot")["router"]
+    return {"lease_ms": r["lease_ms"], "reconnect_max_ms": r["reconnect_max_ms"]}
 
 
 class Agent:
@@ -105,8 +118,10 @@ class SecureLan:
     ACL), and per host a router of its own (loopback for the host's processes, TLS
     to the site router, with the host's certificate), as in deploy/hosts/."""
 
-    def __init__(self, lan: Lan, certs: Path, folder: Path, acl: dict[str, dict], lease_ms: int = 3000):
+    def __init__(self, lan: Lan, certs: Path, folder: Path, acl: dict[str, dict], lease_ms: int = 3000,
+                 reconnect_max_ms: int = 200):
         self.lan, self.certs, self.folder, self.lease_ms = lan, certs, folder, lease_ms
+        self.reconnect_max_ms = reconnect_max_ms
         self.acl = acl
         self.routers: dict[str, subprocess.Popen] = {}
         self.configs: dict[str, Path] = {}
@@ -136,17 +151,27 @@ class SecureLan:
         host = next(iter(self.lan.hosts.values()))
         self._router("router", cfg, host.name, host.gateway, PORT, timeout)
 
-    def start_host(self, name: str, cert: str, robot: str = "pepper1", timeout: float = 20.0) -> Path:
-        """This host's router (TLS to the site with ``cert``) and its host file."""
+    def start_host(self, name: str, cert: str, robot: str = "pepper1", timeout: float = 20.0,
+                   services: dict[str, dict[str, Any]] | None = None) -> Path:
+        """This host's router (TLS to the site with ``cert``) and its host file, with
+        ``services`` tables ({"gsd": {...}}) for the services started by ``service``."""
         h = self.lan.hosts[name]
         cfg = host_file(self.folder, f"{name}-{cert}", {
             "transport": {"mode": "client", "connect": [f"tcp/127.0.0.1:{PORT}"], "robot": robot},
             "router": {"mode": "router", "listen": [f"tcp/127.0.0.1:{PORT}"],
                        "connect": [f"tls/{h.gateway}:{PORT}"], "lease_ms": self.lease_ms,
-                       "reconnect_max_ms": 200, "tls": self.tls(cert)}})
+                       "reconnect_max_ms": self.reconnect_max_ms, "tls": self.tls(cert)},
+            **(services or {})})
         self._router(name, cfg, name, "127.0.0.1", PORT, timeout)
         self.configs[name] = cfg
         return cfg
+
+    def service(self, host: str, name: str, logs: Path, *extra: str) -> subprocess.Popen:
+        """A real service on ``host``, started by deploy/run-service.sh with the host's file;
+        its output goes to a log file in ``logs``."""
+        log = open(logs / f"{host}-{name}-{time.monotonic_ns()}.log", "wb")
+        return self.lan.popen(host, [str(REPO / "deploy" / "run-service.sh"), name, "--host-config",
+                                     str(self.configs[host]), *extra], stdout=log, stderr=subprocess.STDOUT, cwd=REPO)
 
     def agent(self, name: str, config: Path | None = None, ready_timeout: float = 20.0,
               flags: list[str] | None = None) -> Agent:

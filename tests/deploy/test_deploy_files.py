@@ -50,6 +50,14 @@ def test_host_files_validate(site_copy, name):
             load_settings(model, svc, path, env={})
 
 
+def test_every_host_announces_the_same_short_lease():
+    """Each side of a link declares it dead after the other side's lease, so the
+    robot host notices a cut after the site router's: all the same, short enough to
+    start the safe move within 1 s of a cut (tests/deploy/test_cut.py measures it)."""
+    leases = {name: read_host_file(HOSTS / f"{name}.toml")["router"]["lease_ms"] for name in ("robot", "gpu", "router")}
+    assert len(set(leases.values())) == 1 and leases["router"] <= 600, leases
+
+
 def test_the_robot_host_runs_the_robot_side_and_the_gpu_pc_the_rest():
     robot, gpu = read_host_file(HOSTS / "robot.toml"), read_host_file(HOSTS / "gpu.toml")
     assert {"asr", "mimic", "motion"} <= set(robot) and not {"gsd", "sgen"} & set(robot)

@@ -14,7 +14,7 @@ from common import keys
 from common.codec import encode
 from common.netns import Lan, unavailable
 from tests.deploy import helpers as h
-from tests.deploy.harness import PORT, SecureLan
+from tests.deploy.harness import PORT, SecureLan, deployed_link
 
 _why = unavailable()
 pytestmark = [pytest.mark.netns, pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}")]
@@ -28,7 +28,7 @@ def lan_site(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[
     with Lan() as lan:
         for name in ("robot", "gpu", "rogue"):
             lan.add_host(name)
-        s = SecureLan(lan, certs, tmp_path_factory.mktemp("hosts"), ACL, lease_ms=800)
+        s = SecureLan(lan, certs, tmp_path_factory.mktemp("hosts"), ACL, lease_ms=deployed_link()["lease_ms"])
         s.start_router()
         s.start_host("robot", "robot-pepper1")
         s.start_host("gpu", "gpu-pc", robot="*")
@@ -95,7 +95,7 @@ def test_thirty_second_cut_recovers_every_utterance_within_two_seconds_of_the_re
 
 @pytest.mark.slow
 def test_cut_past_the_lease_recovers_every_utterance_from_the_cache(net):
-    """The session drops (lease 0.8 s, cut 5 s) and reconnects; the advanced subscriber
+    """The session drops (the deployed lease, 0.5 s; cut 5 s) and reconnects; the advanced subscriber
     fetches what was published meanwhile from the publisher's cache, in order."""
     got, after, counters = _series_through_cut(net, 5.0, n=60, period=0.1)
     assert got[:60] == [f"pepper1-u{i:04d}" for i in range(60)]
@@ -103,7 +103,7 @@ def test_cut_past_the_lease_recovers_every_utterance_from_the_cache(net):
     # the control: a plain subscriber on the same host lost what was sent in the cut
     plain = sum(e["ev"] == "recv_plain" for e in net.agents[1].events)
     assert plain < 60 - 10, f"the session did not drop (plain subscriber got {plain}/60)"
-    print(f"5 s cut (lease 0.8 s): the backlog arrived {after:.2f} s after the link returned")
+    print(f"5 s cut (lease {net.lease_ms} ms): the backlog arrived {after:.2f} s after the link returned")
 
 
 def test_a_rogue_host_without_credentials_gets_nothing_and_sends_nothing(net, tmp_path):
@@ -168,8 +168,8 @@ def test_a_credentialed_but_buggy_or_unauthorised_peer_moves_nothing(net):
 
 @pytest.mark.slow
 def test_the_robot_host_sees_the_gpu_pc_go_within_a_lease_of_a_cut(net):
-    """With a 0.8 s lease on the link, the GPU PC's services vanish from the robot
-    host's view about a second after the cut, and are back soon after the return:
+    """With the deployed lease on the link (0.5 s), the GPU PC's services vanish from
+    the robot host's view within about a lease of the cut, and are back soon after the return:
     the signal the arbiter can take to the safe pose and back (common.presence)."""
     robot = net.agent("robot")
     gpu = net.agent("gpu", flags=["--name", "gsd"])

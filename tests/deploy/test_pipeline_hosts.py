@@ -58,9 +58,7 @@ def hosts(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[tup
 
 
 def _service(net: SecureLan, host: str, name: str, logs: Path, *extra: str) -> subprocess.Popen:
-    log = open(logs / f"{host}-{name}-{time.monotonic_ns()}.log", "wb")
-    return net.lan.popen(host, [str(REPO / "deploy" / "run-service.sh"), name, "--host-config",
-                                str(net.configs[host]), *extra], stdout=log, stderr=subprocess.STDOUT, cwd=REPO)
+    return net.service(host, name, logs, *extra)
 
 
 def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):

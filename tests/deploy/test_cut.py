@@ -1,0 +1,74 @@
+"""Issue 8's fault targets end to end, across real hosts in network namespaces: the
+real arbiter on each robot host, the real gsd and sgen on one GPU PC serving two
+robots, the site router with TLS and access control, the deployed lease and
+reconnect period (tests/deploy/cutrig.py)."""
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from common import keys
+from common.netns import Lan, unavailable
+from tests.deploy.cutrig import CutRig
+
+_why = unavailable()
+pytestmark = [pytest.mark.netns, pytest.mark.slow,
+              pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}")]
+
+
+@pytest.fixture(scope="module")
+def rig(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[CutRig]:
+    with Lan() as lan:
+        r = CutRig(lan, certs, tmp_path_factory.mktemp("cut"), second_robot=True)
+        try:
+            yield r.start()
+        finally:
+            r.close()
+
+
+def test_one_gpu_pc_serves_two_robots_each_on_its_own_keys(rig):
+    """pepper1 and pepper2 speak at once; the one gsd and the one sgen answer each on
+    its own keys, each robot host's arbiter plays its own sentence, and neither robot
+    host hears the other's labels or gestures."""
+    u1 = rig.say("We will talk about your blood test results today.", 1.5, robot="pepper1")
+    u2 = rig.say("The nurse will come by in a few minutes.", 1.5, robot="pepper2")
+    for robot, uid in (("pepper1", u1), ("pepper2", u2)):
+        w = rig.watch[robot]
+        assert w.wait(lambda evs, r=robot, u=uid: u in rig.outcomes(r), 60), f"{uid} did not end; logs in {rig.logs}"
+        out = rig.outcomes(robot)[uid]
+        assert out["status"] == "executed", out
+        heard = [e for e in w.events if e["ev"] == "recv" and e["stream"] in (keys.LABEL, keys.SGEN_TRAJECTORY)]
+        assert uid in {e["id"] for e in heard if e["stream"] == keys.LABEL}
+        assert {e["robot"] for e in heard} == {robot}, heard  # only its own robot's, from the shared GPU PC
+        labels = [e for e in heard if e["stream"] == keys.LABEL and e["id"] == uid]
+        assert labels[0]["backend"]  # decided by the GPU PC's classifier
+    # a robot host may not read another robot's stream, even when it asks
+    spy = rig.watch["pepper2"]
+    spy.send("sub", stream=keys.LABEL, robot="pepper1")
+    u3 = rig.say("Your next appointment is on Thursday.", 1.0, robot="pepper1")
+    assert rig.watch["pepper1"].wait(lambda evs: u3 in rig.outcomes("pepper1"), 60)
+    assert not [e for e in spy.events if e["ev"] == "recv" and e.get("robot") == "pepper1"]
+
+
+def test_thirty_second_cut_safe_pose_within_a_second_and_back_within_two(rig):
+    """The robot host's link goes down 30 s while the arm is held out mid-gesture:
+    the arbiter drops the gesture and starts the safe move within 1 s of the cut
+    (one lease), its MotionState shows the safe pose shortly after, and within 2 s of
+    the link's return the GPU PC is back and a new sentence's gesture plays. The other
+    robot, whose link stays up, loses nothing."""
+    lost2 = rig.states("pepper2")[-1]["upstream_lost"]
+    m = rig.measure(30.0)
+    print(m)
+    lease_s = rig.link["lease_ms"] / 1000
+    assert m["drop_reason"].startswith("upstream lost") and m["upstream_lost_counted"] >= 1
+    assert m["distance_at_cut_rad"] > 0.3  # the arm was away from the safe pose
+    assert m["detect_s"] <= lease_s + 0.3
+    assert m["safe_move_start_s"] <= 1.0
+    # arrival: the move from the held-out arm takes ~0.5-0.7 s at Pepper's speed and
+    # acceleration limits after the ~lease of detection (README: the measured numbers)
+    assert m["safe_reached_s"] <= m["safe_move_start_s"] + 1.0
+    assert m["resumed_s"] <= 2.0 and m["services_back_s"] <= 2.0
+    assert any(status == "executed" for status, _, _ in m["after_return"].values())
+    assert rig.states("pepper2")[-1]["upstream_lost"] == lost2
