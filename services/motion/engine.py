@@ -319,8 +319,13 @@ class Engine:
         self._out.changed = True
 
     def _start_internal(self, target: np.ndarray, now: float) -> None:
+        """Move to ``target`` (safe pose, rest) from where the arm is, at once. No
+        cross-fade from what played: the tracker carries the arm's velocity into the
+        move within amax. A cross-fade multiplies two S-curves into one too steep at its
+        end for the limits: from an arm held out the safe move overshot by 0.25 rad
+        and settled 0.2 s later (tests/deploy/test_safe_move.py)."""
         plan = make_safe(np.zeros(1), np.asarray(target, float)[None, :], self.cfg.safety, start_pose=self.pose)
-        self._switch(Playing(None, plan, now, now + self._wall), now)
+        self.current, self.fading = Playing(None, plan, now, now + self._wall), None
 
     def _switch(self, new: Playing | None, now: float) -> None:
         """Replace the current plan; a moving one fades out over blend_s."""

@@ -22,8 +22,10 @@ import numpy as np
 
 from common import keys
 from common.joints import INDEX, LOWER, SAFE_POSE, UPPER
+from common.messages import Label, SpeechAct, Trajectory
 from common.netns import Lan
 from services.motion.config import Settings as MotionSettings
+from services.motion.engine import Engine
 from tests.deploy.harness import Agent, SecureLan, deployed, deployed_link
 
 ACL = {"robot-pepper1": {"role": "robot", "robots": ["pepper1"]},
@@ -46,6 +48,46 @@ GESTURE_S, CUT_AFTER_S = 8.0, 2.0
 
 def distance(pose) -> float:
     return float(np.max(np.abs(np.asarray(pose) - SAFE)))
+
+
+def safe_move(traj: Trajectory, lost_at: float, settings: MotionSettings | None = None) -> dict[str, float] | None:
+    """The arbiter's move to the safe pose alone, without a network: the real Engine
+    plays ``traj`` on a simulated 50 Hz clock and loses a watched service ``lost_at``
+    seconds in. {reached_s: loss -> every joint within SAFE_TOL, distance_rad: how far
+    the arm was at the loss, overshoot_rad: the farthest it went after reaching}, or
+    None if the gesture was not playing then."""
+    cfg = (settings or MotionSettings(auto_activate=True)).engine_config("pepper1")
+    e = Engine(cfg, active=True)
+    label = SpeechAct.NEITHER if traj.source == "sgen" else SpeechAct.INSTRUCTION
+    traj = traj.model_copy(update={"utterance_id": "u1", "robot": "pepper1"})
+    now = 0.0
+    e.on_trajectory(traj, now)
+    e.on_label(Label(robot="pepper1", utterance_id="u1", label=label, confidence=1.0, backend="sim",
+                     latency_ms=0.0, t0=0.0, t1=float(traj.times[-1])), now)
+    while now < lost_at:
+        e.tick(now)
+        now += cfg.dt
+    if e.executing != "u1":
+        return None
+    d0, t_lost, reached, over = distance(e.pose), now, None, 0.0
+    e.on_upstream(["gsd"], now)
+    while now < t_lost + 3.0:
+        e.tick(now)
+        d = distance(e.pose)
+        if reached is None and d < SAFE_TOL:
+            reached = now - t_lost
+        elif reached is not None:
+            over = max(over, d)
+        now += cfg.dt
+    if reached is None:
+        return {"reached_s": float("inf"), "distance_rad": d0, "overshoot_rad": float("nan")}
+    return {"reached_s": reached, "distance_rad": d0, "overshoot_rad": over}
+
+
+def hold_pose(pose, seconds: float = 6.0) -> Trajectory:
+    q = np.asarray(pose, float)
+    return Trajectory(robot="pepper1", utterance_id="p", source="mimic", times=np.array([0.0, seconds]),
+                      angles=np.stack([q, q]))
 
 
 class CutRig:

@@ -66,9 +66,10 @@ def test_thirty_second_cut_safe_pose_within_a_second_and_back_within_two(rig):
     assert m["distance_at_cut_rad"] > 0.3  # the arm was away from the safe pose
     assert m["detect_s"] <= lease_s + 0.3
     assert m["safe_move_start_s"] <= 1.0
-    # arrival: the move from the held-out arm takes ~0.5-0.7 s at Pepper's speed and
-    # acceleration limits after the ~lease of detection (README: the measured numbers)
-    assert m["safe_reached_s"] <= m["safe_move_start_s"] + 1.0
+    # arrival: the move from the held-out arm takes ~0.45 s at Pepper's velocity and
+    # acceleration limits (test_safe_move.py), after the ~lease of detection; the
+    # margin is for a loaded machine (README and benchmarks/net_cut.py: the numbers)
+    assert m["safe_reached_s"] <= m["safe_move_start_s"] + 0.8
     assert m["resumed_s"] <= 2.0 and m["services_back_s"] <= 2.0
     assert any(status == "executed" for status, _, _ in m["after_return"].values())
     assert rig.states("pepper2")[-1]["upstream_lost"] == lost2
