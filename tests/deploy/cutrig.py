@@ -203,8 +203,9 @@ class CutRig:
         assert w.wait(lambda evs: self.states(since=start["stamp"] + CUT_AFTER_S), 30)
         at_cut = self.states()[-1]
         lost_before = at_cut["upstream_lost"]
-        t_cut = time.time()
+        t_cut = time.time()  # measured from before the link goes down: conservative
         self.lan.cut("robot")
+        cut_call = time.time() - t_cut
 
         def dropped(evs):
             o = self.outcomes().get(uid)
@@ -217,8 +218,9 @@ class CutRig:
         assert safe, f"the safe pose was not reached: {self.states()[-1]['pose']}"
         first_safe_cmd = next(t for t, _ in self.commands() if t > drop["stamp"])
         time.sleep(max(0.0, cut_s - (time.time() - t_cut)))  # the fault under test: the link stays down cut_s
+        t_restore = time.time()
         self.lan.restore("robot")
-        t_back = time.time()
+        t_back = time.time()  # both ends up: the link is back
 
         # back: the robot host sees the GPU PC's services again, and the next sentence plays
         said: list[str] = []
@@ -238,6 +240,8 @@ class CutRig:
         outs = self.outcomes()
         return {
             "cut_s": round(t_back - t_cut, 2),
+            # how long the ip commands took (the kernel's lock on links can make them wait)
+            "ip_cut_s": round(cut_call, 3), "ip_restore_s": round(t_back - t_restore, 3),
             "source": drop["source"], "distance_at_cut_rad": round(distance(at_cut["pose"]), 3),
             "drop_reason": drop["reason"],
             "detect_s": round(drop["stamp"] - t_cut, 3),
