@@ -7,6 +7,10 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from services.asr.stream import StreamOptions
 
+#: what CTranslate2 accepts as compute_type (which ones a device supports is checked at load)
+COMPUTE_TYPES = ("default", "auto", "int8", "int8_float32", "int8_float16", "int8_bfloat16",
+                 "int16", "float16", "bfloat16", "float32")
+
 
 class Settings(BaseModel):
     model_config = ConfigDict(extra="forbid")
@@ -16,8 +20,12 @@ class Settings(BaseModel):
     models_dir: str | None = Field(None, description="where setup-models put base (default "
                                    "$MEDGEST_MODELS_DIR or ~/.cache/medgest/models)")
     device: Literal["cpu", "cuda", "auto"] = Field("cpu", description="CTranslate2 device")
-    compute_type: str = Field("int8", description="CTranslate2 compute type: int8, int8_float16, float16, float32")
+    compute_type: str = Field("int8", description="CTranslate2 compute type: " + ", ".join(COMPUTE_TYPES)
+                              + " (a GPU host: device=cuda, compute_type=float16)")
     cpu_threads: int = Field(2, ge=0, le=64, description="CTranslate2 CPU threads (0: all cores)")
+    window_s: float = Field(10.0, ge=0.0, le=30.0, description="Whisper encoder window per clip: the "
+                            "clip padded to max(window_s, clip + 1 s) instead of 30 s (4x faster "
+                            "on CPU, same WER; a degenerate result is redone with 30 s); 0: always 30 s")
     beam_size: int = Field(1, ge=1, le=10, description="beam width (1: greedy)")
     language: str = Field("en", description="spoken language code (English-only models need en)")
     vad: Literal["silero", "energy"] = Field("silero", description="voice activity model: silero (ONNX "
@@ -26,6 +34,15 @@ class Settings(BaseModel):
     min_silence_s: float = Field(0.3, gt=0.0, le=5.0, description="silence that ends a segment")
     pause_s: float = Field(0.06, gt=0.0, le=5.0, description="silence after which the segment is "
                            "transcribed speculatively (and trailing audio kept per clip)")
+    end_silence_s: float = Field(0.0, ge=0.0, le=5.0, description="if > 0: silence after which a "
+                                 "segment ends already when its speculative transcript is a "
+                                 "finished sentence (about 0.1 s less latency, but a comma pause "
+                                 "longer than this can split a sentence; see services/asr/stream.py); "
+                                 "0: always wait min_silence_s")
+    tail_gap_s: float = Field(0.7, ge=0.0, le=5.0, description="a clip that is only a politeness "
+                              "tag (please, thank you, for me) starting this soon after a "
+                              "sentence belongs to it: joined if that sentence is not out yet, "
+                              "else not published on its own (0: off)")
     min_speech_s: float = Field(0.25, ge=0.0, le=5.0, description="shorter segments are ignored")
     max_segment_s: float = Field(20.0, ge=2.0, le=28.0, description="longer speech is cut at its quietest point")
     pad_s: float = Field(0.2, ge=0.0, le=1.0, description="audio kept before a segment's start for Whisper")
@@ -47,6 +64,13 @@ class Settings(BaseModel):
                               "(600 x 100 ms = 60 s); beyond it the oldest are rejected")
     state_period_s: float = Field(1.0, gt=0.0, le=60.0, description="ServiceState period")
 
+    @field_validator("compute_type")
+    @classmethod
+    def _compute_type(cls, v: str) -> str:
+        if v not in COMPUTE_TYPES:
+            raise ValueError(f"compute_type {v!r} unknown; accepted: {', '.join(COMPUTE_TYPES)}")
+        return v
+
     @field_validator("language")
     @classmethod
     def _lang(cls, v: str) -> str:
@@ -61,9 +85,10 @@ class Settings(BaseModel):
             sentence_pad_s=self.sentence_pad_s, hold_s=self.hold_s, confirm_s=self.confirm_s,
             max_words=self.max_words,
             max_sentence_s=self.max_sentence_s, min_confidence=self.min_confidence,
-            max_gap_s=self.max_gap_s, speculate=self.speculate if speculate is None else speculate)
+            max_gap_s=self.max_gap_s, speculate=self.speculate if speculate is None else speculate,
+            end_silence_s=self.end_silence_s, tail_gap_s=self.tail_gap_s)
 
     def transcriber_kwargs(self) -> dict:
         return dict(model=self.model, device=self.device, compute_type=self.compute_type,
                     cpu_threads=self.cpu_threads, beam_size=self.beam_size, language=self.language,
-                    models_dir=self.models_dir)
+                    models_dir=self.models_dir, window_s=self.window_s)

@@ -34,6 +34,10 @@ class ModelError(ValueError):
     """A model that is not on disk; the one-line message says how to get it."""
 
 
+class DeviceError(ModelError):
+    """The model cannot run on the requested device / compute type here; one line."""
+
+
 def models_dir(explicit: str | Path | None = None) -> Path:
     if explicit:
         return Path(explicit).expanduser()

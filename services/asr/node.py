@@ -140,7 +140,9 @@ class AsrNode:
             info[robot] = {"audio_s": round(s.audio_s, 2), "segments": s.segments, "sentences": s.sentences,
                            "transcribe_s": round(s.transcribe_s, 2), "speculations": s.speculations,
                            "speculations_used": s.speculations_used,
-                           "speculations_skipped": s.speculations_skipped, "clock_gaps": s.gaps}
+                           "speculations_deferred": s.speculations_deferred, "early_ends": s.early_ends,
+                           "tails_joined": s.tails_joined, "tails_absorbed": s.tails_absorbed,
+                           "clock_gaps": s.gaps}
         return info
 
     def loop(self, stop: threading.Event) -> None:

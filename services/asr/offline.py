@@ -41,6 +41,9 @@ def run_samples(core: StreamingASR, x: np.ndarray, chunk_ms: int = 100,
 
 
 OFFLINE_CONFIRM_S = 2.0
+#: offline there is no latency to keep: Whisper's full 30 s window (its casing of a
+#: continuation after a pause, which confirm_s relies on, is better with it)
+OFFLINE_WINDOW_S = 0.0
 
 
 def transcribe_file(path: str | Path, settings: Settings, chunk_ms: int = 100,
@@ -48,9 +51,13 @@ def transcribe_file(path: str | Path, settings: Settings, chunk_ms: int = 100,
     """``{"sentences": [...], "model", "rtf", ...}`` for one file (AudioFileError if unreadable).
 
     Unless ``settings.confirm_s`` is set, sentences ending in "." wait up to
-    OFFLINE_CONFIRM_S for a lower-case continuation (no latency to keep here)."""
+    OFFLINE_CONFIRM_S for a lower-case continuation, and unless ``settings.window_s`` is
+    set explicitly Whisper gets its full 30 s window (no latency to keep here). A given
+    ``transcriber`` is used as it is."""
     if settings.confirm_s == 0:
         settings = settings.model_copy(update={"confirm_s": OFFLINE_CONFIRM_S})
+    if "window_s" not in settings.model_fields_set:
+        settings = settings.model_copy(update={"window_s": OFFLINE_WINDOW_S})
     x = load_file(path)
     core = build_core(settings, speculate=False, transcriber=transcriber)
     try:

@@ -14,6 +14,9 @@ and work on the flat list of timed words:
    otherwise after its most central comma, otherwise in the middle; recursively.
 3. The streaming core keeps the last piece when it does not end a sentence
    (``is_complete``) and puts it in front of the words of the next speech segment.
+4. A sentence that is only a politeness tag ("Please.", "Thank you.", ``TAILS``) and
+   starts soon after the previous sentence is joined to it (``attach_tails``):
+   "Can I check your date of birth?" + "Please!" -> "..., please?".
 
 Times here are sample indices on the core's absolute 16 kHz timeline, so the
 caller can map them to the audio clock and cut the audio exactly.
@@ -21,7 +24,7 @@ caller can map them to the audio clock and cut the audio exactly.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 _TERMINAL = re.compile(r"[.?!\u2026]+[\"'\u201d\u2019)\]]*$")
 _TRAILING_OFF = re.compile(r"(\.\.\.|\u2026)[\"'\u201d\u2019)\]]*$")
@@ -97,6 +100,58 @@ def continues(word: str) -> bool:
     return bool(m) and m.group(0).islower()
 
 
+#: closing politeness tags a speaker adds after a pause ("..., please?"): no speech act
+#: of their own, so a clip that is only one of these belongs to the sentence before it.
+#: Kept to pure politeness on purpose: "okay?" or "is that alright?" can carry the
+#: consent the classifier looks for and are never treated as tails.
+TAILS = frozenset({
+    "please", "thank you", "thanks", "thank you very much", "thanks very much",
+    "for me", "for me please", "please thank you", "thank you please",
+})
+
+
+def is_tail(text: str) -> bool:
+    """True when ``text`` is only a politeness tag (see TAILS)."""
+    key = " ".join(re.findall(r"[a-z']+", text.lower()))
+    return key in TAILS
+
+
+def join_tail(prev: Sentence, tail: Sentence) -> Sentence:
+    """``prev`` with ``tail`` appended as one sentence: "for me?" + "Please." ->
+    "for me, please?" (a question stays a question, otherwise the tail's mark ends it)."""
+    if not prev.words or not tail.words:
+        return Sentence(prev.words + tail.words)
+    last = prev.words[-1]
+    m = _TERMINAL.search(last.text.rstrip())
+    mark = m.group(0) if m else ""
+    base = last.text.rstrip()[:m.start()] if m else last.text.rstrip()
+    words = prev.words[:-1] + [replace(last, text=base.rstrip(",;:") + ",")]
+    tw = list(tail.words)
+    first = tw[0].text
+    i = next((k for k, c in enumerate(first) if c.isalpha()), None)
+    if i is not None and not re.match(r"I\b", first[i:]):
+        first = first[:i] + first[i].lower() + first[i + 1:]
+    tw[0] = replace(tw[0], text=first if first[:1].isspace() else " " + first)
+    tm = _TERMINAL.search(tw[-1].text.rstrip())
+    tbase = tw[-1].text.rstrip()[:tm.start()] if tm else tw[-1].text.rstrip()
+    final = "?" if "?" in mark else (tm.group(0) if tm else (mark or "."))
+    tw[-1] = replace(tw[-1], text=tbase + final)
+    return Sentence(words + tw)
+
+
+def attach_tails(sentences: list[Sentence], max_gap: int) -> list[Sentence]:
+    """Join every sentence that is only a politeness tag to the one before it when it
+    starts at most ``max_gap`` samples after it ends."""
+    out: list[Sentence] = []
+    for snt in sentences:
+        if out and out[-1].words and snt.words and is_tail(snt.text) \
+                and snt.start - out[-1].end <= max_gap:
+            out[-1] = join_tail(out[-1], snt)
+        else:
+            out.append(snt)
+    return out
+
+
 def split_sentences(words: list[Word], max_words: int = 40, max_s: float = 12.0,
                     min_gap_s: float = 0.3, rate: int = 16000) -> list[Sentence]:
     """Cut ``words`` into sentences (terminal punctuation, then run-on splitting).
@@ -144,3 +199,14 @@ def _best_cut(words: list[Word], min_gap_s: float, rate: int) -> int:
     if commas:
         return min(commas, key=lambda c: abs(c - n / 2))
     return n // 2
+
+
+def ends_firmly(words: list[Word], max_words: int = 40, max_s: float = 12.0) -> bool:
+    """Whether a transcript ends a sentence firmly enough to end its speech segment
+    early (services.asr.stream, ``end_silence_s``): its last sentence ends in terminal
+    punctuation (not an ellipsis), has two words or more and is not a politeness tag."""
+    sentences = split_sentences(words, max_words, max_s)
+    if not sentences:
+        return False
+    last = sentences[-1]
+    return last.is_complete() and len(last.words) >= 2 and not is_tail(last.text)

@@ -8,18 +8,47 @@ sentences that became final during this block. Inside:
    ``t0`` is kept as an anchor, so sample ``i`` has time ``t0_k + (i - i_k) / 16000``
    with ``k`` the block that holds it (the chunks' clock, exactly);
 2. the VAD model scores each 512-sample window and ``Segmenter`` finds speech segments;
-3. when a segment pauses, Whisper transcribes it at once in a worker thread
-   (speculation); if the pause is confirmed the result is used, if speech resumes it
-   is discarded; this hides most of the transcription time inside the silence the
-   segmenter must wait for anyway;
+3. when a segment pauses (``pause_s`` of silence), Whisper transcribes it at once in a
+   worker thread (speculation); if the pause is confirmed (``min_silence_s``) the
+   result is used, if speech resumes it is discarded. A pause that comes while a stale
+   speculation still runs is deferred and started the moment the worker is free;
 4. the words are cut into sentences (services.asr.sentences); a last piece without
    terminal punctuation waits ``hold_s`` for the next segment and is merged with it.
-   With ``confirm_s > 0`` (offline
-   transcription) a last sentence ending in "." also waits, because Whisper puts a
-   period at the end of every clip: if the next segment starts in lower case it
-   continues the sentence (the period is dropped), otherwise it stands;
+   With ``confirm_s > 0`` (offline transcription) a last sentence ending in "." also
+   waits, because Whisper puts a period at the end of every clip: if the next segment
+   starts in lower case it continues the sentence (the period is dropped), otherwise
+   it stands;
 5. each sentence gets [t0, t1] from its word times (plus ``sentence_pad_s``) and the
    int16 samples of exactly that span.
+
+Latency (end of speech -> sentence out), measured in benchmarks/asr_bench.py: the
+VAD's silence starts ~0.03 s after the last voiced sample; the end is confirmed
+``min_silence_s`` (0.3 s) later, at the first chunk boundary after it (+0..0.1 s with
+100 ms chunks); the speculative transcript must be ready by then: it starts at the
+pause (0.06 s, service setting) and, with the short Whisper window
+(services.asr.transcriber), takes ~0.15 s for a sentence on 2 cores. With
+``end_silence_s > 0`` a quiet segment whose speculative transcript is a finished
+sentence (terminal punctuation, two words or more, not a politeness tag) ends after
+``end_silence_s`` instead, waiting for that transcript at most until the regular end;
+it saves ~0.1 s but splits a sentence at any comma pause longer than it, so the
+service leaves it off (0) by default.
+
+Politeness tails: a speaker often adds "please" / "thank you" / "for me" after a
+short pause ("Can I check your date of birth, ... please?"). Whisper then makes it a
+sentence of its own ("Please!"), which would become an utterance and a gesture with
+no speech act. A sentence that is only such a tag (``sentences.TAILS``, pure
+politeness: "okay?" or "is that alright?" may carry consent and never count) and
+starts at most ``tail_gap_s`` after the previous sentence's last word is
+
+- joined to it when that sentence is not out yet (same clip, or held): one sentence,
+  "..., please?", with its audio and [t0, t1] covering both (``stats.tails_joined``);
+- not published at all when that sentence is already out: the utterance downstream
+  already carries the act and the gesture is already under way, and an utterance
+  cannot be amended; it is logged and counted (``stats.tails_absorbed``).
+
+Waiting for a possible tail before every sentence would cost every sentence
+``tail_gap_s`` of latency for a word that changes no label, so the core never waits
+for one.
 
 A jump forward in the chunk clock of more than ``max_gap_s`` (lost chunks, a new
 source) closes the segment in progress; a chunk that overlaps the previous one
@@ -29,14 +58,23 @@ from __future__ import annotations
 
 import bisect
 import logging
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import CancelledError, Future, ThreadPoolExecutor
+from concurrent.futures import TimeoutError as FutureTimeout
 from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
 
 from services.asr.audio import to_int16
-from services.asr.sentences import Sentence, Word, continues, split_sentences
+from services.asr.sentences import (
+    Sentence,
+    Word,
+    attach_tails,
+    continues,
+    ends_firmly,
+    is_tail,
+    split_sentences,
+)
 from services.asr.vad import WINDOW, Segmenter, VadEvent, VadModel
 
 log = logging.getLogger(__name__)
@@ -71,6 +109,8 @@ class StreamOptions:
     min_confidence: float = 0.0
     max_gap_s: float = 0.5
     speculate: bool = True
+    end_silence_s: float = 0.0
+    tail_gap_s: float = 0.7
 
 
 @dataclass(frozen=True)
@@ -101,7 +141,10 @@ class StreamStats:
     transcribe_s: float = 0.0
     speculations: int = 0
     speculations_used: int = 0
-    speculations_skipped: int = 0
+    speculations_deferred: int = 0
+    early_ends: int = 0
+    tails_joined: int = 0
+    tails_absorbed: int = 0
     gaps: int = 0
     extra: dict = field(default_factory=dict)
 
@@ -121,6 +164,7 @@ class StreamingASR:
         self._anchor_idx: list[int] = []
         self._anchor_t: list[float] = []
         self._last_end = 0  #: end of the last emitted sentence (no overlap between sentences)
+        self._last_words_end: int | None = None  #: its last word's end (tails, see _on_words)
         self._prev_clip_end = 0
         self._tail: list[Word] = []
         self._tail_seen = 0  #: sample index where the held tail's segment ended
@@ -128,6 +172,7 @@ class StreamingASR:
         self._language = ""
         self._spec: _Spec | None = None
         self._running: Future | None = None  #: the last speculative transcription submitted
+        self._deferred: VadEvent | None = None  #: a pause waiting for the worker (see _on_event)
         self._pool = ThreadPoolExecutor(1, thread_name_prefix="asr-spec") if options.speculate else None
 
     # -- clock ------------------------------------------------------------------
@@ -173,6 +218,8 @@ class StreamingASR:
             self._vad_pos += n_win * WINDOW
             for ev in events:
                 out += self._on_event(ev)
+            self._start_deferred()
+            out += self._early_end()
         out += self._check_hold()
         self._trim()
         return out
@@ -208,19 +255,17 @@ class StreamingASR:
         if ev.kind == "pause" and self._pool is not None:
             self._cancel_spec()
             if self._running is not None and not self._running.done():
-                self.stats.speculations_skipped += 1  # behind: a wasted one still runs
+                self.stats.speculations_deferred += 1  # a stale one still runs: start when it ends
+                self._deferred = ev
                 return []
-            s, e = self._clip_bounds(ev.start, ev.end)
-            clip = self._buf[s - self._buf_start:e - self._buf_start].copy()
-            self._running = self._pool.submit(self.tr.transcribe, clip, s)
-            self._spec = _Spec(ev.start, ev.end, s, self._running)
-            self.stats.speculations += 1
+            self._speculate(ev)
             return []
         if ev.kind == "resume":
             self._cancel_spec()
             return []
         if ev.kind != "end":
             return []
+        self._deferred = None
         s, e = self._clip_bounds(ev.start, ev.end)
         spec, self._spec = self._spec, None
         if spec is not None and (spec.start, spec.end, spec.offset) == (ev.start, ev.end, s):
@@ -238,6 +283,41 @@ class StreamingASR:
             self._language = transcript.language
         return self._on_words(self._clamp(transcript.words, ev.start, ev.end), e)
 
+    def _speculate(self, ev: VadEvent) -> None:
+        s, e = self._clip_bounds(ev.start, ev.end)
+        clip = self._buf[s - self._buf_start:e - self._buf_start].copy()
+        self._running = self._pool.submit(self.tr.transcribe, clip, s)
+        self._spec = _Spec(ev.start, ev.end, s, self._running)
+        self.stats.speculations += 1
+
+    def _start_deferred(self) -> None:
+        """Start the speculation a pause had to defer, once the stale one is done."""
+        if self._deferred is not None and self._running is not None and self._running.done():
+            ev, self._deferred = self._deferred, None
+            self._speculate(ev)
+
+    def _early_end(self) -> list[HeardSentence]:
+        """End the quiet segment after ``end_silence_s`` instead of ``min_silence_s`` when
+        its speculative transcript ends a sentence (waits for the transcript at most
+        until the regular end would come)."""
+        sp, need = self._spec, int(self.opt.end_silence_s * RATE)
+        if need <= 0 or sp is None or not self.seg.in_speech:
+            return []
+        silence = self.seg.silence(self._vad_pos)
+        if silence < need:
+            return []
+        try:
+            words = sp.future.result(timeout=max(0.0, (self.seg.min_silence - silence) / RATE)).words
+        except (FutureTimeout, CancelledError):
+            return []
+        if not ends_firmly(words, self.opt.max_words, self.opt.max_sentence_s):
+            return []
+        ev = self.seg.end_now()
+        if ev is None or (ev.start, ev.end) != (sp.start, sp.end):
+            return [] if ev is None else self._on_event(ev)
+        self.stats.early_ends += 1
+        return self._on_event(ev)
+
     def _clamp(self, words: list[Word], start: int, end: int) -> list[Word]:
         """Keep word times within the VAD segment (plus a small margin): Whisper tends to
         start the first word at the clip's start, inside the padding."""
@@ -249,6 +329,7 @@ class StreamingASR:
         return out
 
     def _cancel_spec(self) -> None:
+        self._deferred = None
         if self._spec is not None:
             self._spec.future.cancel()
             self._spec = None
@@ -257,14 +338,29 @@ class StreamingASR:
     def _on_words(self, words: list[Word], seen_to: int) -> list[HeardSentence]:
         out: list[HeardSentence] = []
         tail = self._tail
+        gap = int(self.opt.tail_gap_s * RATE)
+        first = split_sentences(words[:8])[:1]
+        politeness = bool(first) and is_tail(first[0].text)
         if tail and self._tail_provisional:
             if words and continues(words[0].text):  # "...Americans." + "ask not" -> one sentence
                 tail = tail[:-1] + [replace(tail[-1], text=tail[-1].text.rstrip().rstrip("."))]
-            else:
+            elif not (politeness and first[0].start - tail[-1].end <= gap):
                 out += self._emit([Sentence(tail)])
                 tail = []
         self._tail, self._tail_provisional = [], False
         sentences = split_sentences(tail + words, self.opt.max_words, self.opt.max_sentence_s)
+        if gap > 0:
+            n = len(sentences)
+            sentences = attach_tails(sentences, gap)
+            self.stats.tails_joined += n - len(sentences)
+            if sentences and not tail and not out and self._last_words_end is not None \
+                    and is_tail(sentences[0].text) and sentences[0].start - self._last_words_end <= gap:
+                # the sentence it closes is already out: no utterance of its own
+                dropped = sentences.pop(0)
+                self._last_words_end = dropped.end
+                self.stats.tails_absorbed += 1
+                log.info("politeness tail %r absorbed into the sentence before it (already published)",
+                         dropped.text)
         if sentences:
             last = sentences[-1]
             if not last.is_complete() and self.opt.hold_s > 0:
@@ -298,7 +394,7 @@ class StreamingASR:
             audio = to_int16(self._buf[s - self._buf_start:e - self._buf_start])
             out.append(HeardSentence(snt.text, self.time_of(s), self.time_of(e),
                                      snt.confidence, self._language or "en", audio, s, e))
-            self._last_end = e
+            self._last_end, self._last_words_end = e, snt.end
             self.stats.sentences += 1
         return out
 
@@ -314,3 +410,4 @@ class StreamingASR:
             self._buf_start = keep
             k = max(0, bisect.bisect_right(self._anchor_idx, keep) - 1)
             del self._anchor_idx[:k], self._anchor_t[:k]
+

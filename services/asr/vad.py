@@ -14,7 +14,9 @@ chosen by name with ``make_vad``:
 faster-whisper's ``get_speech_timestamps`` (start at ``threshold``, end below
 ``threshold - 0.15`` for ``min_silence_s``), but online: it reports a *pause*
 as soon as ``pause_s`` of silence follows speech (so the core can transcribe
-speculatively) and an *end* once the silence is long enough to be sure.
+speculatively) and an *end* once the silence is long enough to be sure; the caller
+may end a quiet segment sooner with ``end_now()`` (services.asr.stream does when the
+speculative transcript is a finished sentence).
 """
 from __future__ import annotations
 
@@ -186,6 +188,22 @@ class Segmenter:
             self.start, self._temp_end, self._paused = cut, None, False
             self._probs = [(i, q) for i, q in self._probs if i >= cut]
         return events
+
+    def silence(self, pos: int) -> int:
+        """Samples of silence since the segment in progress went quiet, up to ``pos``
+        (0 when there is no segment or it is not quiet)."""
+        if self.start is None or self._temp_end is None:
+            return 0
+        return max(0, pos - self._temp_end)
+
+    def end_now(self) -> VadEvent | None:
+        """Close the segment in progress at the start of its silence (an early end the
+        caller decided, e.g. its transcript is a finished sentence); None if not quiet."""
+        if self.start is None or self._temp_end is None or self._temp_end - self.start < self.min_speech:
+            return None
+        ev = VadEvent("end", self.start, self._temp_end)
+        self.reset()
+        return ev
 
     def _quietest_cut(self) -> int:
         """Where to cut a too-long segment: the least speech-like window of its second half."""

@@ -93,3 +93,14 @@ def tiny():
     tr = WhisperTranscriber("tiny.en")
     tr.warm_up()
     return tr
+
+
+@pytest.fixture(scope="session")
+def tiny_fast():
+    """tiny.en with the service's short encoder window (Settings.window_s)."""
+    from services.asr.config import Settings
+    from services.asr.transcriber import WhisperTranscriber
+
+    tr = WhisperTranscriber("tiny.en", window_s=Settings().window_s)
+    tr.warm_up()
+    return tr

@@ -81,3 +81,71 @@ def test_setup_models_assembles_base_once_and_it_transcribes(tmp_path):
 
     assert r["model"] == "base"
     assert wer(jfk_reference(), " ".join(s["text"] for s in r["sentences"])) <= 0.1
+
+
+def _has_cuda() -> bool:
+    import ctranslate2
+
+    return ctranslate2.get_cuda_device_count() > 0
+
+
+def test_gpu_host_settings_validate_and_bad_compute_types_list_the_accepted():
+    from pydantic import ValidationError
+
+    from services.asr.config import Settings
+
+    s = Settings(model="/models/whisper-large-v3-ct2", device="cuda", compute_type="float16")
+    assert s.transcriber_kwargs()["device"] == "cuda" and s.transcriber_kwargs()["compute_type"] == "float16"
+    with pytest.raises(ValidationError, match="accepted: default, auto, int8"):
+        Settings(device="cuda", compute_type="fp16")
+
+
+@pytest.mark.skipif(_has_cuda(), reason="this host has a CUDA GPU")
+def test_cuda_without_a_gpu_is_a_one_line_error(tmp_path, capsys):
+    from services.asr.models import DeviceError
+    from services.asr.transcriber import WhisperTranscriber
+
+    with pytest.raises(DeviceError, match="no CUDA GPU") as e:
+        WhisperTranscriber("tiny.en", device="cuda", compute_type="float16")
+    assert "\n" not in str(e.value)
+    out_json = tmp_path / "o.json"
+    assert medgest("transcribe", str(JFK), "--json", str(out_json), "--device", "cuda",
+                   "--compute-type", "float16") == 2
+    out = capsys.readouterr().out.strip()
+    assert out.startswith("medgest asr: device cuda requested") and "\n" not in out
+    assert not out_json.exists()
+    # the service refuses to start the same way (exit 2, before it touches the bus)
+    from services.asr.config import Settings
+    from services.asr.node import run
+
+    with pytest.raises(SystemExit) as exit_:
+        run(Settings(device="cuda", compute_type="float16"), None, None)
+    assert exit_.value.code == 2
+
+
+def test_a_compute_type_the_cpu_lacks_is_a_one_line_error():
+    import ctranslate2
+
+    from services.asr.models import DeviceError
+    from services.asr.transcriber import WhisperTranscriber
+
+    lacking = [c for c in ("float16", "bfloat16", "int8_float16")
+               if c not in ctranslate2.get_supported_compute_types("cpu")]
+    if not lacking:
+        pytest.skip("this CPU supports every half-precision compute type")
+    with pytest.raises(DeviceError, match=f"compute_type {lacking[0]}") as e:
+        WhisperTranscriber("tiny.en", device="cpu", compute_type=lacking[0])
+    assert "\n" not in str(e.value)
+
+
+def test_a_gpu_is_accepted_when_ctranslate2_sees_one(monkeypatch):
+    import ctranslate2
+
+    from services.asr.transcriber import check_device
+
+    monkeypatch.setattr(ctranslate2, "get_cuda_device_count", lambda: 1)  # stands in for the GPU
+    check_device("cuda")
+    monkeypatch.setattr(ctranslate2, "get_cuda_device_count", lambda: 0)
+    with pytest.raises(ValueError, match="no CUDA GPU"):
+        check_device("cuda")
+    check_device("cpu")

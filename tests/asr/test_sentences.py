@@ -97,3 +97,26 @@ def test_a_speaker_restarting_after_an_ellipsis_stays_one_sentence():
     assert len(s) == 1 and not s[0].is_complete()
     merged = split_sentences(s[0].words + seq("can I check your name, please?", 1.5))
     assert len(merged) == 1 and merged[0].text.endswith("please?") and merged[0].text.startswith("Can I")
+
+
+def test_politeness_tags_are_tails_and_consent_words_are_not():
+    from services.asr.sentences import is_tail
+
+    assert is_tail(" Please!") and is_tail("Thank you.") and is_tail(" For me, please.")
+    assert not is_tail("Okay?") and not is_tail("Is that alright?") and not is_tail("Please sit down.")
+
+
+def test_a_tail_is_joined_with_a_comma_and_a_question_stays_a_question():
+    from services.asr.sentences import attach_tails, join_tail
+
+    q = split_sentences(seq("Can I check your date of birth?"))[0]
+    t = split_sentences(seq("Please!", 2.5))[0]
+    joined = join_tail(q, t)
+    assert joined.text == "Can I check your date of birth, please?"
+    assert joined.start == q.start and joined.end == t.end
+    s = split_sentences(seq("Sit down.") + seq("thank you!", 1.0))
+    assert [x.text for x in attach_tails(s, max_gap=R)] == ["Sit down, thank you!"]
+    far = split_sentences(seq("Sit down.") + seq("Thank you.", 3.0))
+    assert [x.text for x in attach_tails(far, max_gap=R)] == ["Sit down.", "Thank you."]
+    other = split_sentences(seq("Sit down.") + seq("Okay?", 1.0))
+    assert len(attach_tails(other, max_gap=R)) == 2

@@ -111,3 +111,40 @@ def test_sentence_broken_by_a_pause_is_rebuilt_when_confirming(tiny, tmp_path):
     assert abs(len(merged[0].audio) - (merged[0].t1 - merged[0].t0) * R) <= 1
     split = run_samples(core(tiny, speculate=False), x)
     assert 1 <= len(split) <= 2
+
+
+def test_the_short_whisper_window_gives_the_same_sentences(tiny_fast, clinic_speech):
+    c = core(tiny_fast, speculate=True, pause_s=0.06)
+    heard = run_samples(c, clinic_speech.samples, chunk_ms=64, start=T0)
+    check_five(heard, clinic_speech, T0)
+    c.close()
+    jfk = run_samples(core(tiny_fast, speculate=False), load_file(JFK))
+    assert wer(jfk_reference(), " ".join(h.text for h in jfk)) <= 0.10
+    assert tiny_fast.transcribe(clinic_speech.samples[:3 * R], 0).window_s == 10.0
+    assert tiny_fast.fallbacks == 0
+
+
+def test_a_clip_longer_than_the_window_limit_uses_whispers_30_s(tiny_fast):
+    rng = np.random.default_rng(1)
+    x = (0.002 * rng.standard_normal(int(29.5 * R))).astype(np.float32)
+    assert tiny_fast.transcribe(x, 0).window_s == 30.0
+
+
+@pytest.mark.parametrize("pause_s", [0.15, 0.45])
+def test_a_please_after_a_pause_stays_with_its_sentence(tiny_fast, tmp_path, pause_s):
+    from tests.asr.conftest import espeak
+
+    def voiced(x):  # espeak pads its output with silence: keep the voice only
+        loud = np.nonzero(np.abs(x) > 0.01)[0]
+        return x[loud[0]:loud[-1] + 1]
+
+    a = voiced(espeak("Could you roll up your sleeve for me", tmp_path / "a.wav"))
+    b = voiced(espeak("please", tmp_path / "b.wav"))
+    gap = np.zeros(int(0.5 * R), np.float32)
+    x = np.concatenate([gap, a, np.zeros(int(pause_s * R), np.float32), b, gap, gap])
+    c = core(tiny_fast, speculate=False, pause_s=0.06)
+    heard = run_samples(c, x)
+    assert len(heard) == 1, [h.text for h in heard]
+    assert similarity(heard[0].text, "Could you roll up your sleeve for me") >= 0.8
+    if pause_s > c.opt.min_silence_s:  # two clips: "please" joined or, once its sentence is out, absorbed
+        assert c.stats.segments == 2 and c.stats.tails_joined + c.stats.tails_absorbed == 1

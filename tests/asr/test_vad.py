@@ -116,3 +116,16 @@ def test_energy_vad_follows_a_tone_over_noise():
 def test_unknown_vad_name_lists_accepted():
     with pytest.raises(ValueError, match="silero, energy"):
         make_vad("webrtc")
+
+
+def test_a_quiet_segment_can_be_ended_early_at_its_silence():
+    seg = Segmenter(min_silence_s=0.3, pause_s=0.06)
+    ev = run(seg, probs([(0.5, 0.0), (1.0, 0.9), (0.16, 0.0)]))
+    assert [e.kind for e in ev] == ["pause"] and seg.in_speech
+    assert abs(seg.silence(int(1.66 * R)) / R - 0.16) < 0.04
+    end = seg.end_now()
+    assert end is not None and end.kind == "end" and (end.start, end.end) == (ev[0].start, ev[0].end)
+    assert not seg.in_speech and seg.silence(int(2 * R)) == 0 and seg.end_now() is None
+    # while speech goes on there is nothing to end
+    seg.process(probs([(0.5, 0.9)]), int(3 * R))
+    assert seg.end_now() is None and seg.silence(int(3.5 * R)) == 0
