@@ -90,19 +90,29 @@ def publish_file(bus: Bus, path: str | Path, robot: str, start_at: float | None 
             "end": start + duration + tail_silence_s}
 
 
+def check_mic(device: str | int | None = None):
+    """The sounddevice module, once it is known that ``device`` (default: the system's
+    input) records 16 kHz mono int16; MicUnavailable (one line) otherwise."""
+    try:
+        import sounddevice as sd
+    except (ImportError, OSError) as exc:
+        detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise MicUnavailable(f"no microphone support: sounddevice is not usable ({detail}); "
+                             "pip install 'medgest[mic]' and the PortAudio library") from None
+    try:
+        sd.check_input_settings(device=device, channels=1, samplerate=RATE, dtype="int16")
+    except Exception as exc:  # noqa: BLE001 - PortAudioError, ValueError
+        detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise MicUnavailable(f"no usable microphone{f' {device!r}' if device is not None else ''}: "
+                             f"{detail}") from None
+    return sd
+
+
 def publish_mic(bus: Bus, robot: str, chunk_ms: int = 100, stop: threading.Event | None = None,
                 device: str | int | None = None, duration_s: float | None = None) -> int:
     """Publish the default (or named) microphone until ``stop`` or ``duration_s``."""
     stop = stop or threading.Event()
-    try:
-        import sounddevice as sd
-    except (ImportError, OSError) as exc:
-        raise MicUnavailable(f"no microphone support: sounddevice is not usable ({exc}); "
-                             "pip install 'medgest[mic]' and PortAudio") from None
-    try:
-        sd.check_input_settings(device=device, channels=1, samplerate=RATE, dtype="int16")
-    except Exception as exc:  # noqa: BLE001 - PortAudioError, ValueError
-        raise MicUnavailable(f"no usable microphone: {str(exc).splitlines()[0]}") from None
+    sd = check_mic(device)
     blocks: queue.Queue[tuple[float, np.ndarray]] = queue.Queue(maxsize=1000)
     block = max(1, int(RATE * chunk_ms / 1000))
 

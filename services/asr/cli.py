@@ -22,7 +22,7 @@ def _publish(args: argparse.Namespace) -> int:
 
     from common.bus import Bus
     from services.asr.audio import AudioFileError
-    from services.asr.bridge import MicUnavailable, publish_file, publish_mic
+    from services.asr.bridge import MicUnavailable, check_mic, publish_file, publish_mic
 
     setup_logging(args.log_level, "asr-bridge")
     if (args.file is None) == (not args.mic):
@@ -37,7 +37,15 @@ def _publish(args: argparse.Namespace) -> int:
         raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
     if transport.robot == "*":
         raise UsageError("--robot must name one robot to publish for")
+    if args.mic_device is not None and not args.mic:
+        raise UsageError("--mic-device needs --mic")
+    device = int(args.mic_device) if args.mic_device and args.mic_device.isdigit() else args.mic_device
     samples = None
+    if args.mic:
+        try:
+            check_mic(device)  # fail with one line before joining the bus
+        except MicUnavailable as exc:
+            raise UsageError(str(exc)) from None
     if args.file is not None:
         from services.asr.audio import load_file
 
@@ -51,7 +59,7 @@ def _publish(args: argparse.Namespace) -> int:
         with Bus(transport, "asr-bridge") as bus:
             bus.announce()
             if args.mic:
-                n = publish_mic(bus, transport.robot, args.chunk_ms, stop, duration_s=args.duration)
+                n = publish_mic(bus, transport.robot, args.chunk_ms, stop, device, duration_s=args.duration)
                 print(f"published {n} microphone chunks")
             else:
                 r = publish_file(bus, args.file, transport.robot, args.start_at, not args.no_realtime,
@@ -118,7 +126,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                               description="speech to sentences: the asr service and its tools",
                               run_help="run the asr service (AudioChunk in, Utterance out)")
 
-    pub = acts.add_parser("publish", help="publish a file's (or the microphone's) audio as AudioChunks")
+    pub = acts.add_parser("publish", help="publish a file's (or, with --mic, a live microphone's) "
+                          "audio as AudioChunks (the microphone needs the optional sounddevice)")
     pub.add_argument("file", nargs="?", default=None, help="wav/flac/mp3 or a video file")
     pub.add_argument("--mic", action="store_true", help="publish the microphone instead of a file")
     pub.add_argument("--start-at", type=float, default=None, metavar="EPOCH",
@@ -129,6 +138,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help="seconds of silence appended after the file")
     pub.add_argument("--wait", type=float, default=5.0, metavar="S",
                      help="wait up to S seconds for a subscriber before starting (default 5)")
+    pub.add_argument("--mic-device", default=None, metavar="NAME|INDEX",
+                     help="--mic: the input device (default: the system's default input)")
     pub.add_argument("--duration", type=float, default=None, metavar="S", help="--mic: stop after S seconds")
     pub.add_argument("--log-level", default=None)
     add_transport_args(pub)
