@@ -93,7 +93,7 @@ def network(runs: int, cut_s: float) -> dict:
             finally:
                 rig.close()
     summary = {}
-    for k in ("detect_s", "safe_move_start_s", "safe_reached_s", "services_back_s", "resumed_s"):
+    for k in ("cut_s", "detect_s", "safe_move_start_s", "safe_reached_s", "services_back_s", "resumed_s"):
         v = [r[k] for r in results]
         summary[k] = {"median": round(statistics.median(v), 3), "max": round(max(v), 3)}
     return {"runs": results, "summary": summary, "link": rig.link,
@@ -119,7 +119,8 @@ def main() -> int:
             return 2
         res["network"] = network(args.runs, args.cut_s)
         res["load_avg_after"] = [round(x, 2) for x in os.getloadavg()]
-    res["setup"] = {"cut_s": args.cut_s, "runs": args.runs, "backend": "record", "state_hz": 50}
+    res["setup"] = {"cut_s": args.cut_s, "runs": args.runs, "motion_backend": "record", "state_hz": 50,
+                    "gsd_backend": os.environ.get("MEDGEST_GSD__BACKEND", "deploy/hosts/gpu.toml's")}
     text = json.dumps(res, indent=2)
     print(text)
     if args.out:
