@@ -23,7 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     t = acts.add_parser("train", help="train the embedded backend's head on a text<TAB>label TSV")
     t.add_argument("--input", required=True, help="TSV with header text<TAB>label")
     t.add_argument("--out", default=None, help="weights file (default: the committed services/gsd/data/head.npz)")
-    t.add_argument("--l2", type=float, default=1e-3, help="L2 penalty (default 1e-3)")
+    t.add_argument("--l2", type=float, default=3e-3, help="L2 penalty (default 3e-3)")
     t.add_argument("--epochs", type=int, default=600, help="full-batch Adam steps (default 600)")
     t.set_defaults(func=_train)
 
@@ -139,10 +139,11 @@ def _eval_set(args: argparse.Namespace) -> int:
 
 
 def _make_trainset(args: argparse.Namespace) -> int:
+    from services.gsd.evalset import transcript_runs
     from services.gsd.trainset import build
     from services.gsd.tsv import write_labelled
 
-    rows = build(seed=args.seed)
+    rows = build(seed=args.seed, avoid=transcript_runs())
     try:
         write_labelled(args.out, rows)
     except OSError as exc:

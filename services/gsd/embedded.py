@@ -47,7 +47,7 @@ def from_settings(settings) -> EmbeddedBackend:
     return EmbeddedBackend(Head.load(settings.head_path), threads=settings.onnx_threads)
 
 
-def train(rows: list[tuple[str, str]], embedder=None, l2: float = 1e-3, epochs: int = 600,
+def train(rows: list[tuple[str, str]], embedder=None, l2: float = 3e-3, epochs: int = 600,
           rule_scale: float = RULE_SCALE) -> Head:
     """Fit a head on (text, label) rows; the embedder is built if not given."""
     from services.gsd.embed import MODEL_ID, Embedder

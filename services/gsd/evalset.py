@@ -5,6 +5,7 @@ transcripts at run time, so no transcript sentence is ever committed."""
 from __future__ import annotations
 
 import csv
+import re
 from pathlib import Path
 
 from common.paths import shared_data
@@ -65,4 +66,30 @@ def materialise(transcripts: str | Path = TRANSCRIPTS, refs: str | Path = REFS,
         if (f, sid) not in texts:
             raise EvalSetError(f"{f}: sentence {sid} not found: the transcripts changed")
         out.append((texts[(f, sid)], label))
+    return out
+
+
+def letter_words(text: str) -> list[str]:
+    """Letters only, as the project's before-stop scan reads text ("i'm" is two words)."""
+    return re.sub(r"[^a-z ]", " ", text.lower()).split()
+
+
+def tokens(text: str) -> list[str]:
+    """Words with digits and clitics kept ("i'm", "don't" and "n't" re-attached)."""
+    return re.findall(r"[a-z0-9']+", text.lower().replace(" '", "'").replace(" n't", "n't"))
+
+
+def runs(text: str, k: int = 8) -> set[tuple[str, ...]]:
+    """Every ``k``-word run of ``text`` under both word splits."""
+    return {tuple(w[i:i + k]) for w in (letter_words(text), tokens(text)) for i in range(len(w) - k + 1)}
+
+
+def transcript_runs(transcripts: str | Path = TRANSCRIPTS, k: int = 8) -> set[tuple[str, ...]]:
+    """Every ``k``-word run of every transcript sentence: what no training row may contain,
+    even by chance (a generated stutter can rebuild a real phrase). Empty when the
+    transcripts are not on this machine."""
+    out: set[tuple[str, ...]] = set()
+    for p in sorted(Path(transcripts).glob("*_sentences.txt")):
+        for line in p.read_text(encoding="utf-8").splitlines():
+            out |= runs(line.partition("\t")[2], k)
     return out

@@ -6,9 +6,15 @@ from __future__ import annotations
 
 import random
 import re
+from pathlib import Path
 
 from services.gsd import phrases as P
 from services.gsd import phrases_compose as PC
+from services.gsd.evalset import runs
+from services.gsd.tsv import read_labelled
+
+#: hand-written sentences in spoken clinical style (our own writing, never the transcripts)
+WRITTEN = Path(__file__).parent / "data" / "written"
 
 INSTR_FRAMES = [
     "{a}.", "{a} for me.", "{a} for me, please.", "can you {a}?", "can you {a} for me?", "could you {a}, please?",
@@ -249,7 +255,10 @@ def _samples(rng: random.Random) -> list[tuple[str, str]]:
     return acts + cons + neit
 
 
-def build(seed: int = 7, n_instruction: int = 1000, n_consent: int = 700, n_neither: int = 1500) -> list[tuple[str, str]]:
+def build(seed: int = 7, n_instruction: int = 1000, n_consent: int = 700, n_neither: int = 1500,
+          avoid: set[tuple[str, ...]] = frozenset()) -> list[tuple[str, str]]:
+    """The training rows; a row holding any 8-word run in ``avoid`` (evalset.transcript_runs)
+    is dropped."""
     rng = random.Random(seed)
     rows: dict[str, str] = {}
     for label, sentences in (("INSTRUCTION", _instructions(rng, n_instruction)),
@@ -263,6 +272,19 @@ def build(seed: int = 7, n_instruction: int = 1000, n_consent: int = 700, n_neit
     for s, label in _round_two(rng) + _composed(rng):
         v = spoken(s, rng) if rng.random() < 0.7 else s[0].upper() + s[1:]
         rows.setdefault(v.lower(), (v, label))
-    out = list(rows.values())
+    for s, label in written():  # each as written, and once more as ASR might emit it
+        rows.setdefault(s.lower(), (s, label))
+        v = spoken(s, rng)
+        rows.setdefault(v.lower(), (v, label))
+    out = [row for row in rows.values() if not _collides(row[0], avoid)]
     rng.shuffle(out)
     return out
+
+
+def _collides(text: str, avoid: set[tuple[str, ...]]) -> bool:
+    return bool(avoid) and not avoid.isdisjoint(runs(text))
+
+
+def written(folder: Path = WRITTEN) -> list[tuple[str, str]]:
+    """Every (text, label) row of the hand-written TSV files, in file-name order."""
+    return [row for path in sorted(folder.glob("*.tsv")) for row in read_labelled(path)]

@@ -2,14 +2,13 @@
 the few-shot examples (likewise) and the evaluation references (resolvable)."""
 from __future__ import annotations
 
-import re
 from collections import Counter
 from pathlib import Path
 
 import pytest
 
 from services.gsd import prompt
-from services.gsd.evalset import REFS, TRANSCRIPTS, materialise, read_refs
+from services.gsd.evalset import REFS, TRANSCRIPTS, letter_words, materialise, read_refs, tokens, transcript_runs
 from services.gsd.trainset import build
 from services.gsd.tsv import read_labelled
 
@@ -17,17 +16,8 @@ TRAIN = Path(__file__).parents[2] / "services" / "gsd" / "data" / "train.tsv"
 needs_transcripts = pytest.mark.skipif(not TRANSCRIPTS.is_dir(), reason="shared transcripts not mounted")
 
 
-def words(text: str) -> list[str]:
-    return re.findall(r"[a-z0-9']+", text.lower().replace(" '", "'").replace(" n't", "n't"))
-
-
-def letter_words(text: str) -> list[str]:
-    """Letters only, as the project's before-stop scan reads text ("i'm" is two words)."""
-    return re.sub(r"[^a-z ]", " ", text.lower()).split()
-
-
 def eight_grams(text: str) -> set[tuple[str, ...]]:
-    w = words(text)
+    w = tokens(text)
     return {tuple(w[i:i + 8]) for i in range(len(w) - 7)}
 
 
@@ -40,9 +30,11 @@ def transcript_grams() -> set:
     return grams
 
 
+@needs_transcripts
 def test_committed_train_set_is_what_the_builder_makes():
+    """make-trainset builds with the transcripts' runs to avoid, so the check needs them too."""
     rows = read_labelled(TRAIN)
-    assert rows == [(" ".join(t.split()), lab) for t, lab in build()]
+    assert rows == [(" ".join(t.split()), lab) for t, lab in build(avoid=transcript_runs())]
     counts = Counter(lab for _, lab in rows)
     assert len(rows) >= 2000 and min(counts.values()) >= 500
 
@@ -81,7 +73,7 @@ def test_no_committed_gsd_file_carries_a_transcript_opening():
             if len(w) >= 8:
                 openings.add(tuple(w[:8]))
     gsd = Path(__file__).parents[2] / "services" / "gsd"
-    for f in [TRAIN, *sorted(gsd.glob("*.py"))]:
+    for f in [TRAIN, *sorted(gsd.glob("*.py")), *sorted((gsd / "data" / "written").glob("*.tsv"))]:
         w = letter_words(f.read_text(encoding="utf-8", errors="ignore"))
         hits = {" ".join(w[i:i + 8]) for i in range(len(w) - 7) if tuple(w[i:i + 8]) in openings}
         assert not hits, (f.name, sorted(hits)[:3])
