@@ -51,23 +51,30 @@ _ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab
         r"inject|hum|whistle|read|copy|wiggle|waggle|splay|abduct|grasp|release|uncurl|bounce|hunch|slump|"
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
         r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
-        r"show|throw|catch|kneel|roll|keep)")
+        r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
+        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab)")
 _LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say)[,.!]?\s+)*")
 _IMPERATIVE = re.compile(_LEAD + r"(?:" + _ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?!,)"
-                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad))\b))(?! us\b(?! a\b))"
+                         r"(?! (is|are|was|can|will|might|should|helps|has)\b)"
+                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad))\b))"
+                         r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
+                         r"(?<=give)|(?! us\b))"
                          r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(a|an|some|sips|another|nothing|plenty|one|two|"
                          r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly)\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
-                         r"|(treat|set|carry on|register|lose|head|seal|whisper|cock|run|screw|slide|fold|stare|bear down|"
-                         r"let go|pace yourself|ease|lock|unlock|cup|sniff|hug|rub)\b(?! you\b)(?!'s))")
+                         r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s))")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
 _ELLIPSIS = re.compile(_LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|with the|same (thing )?(on|with) "
                        r"(the|this|your)) (other|left|right|opposite) (side|hand|arm|leg|foot|eye|ear|knee|way|one)|"
                        r"once more|one more( time)?|(and )?again( with [a-z ]+)?|in through your (nose|mouth)[a-z ]*|"
-                       r"(and )?(in|out)(,? and (in|out))*|other side)( for me| please| too| as well| now| again)*"
-                       r"[.!]?$")
+                       r"(and )?(in|out)(,? and (in|out))*|other side|same (thing|again|movement|exercise|one)( on| with)?"
+                       r"( this| that| the other| your (left|right|other))? ?(side|arm|leg|hand|foot|one)?|"
+                       r"(one more|another|a|big|deep|nice|last)( big| deep| nice| last| good| small| slow)* (breath|"
+                       r"cough|squeeze|push|one)( in| out)?( and (hold|relax|out|blow)[a-z ]*)?)"
+                       r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
+                       r"(thing|movement|side|hand|arm|leg|one)\b")
 _DONT = re.compile(_LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
 _POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya)( please| just| now| maybe| quickly| also)* "
@@ -77,12 +84,16 @@ _WANT_YOU = re.compile(r"\b(i'd like|i would like|i want|i need|i'm going to get
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we need|we want|i'd want) you to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)")
-_IF_YOU_COULD = re.compile(r"\bif you (could|can|would|wouldn't mind)( just| please| now| maybe)* " + _ACT)
+_IF_YOU_COULD = re.compile(r"\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+                           r"would just like to)( just| please| now| maybe)* " + _ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
+                           r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
+                           r"jump|take|bring|hold)\b")
 _MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
                        r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
 # verbs of state or perception: "you should be fine", "you need to know" direct no action
 _STATIVE = (r"(?!(?:be|feel|know|expect|notice|see|worry|hear|find|think|understand|remember that|realise|realize|"
             r"tell|talk|describe|explain|say|ask)\b)")
+_YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) " + _ACT + r"\b.*\bfor me\b")
 _SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )\byou( really| also| just| definitely| probably)? (should|need to|must|have to|'ll need to|will need to|"
                      r"ought to|'ve got to|might want to|may want to|want to|would need to|'d need to|'ll have to|"
                      r"will have to|'ll want to)( just| also| really| definitely| try to| keep| still)* " + _STATIVE
@@ -134,8 +145,9 @@ _EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd li
 _HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly) (can|could|do|would) you\b")
 _RECOMMEND = re.compile(r"\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you "
                         r"(\w+ )?" + _ACT)
-_HAVE_YOU = re.compile(r"\b(i'm going to|i am going to|i'll|i will|i'm gonna|we'll|we will|we're going to|we're gonna|"
-                       r"i want to|let's|i'd like to)( just| also| then)? have you (see|follow up|return|"
+_HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
+                       r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?"
+                       r"(see|follow up|return|"
                        + _ACT[1:])
 _COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
                        r"otherwise|whenever)\b[^,]*, (then |just |please )?" + _ACT + r"\b(?! you\b)")
@@ -166,8 +178,10 @@ _ASK_PERM = re.compile(
     r"(^(?:(?:so|and|right|just|um|now)[,]?\s+)*(ok|okay|alright|all right)( with you)? (if|to) |"
     r"\b(you|you're|you are|are you)( be)? (alright|all right|ok|okay) (if|for me to|with me)\b|"
     r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
-    r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um)[,]?\s+)*mind if (i|we)\b|"
-    r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us) to\b|"
+    r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
+    r"\bwould you agree to\b|\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
+    r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us) to\b(?! (go over|explain|repeat|say|run "
+    r"through|write (it|that|them) down)\b)|"
     r"\bshall (i|we) (just )?(go ahead|proceed|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
     r"get you|put|give|send|arrange|pop|check your|listen|look at|try)\b|"
     r"\bwould you like (a|an|your|someone|anyone|somebody) (\w+ )?(chaperone|nurse|relative|to stay|to be|in the room|with you)|"
@@ -176,14 +190,17 @@ _ASK_PERM = re.compile(
     r"one|a|an|my|our)|to,? (actually |just |maybe |really )?,? ?(sign|go|have|be|let|start|try|proceed|continue|carry|take|"
     r"come|do|send|give|get|use|stay|see|speak|talk))\b|"
     r"\byou('re| are) (happy|comfortable|okay|ok|alright) (for|with) (me|us)\b|"
-    r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you )?if (the|a|an|my|our|he|she|they|one)\b|"
+    r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you )?if (the|a|an|my|our|he|she|they|one|"
+    r"your|i|we)\b|"
     r"\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
     r"have a (gentle |quick |little )?(feel|look|listen|go)|numb|clean|draw|send|ring|contact|involve|bring (in )?(a|the|my|one)|"
     r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
     r"\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
     r"address|details|number)|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
     r"call you|speak to you|start (by|with)|come back|move on|just check (that|what|when|whether|if)|take (your|a) (history|"
-    r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double)\b)[a-z]+|"
+    r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double|drive|drink|"
+    r"eat|go on|go back|exercise|swim|fly|work|shower|still|come off|stop taking|take (it|them|these|this)|have (a|some) "
+    r"(drink|bath|shower)|travel)\b)[a-z]+|"
     r"^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*(happy|okay|ok|alright|comfortable) for (me|us)\b|"
     r"\b(are|would|will) you (be )?(okay|ok|alright|comfortable) (with|being|doing|switching|having|for (your|the|him|her))\b|"
     r"\bwould you like (to (have|try|start|go ahead|be referred|see|speak|get)|a (referral|prescription))\b|"
@@ -194,6 +211,10 @@ _ASK_PERM = re.compile(
 _TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?|"
                        r"if you agree|if you don't mind(?! (me )?asking)|with your (permission|consent|agreement))\b")
+_SAFETY_NET = re.compile(r"\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+                         r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
+                         r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
+                         r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
 # a first-person plan of any action, for "<plan>, is that alright?"
 _FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
                       r"we're going to|i want to|i need to|let me|i'd just like to|the plan is|we could|i could|i can|"
@@ -204,27 +225,37 @@ _GRANT2 = re.compile(_LEAD + r"(?:(yes|yeah|yep|sure|of course|ok|okay|no proble
                      r"i don't mind|i give|the \w+ can)|go for it|i give (my |you my )?(permission|consent)|"
                      r"i don't mind( at all)?[,.]? (go|you)|i'm (happy|okay|ok|fine) (for you|with you|for him|for her|to have)|"
                      r"(of course|course|yes|yeah|sure|ok|okay)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can)|"
-                     r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b)")
+                     r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b|"
+    r"((yes|yeah|sure|ok|okay|mm|no|alright)[,]? )+(that's |it's )?((absolutely|totally|perfectly) )?(fine|okay|ok|alright)?[,]? ?"
+    r"you can (examine|have|talk|share|do|go|leave|look|take|call|record|use|press|move|stay|check|speak|tell|send|refer)\b|"
+    r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
+    r" with me( \w+)?[.!]?$)")
 # someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
 _REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
                        r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
                        r"( \w+)? (said|says|told|tell|usually|often|normally|prefer|take|use|find|put|recommended)|"
                        r"(did|have|has) (they|he|she|anyone|someone|the \w+) (tell|told|ask|asked|say|said|advise|advised|"
                        r"recommend|recommended))\b")
-_DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(stop|start|pause|end|resume|finali[sz]e|save|sign|"
+_DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
                       r"begin|open|close)( the| a| a new| this)? (dictation|recording|note|encounter|scribe|transcription|"
-                      r"template|order|prescription|visit)\b")
+                      r"template|order|prescription|visit)|(add|change|insert|delete|update|amend|remove)( \w+){0,3} "
+                      r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record)|note to self)\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
 _ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
                       r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
-                      r"properly|normally|this morning|yesterday|after the|since|these days|recently|down\?|with your shifts)\b")
+                      r"properly|normally|this morning|yesterday|after the|since|these days|recently)\b|"
+                      r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
+                      r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
+                      r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"
+                      r"try to remember|run (me )?through)\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
+                      r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
 
 FEATURE_NAMES = ("imperative", "dont", "polite", "want_you", "if_you_could", "mind_ing", "should", "medication",
                  "lets_you", "may_i", "ok_if", "mind_if", "happy", "permission", "tail_ok", "grant", "plan",
                  "aux_question", "when_you", "info", "device", "understand", "third_party", "question_mark",
                  "short", "ask_ok_end", "okay_end", "exam_plan", "how_can", "recommend", "have_you", "cond_imp",
                  "you_can", "go_ahead", "ellipsis", "ask_perm", "tail_ok2", "fp_plan", "grant2", "reported",
-                 "device2", "ability")
+                 "device2", "ability", "youre_going", "safety_net")
 _PATTERNS = (_IMPERATIVE, _DONT, _POLITE, _WANT_YOU, _IF_YOU_COULD, _MIND_ING, _SHOULD, _MEDICATION, _LETS,
              _MAY_I, _OK_IF, _MIND_IF, _HAPPY, _PERMISSION, _TAIL_OK, _GRANT, _PLAN, _AUX_Q, _WHEN_YOU, _INFO,
              _DEVICE, _UNDERSTAND, _THIRD)
@@ -232,7 +263,7 @@ _EXTRA = (("ask_ok_end", _ASK_OK_END), ("okay_end", _OKAY_END), ("exam_plan", _E
           ("recommend", _RECOMMEND), ("have_you", _HAVE_YOU), ("cond_imp", _COND_IMP), ("you_can", _YOU_CAN),
           ("go_ahead", _GO_AHEAD), ("ellipsis", _ELLIPSIS), ("ask_perm", _ASK_PERM), ("tail_ok2", _TAIL_OK2),
           ("fp_plan", _FP_PLAN), ("grant2", _GRANT2), ("reported", _REPORTED), ("device2", _DEVICE2),
-          ("ability", _ABILITY))
+          ("ability", _ABILITY), ("youre_going", _YOURE_GOING), ("safety_net", _SAFETY_NET))
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can)\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "grant2", "device2"}
@@ -281,9 +312,10 @@ def decide(m: dict[str, bool]) -> tuple[str, float]:
     consent = (m["may_i"] or m["ok_if"] or m["mind_if"] or m["happy"] or m["permission"]
                or (m["ask_perm"] and not m["info"]))
     strong = (m["want_you"] or m["if_you_could"] or m["mind_ing"] or m["should"] or m["recommend"]
-              or m["have_you"] or m["cond_imp"] or m["go_ahead"]
+              or m["have_you"] or m["cond_imp"] or m["go_ahead"] or m["youre_going"]
               or (m["polite"] and not (m["how_can"] or m["ability"])))
-    weak = m["imperative"] or m["dont"] or m["medication"] or m["lets_you"] or m["you_can"] or m["ellipsis"]
+    weak = ((m["imperative"] or m["dont"] or m["medication"] or m["lets_you"] or m["you_can"] or m["ellipsis"]
+             or m["safety_net"]) and not m["ability"])
     if consent:
         return "CONSENT", 0.85
     asks_ok = (m["tail_ok"] or m["tail_ok2"] or (m["ask_ok_end"] and (m["plan"] or m["exam_plan"] or m["fp_plan"]))
