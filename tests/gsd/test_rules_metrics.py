@@ -37,6 +37,37 @@ def test_rules_label_the_guidelines_examples(text, label):
     assert rules.RulesBackend().classify(text).label == label
 
 
+# forms the v3 rules learnt from our hand-written set (data/written), each with its look-alike
+LOOK_ALIKES = [
+    ("ok if i take a look at that toe?", "CONSENT"),
+    ("you don't mind me having a look at your feet, do you?", "CONSENT"),
+    ("Would you like me to ring your son and explain?", "CONSENT"),
+    ("Do you want me to go over any of that again?", "NEITHER"),
+    ("Yes, you can examine my tummy.", "CONSENT"),
+    ("No, OK, that's fine.", "NEITHER"),
+    ("Can I drive after the operation?", "NEITHER"),
+    ("Can I just double-check, how much do you drink a week?", "NEITHER"),
+    ("if it gets worse just give us a call", "INSTRUCTION"),
+    ("did you call an ambulance when it started?", "NEITHER"),
+    ("So let's take a deep breath.", "INSTRUCTION"),
+    ("Let's take a look at your blood results.", "NEITHER"),
+    ("and the other side", "INSTRUCTION"),
+    ("Sleep is really important for your mood.", "NEITHER"),
+    ("You should isolate for a week.", "INSTRUCTION"),
+    ("You should be fine by Friday.", "NEITHER"),
+    ("They said to take two in the morning, didn't they?", "NEITHER"),
+    ("Can you walk without pain at the moment?", "NEITHER"),
+    ("I'd like you to tell me a bit about the pain.", "NEITHER"),
+    ("Stop dictation.", "NEITHER"),
+    ("Have a good rest of your day.", "NEITHER"),
+    ("Have sips of water until six in the morning.", "INSTRUCTION"),
+]
+
+
+@pytest.mark.parametrize("text, label", LOOK_ALIKES)
+def test_rules_tell_learnt_forms_from_their_look_alikes(text, label):
+    assert rules.RulesBackend().classify(text).label == label
+
 def test_normalise_undoes_tokenisation_fillers_and_restarts():
     assert rules.normalise("um , can i , can i have a look ?") == "can i have a look?"
     assert rules.normalise("I 'm gon na  examine you") == "i'm gonna examine you"

@@ -1,0 +1,227 @@
+"""The regular expressions behind services.gsd.rules, one per form that marks (or only
+looks like) a speech act. Text reaching them is already normalised (rules.normalise):
+lower case, fillers and restarts dropped. Pure: no I/O."""
+from __future__ import annotations
+
+import re
+
+# physical / procedural / treatment actions a listener can be told to do
+ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|follow|look|point|open|"
+        r"close|shut|bend|straighten|turn|roll|relax|cough|swallow|stick|put|hold|keep|walk|touch|show|"
+        r"move|rest|lean|pop|slip|hop|jump|step|cross|spread|make|wiggle|curl|tilt|blow|sniff|press|"
+        r"kick|come|drink|eat|avoid|stop|use|apply|rub|wash|remove|undo|pull|lower|extend|flex|rotate|"
+        r"tuck|shrug|smile|puff|clench|stretch|squat|tap|cover|stay|drop|let|pinch|pick|place|get|"
+        r"try|give|bring|say|stretch|shake|wriggle|spit|inhale|exhale|hop|reach|resist|pee|wee|"
+        r"undress|unbutton|book|call|continue|start|increase|reduce|cut|check|measure|wear|sleep|"
+        r"chew|gargle|flip|scoot|shuffle|tense|clench|arch|rock|nod|blink|stick|go|"
+        # care, treatment and appointments
+        r"space|swing|build|change|copy|leave|remember|send|fill|twist|ditch|test|count|repeat|tighten|pat|"
+        r"kneel|budge|suck|rinse|uncross|circle|draw|write|arrive|wait|spell|sip|shower|bathe|elevate|ice|"
+        r"wrap|soak|dry|clean|massage|pace|jog|swim|cycle|weigh|note|track|log|collect|phone|ring|text|"
+        r"email|contact|visit|attend|return|fast|limit|quit|switch|swap|add|mix|dissolve|crush|spray|insert|"
+        r"inject|hum|whistle|read|copy|wiggle|waggle|splay|abduct|grasp|release|uncurl|bounce|hunch|slump|"
+        r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
+        r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
+        r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
+        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab)")
+LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
+         r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
+         r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say)[,.!]?\s+)*")
+IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?!,)"
+                         r"(?! (is|are|was|can|will|might|should|helps|has)\b)"
+                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad))\b))"
+                         r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
+                         r"(?<=give)|(?! us\b))"
+                         r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(a|an|some|sips|another|nothing|plenty|one|two|"
+                         r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly)\b"
+                         r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
+                         r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s))")
+# what is left of an instruction repeated on the other side, or in a breathing rhythm
+ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|with the|same (thing )?(on|with) "
+                       r"(the|this|your)) (other|left|right|opposite) (side|hand|arm|leg|foot|eye|ear|knee|way|one)|"
+                       r"once more|one more( time)?|(and )?again( with [a-z ]+)?|in through your (nose|mouth)[a-z ]*|"
+                       r"(and )?(in|out)(,? and (in|out))*|other side|same (thing|again|movement|exercise|one)( on| with)?"
+                       r"( this| that| the other| your (left|right|other))? ?(side|arm|leg|hand|foot|one)?|"
+                       r"(one more|another|a|big|deep|nice|last)( big| deep| nice| last| good| small| slow)* (breath|"
+                       r"cough|squeeze|push|one)( in| out)?( and (hold|relax|out|blow)[a-z ]*)?)"
+                       r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
+                       r"(thing|movement|side|hand|arm|leg|one)\b")
+DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
+                   r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
+POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya)( please| just| now| maybe| quickly| also)* "
+                     + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
+                     r"(?! (it )?without\b)")
+WANT_YOU = re.compile(r"\b(i'd like|i would like|i want|i need|i'm going to get|i am going to get|i'll get|"
+                       r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
+                       r"i'm going to ask|i'm just going to ask|i'll ask|we need|we want|i'd want) you to\b"
+                       r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)")
+IF_YOU_COULD = re.compile(r"\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+                           r"would just like to)( just| please| now| maybe)* " + ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
+                           r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
+                           r"jump|take|bring|hold)\b")
+MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
+                       r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
+# verbs of state or perception: "you should be fine", "you need to know" direct no action
+STATIVE = (r"(?!(?:be|feel|know|expect|notice|see|worry|hear|find|think|understand|remember that|realise|realize|"
+            r"tell|talk|describe|explain|say|ask)\b)")
+YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) " + ACT + r"\b.*\bfor me\b")
+SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )\byou( really| also| just| definitely| probably)? (should|need to|must|have to|'ll need to|will need to|"
+                     r"ought to|'ve got to|might want to|may want to|want to|would need to|'d need to|'ll have to|"
+                     r"will have to|'ll want to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
+                     + r"[a-z]+")
+# a permissive directive at a clause start: "you can close your gown now", "you can call us"
+YOU_CAN = re.compile(LEAD + r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
+                      + ACT + r"\b(?! you\b)")
+# "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
+GO_AHEAD = re.compile(r"(?<!let's )(?<!'ll )(?<!gonna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
+                       r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
+MEDICATION = re.compile(r"\b(take|use|apply|put|spray|have)\b.{0,40}\b(tablets?|pills?|capsules?|cream|"
+                         r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
+                         r"with food|before bed|at night|in the morning)\b")
+# "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
+# test it is the clinician's plan ("let's take a look at your labs")
+LETS = re.compile(LEAD + r"let's (have you|get you|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
+                   r"(all |just |now )*(take (a|another|one more) (deep |big |nice |slow )*breath|breathe|sit (up|forward|back)|"
+                   r"stand( up)?|lie (down|back|flat)|roll (over|onto)|bend|walk|relax|raise|lift|turn (your|over|onto)|"
+                   r"move your|try (that|it) again|do (that|it) again|have a (go|try) (at|with)))")
+
+MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| please| now| also| then|,)* "
+                    r"(have a (quick |little |closer )?(look|listen|feel|peek)|take a (quick |little |closer )?(look|"
+                    r"listen|feel|peek)|examine|feel|listen|look (at|in|inside|into)|press|touch|take (your|some|a) "
+                    r"(blood|temperature|pulse|swab|sample|photo|picture)|do (a|an|the|some) (quick |brief )?(exam|"
+                    r"physical|examination|test|swab|check)|record|refer|share|speak to (your|the)|talk to (your|the)|"
+                    r"put (a|the|this|some)|give you|start you|move your|lift your|bend your|use (the|this|a)|pop|weigh|"
+                    r"measure|shine|tap|test your|check your (chest|tummy|blood pressure|pulse|ears|throat|reflexes|"
+                    r"eyes|feet|skin|knee|back|heart|breathing)|go ahead|proceed|carry on|continue|start the|"
+                    r"come in|sit in|inject|vaccinate|operate|scan)\b")
+OK_IF = re.compile(r"\b(is it|would it be|will it be|is that|would that be|it's|that's|is everything|are we)"
+                    r"( alright| all right| ok| okay| fine| good| cool)( with you)?( if (i|we)| for me to| for us to| to(?! (meet|see|"
+                    r"hear|know|be|have you|talk to you)\b))\b")
+MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
+HAPPY = re.compile(r"\b((are|would|will|do) you (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
+                    r"agreeable|willing|content)( for me| for us| with me| with us| if i| if we| with (that|this|"
+                    r"the|an|a|having|being|going)| to (go ahead|proceed|have|let|be examined|try|take|start|see|"
+                    r"continue|carry on|be referred|get))|(we're|we are|are we) (ok|okay|alright|all right|good) to|"
+                    r"happy to (go ahead|proceed|continue|carry on)\b)")
+PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
+                         r"consent (to|for)|permission (to|for)|do i have your|agree to (have|having|be|us|me|"
+                         r"the|this))\b")
+TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would be) (ok|okay|alright|all right|"
+                      r"fine|good)|if you('re| are)? (ok|okay|happy|comfortable|alright|fine) with (that|it|this)|"
+                      r"if you don't mind|if that suits you|if you'll let me|with your permission)\W*$")
+GRANT = re.compile(LEAD + r"(go ahead|go right ahead|please do|by all means|you may|yes you can|of course you can|course you can|"
+                    r"that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)")
+ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
+                         r"fine|good)( with you| for you| by you| to you)?( \w+)?\W*$")
+OKAY_END = re.compile(r", (ok|okay|alright|all right)\?$")
+EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
+                        r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
+                        r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
+                        r"(exam|physical|examination))\b")
+HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly) (can|could|do|would) you\b")
+RECOMMEND = re.compile(r"\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you "
+                        r"(\w+ )?" + ACT)
+HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
+                       r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?"
+                       r"(see|follow up|return|"
+                       + ACT[1:])
+COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
+                       r"otherwise|whenever)\b[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)")
+PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
+                   r"let's|i want to|i need to|i'm now going to|i'm going to now)( just| now| quickly| also)*"
+                   r"( going to| gonna)?( just| now| quickly| also)* (listen|examine|check|have|take|feel|look|"
+                   r"do|refer|send|prescribe|order|arrange|write|book|start|test|press|measure|ask|see|give|"
+                   r"put|pop|shine|tap|run|get a|get some|get the|organise|organize|pass)\b")
+AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do(?! (the|a|some|this|that|it|your|ten|"
+                    r"both|these|those|them|five|three|exactly)\b)|did|has|have(?! (a|an|some|sips|another|nothing|plenty|"
+                    r"one|two|more|someone)\b)|had|is|are|was|"
+                    r"were|any|how|what|when|where|why|which|who|whereabouts|anything)\b")
+WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
+INFO = re.compile(r"\b(name|date of birth|birthday|address|phone number|postcode|next of kin|email|"
+                   r"contact details|nhs number|occupation|your age|how old)\b")
+DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|"
+                     r"assistant|printer)\b|(show me|pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
+                     r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right) ))")
+UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
+                         r"any questions|does that sound|have you got that|you with me|are you following|"
+                         r"do you follow|that make sense)")
+THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|mum|mom|dad|"
+                    r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b")
+
+# permission asked in forms the narrow patterns above miss: "ok if i take a look?", "you don't mind me
+# having a look?", "would you like me to call your son?", "would you let me press on it?"
+ASK_PERM = re.compile(
+    r"(^(?:(?:so|and|right|just|um|now)[,]?\s+)*(ok|okay|alright|all right)( with you)? (if|to) |"
+    r"\b(you|you're|you are|are you)( be)? (alright|all right|ok|okay) (if|for me to|with me)\b|"
+    r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
+    r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
+    r"\bwould you agree to\b|\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
+    r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us) to\b(?! (go over|explain|repeat|say|run "
+    r"through|write (it|that|them) down)\b)|"
+    r"\bshall (i|we) (just )?(go ahead|proceed|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
+    r"get you|put|give|send|arrange|pop|check your|listen|look at|try)\b|"
+    r"\bwould you like (a|an|your|someone|anyone|somebody) (\w+ )?(chaperone|nurse|relative|to stay|to be|in the room|with you)|"
+    r"\bchaperone\b|\b(would|will) you (let|allow) (me|us)\b|\bwould you consider\b|how would you feel about\b|"
+    r"\b(are|would|will|do) you (be |feel )?(happy|comfortable|willing|agreeable|content) (for (me|us|him|her|them|the|your|"
+    r"one|a|an|my|our)|to,? (actually |just |maybe |really )?,? ?(sign|go|have|be|let|start|try|proceed|continue|carry|take|"
+    r"come|do|send|give|get|use|stay|see|speak|talk))\b|"
+    r"\byou('re| are) (happy|comfortable|okay|ok|alright) (for|with) (me|us)\b|"
+    r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you )?if (the|a|an|my|our|he|she|they|one|"
+    r"your|i|we)\b|"
+    r"\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
+    r"have a (gentle |quick |little )?(feel|look|listen|go)|numb|clean|draw|send|ring|contact|involve|bring (in )?(a|the|my|one)|"
+    r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
+    r"\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
+    r"address|details|number)|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
+    r"call you|speak to you|start (by|with)|come back|move on|just check (that|what|when|whether|if)|take (your|a) (history|"
+    r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double|drive|drink|"
+    r"eat|go on|go back|exercise|swim|fly|work|shower|still|come off|stop taking|take (it|them|these|this)|have (a|some) "
+    r"(drink|bath|shower)|travel)\b)[a-z]+|"
+    r"^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*(happy|okay|ok|alright|comfortable) for (me|us)\b|"
+    r"\b(are|would|will) you (be )?(okay|ok|alright|comfortable) (with|being|doing|switching|having|for (your|the|him|her))\b|"
+    r"\bwould you like (to (have|try|start|go ahead|be referred|see|speak|get)|a (referral|prescription))\b|"
+    r"\bhow do you feel about (that|this|trying|starting|going|having|us|me)\b|would that be something you|"
+    r"\bwith your (okay|ok|say-so|blessing)\b|\b(student|trainee|registrar|observer)s?\b.*\b(is that|would that be) "
+    r"(ok|okay|alright|all right|fine)|\brecord(ed|ing|s)?\b.*\b(is that|would that be|are you) (ok|okay|alright|all right|"
+    r"fine|happy|comfortable)\b)")
+TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
+                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?|"
+                       r"if you agree|if you don't mind(?! (me )?asking)|with your (permission|consent|agreement))\b")
+SAFETY_NET = re.compile(r"\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+                         r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
+                         r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
+                         r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
+# a first-person plan of any action, for "<plan>, is that alright?"
+FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
+                      r"we're going to|i want to|i need to|let me|i'd just like to|the plan is|we could|i could|i can|"
+                      r"we can|i'd like us to)\b")
+GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|ok|okay|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
+                     r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can|go ahead|go on|"
+                     r"go for it|do it|please do|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
+                     r"i don't mind|i give|the \w+ can)|go for it|i give (my |you my )?(permission|consent)|"
+                     r"i don't mind( at all)?[,.]? (go|you)|i'm (happy|okay|ok|fine) (for you|with you|for him|for her|to have)|"
+                     r"(of course|course|yes|yeah|sure|ok|okay)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can)|"
+                     r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b|"
+    r"((yes|yeah|sure|ok|okay|mm|no|alright)[,]? )+(that's |it's )?((absolutely|totally|perfectly) )?(fine|okay|ok|alright)?[,]? ?"
+    r"you can (examine|have|talk|share|do|go|leave|look|take|call|record|use|press|move|stay|check|speak|tell|send|refer)\b|"
+    r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
+    r" with me( \w+)?[.!]?$)")
+# someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
+REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
+                       r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
+                       r"( \w+)? (said|says|told|tell|usually|often|normally|prefer|take|use|find|put|recommended)|"
+                       r"(did|have|has) (they|he|she|anyone|someone|the \w+) (tell|told|ask|asked|say|said|advise|advised|"
+                       r"recommend|recommended))\b")
+DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
+                      r"begin|open|close)( the| a| a new| this)? (dictation|recording|note|encounter|scribe|transcription|"
+                      r"template|order|prescription|visit)|(add|change|insert|delete|update|amend|remove)( \w+){0,3} "
+                      r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record)|note to self)\b")
+# "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
+ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
+                      r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
+                      r"properly|normally|this morning|yesterday|after the|since|these days|recently)\b|"
+                      r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
+                      r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
+                      r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"
+                      r"try to remember|run (me )?through)\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
+                      r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
