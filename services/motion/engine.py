@@ -22,7 +22,7 @@ import numpy as np
 from common.joints import REST_POSE, SAFE_POSE
 from common.messages import Label, Outcome, Trajectory
 from services.motion.jobs import Job, Pending, Playing, Source, TickOut, wanted_source
-from services.motion.safety import SafetyConfig, SafetyError, make_safe, min_jerk
+from services.motion.safety import SafetyConfig, SafetyError, make_safe, min_jerk, track
 
 log = logging.getLogger(__name__)
 
@@ -267,7 +267,8 @@ class Engine:
             w = float(min_jerk(np.array((now - self.fade_start) / self.cfg.blend_s)))
             qf = self.fading.plan.sample(now - self.fading.t0)
             q = qf if cur is None else (1.0 - w) * qf + w * q
-            if w >= 1.0:
+            # alone (what was to replace it was refused), it plays on to its end: rest
+            if w >= 1.0 and (cur is not None or now - self.fading.t0 >= self.fading.plan.duration):
                 self.fading = None
         dt = self.cfg.dt if self.last_tick is None else min(max(now - self.last_tick, 0.0), 2 * self.cfg.dt)
         q = self._track(q, max(dt, 1e-4))
@@ -281,24 +282,9 @@ class Engine:
                                              and float(np.max(np.abs(self._vel))) < 1e-4)
 
     def _track(self, target: np.ndarray, dt: float) -> np.ndarray:
-        """The last guard on the 50 Hz stream: follow ``target`` with |v| <= vmax and
-        |dv/dt| <= amax. A smooth plan is followed exactly (the feed-forward is the
-        plan's own velocity); a corner sharper than amax allows (coarse keyframes, a
-        cross-fade) is rounded, approaching the plan again on a braking curve so it
-        does not overshoot."""
-        sc = self.cfg.safety
         v_ref = np.zeros_like(target) if self._target_prev is None else (target - self._target_prev) / dt
         self._target_prev = target.copy()
-        err = target - self.pose - v_ref * dt  # distance from the plan, ahead of this tick's feed-forward
-        corr = np.sign(err) * np.minimum(np.abs(err) / dt, np.sqrt(sc.amax * np.abs(err)))
-        dv = sc.amax * dt
-        v = np.clip(np.clip(v_ref + corr, self._vel - dv, self._vel + dv), -sc.vmax, sc.vmax)
-        # never so fast towards a limit that braking at amax could not stop before it
-        h = sc.amax * dt  # discrete stopping distance <= v^2 / 2a + v dt
-        v_up = -h + np.sqrt(h * h + 2.0 * sc.amax * np.maximum(sc.upper - self.pose, 0.0))
-        v_down = -h + np.sqrt(h * h + 2.0 * sc.amax * np.maximum(self.pose - sc.lower, 0.0))
-        v = np.clip(v, -v_down, v_up)
-        q = np.clip(self.pose + v * dt, sc.lower, sc.upper)
+        q = track(self.pose, self._vel, target, v_ref, dt, self.cfg.safety)
         self._vel = (q - self.pose) / dt
         self.pose = q
         return q
@@ -366,22 +352,12 @@ class Engine:
                            reason=reason, label=label.label, source=source))
 
     def _finish(self, p: Playing, status: str, reason: str, now: float) -> None:
-        job = p.job
-        assert job is not None
-        dur = max(0.0, now - p.t0)
-        lat = (p.t_start_wall - job.label.utterance_stamp) * 1000.0 if job.label.utterance_stamp > 0 else None
-        if p.sent_t:
-            t = np.array(p.sent_t)
-            keep = np.concatenate([[True], np.diff(t) > 0])
-            info = {"t_start": p.t_start_wall, "status": status, "reason": reason, "label": job.label.label.value,
-                    "safety": p.plan.report, "overlap": self.cfg.overlap}
-            self._out.sent.append(Trajectory(robot=self.cfg.robot, utterance_id=job.label.utterance_id,
-                                             source=job.source, times=t[keep] - t[0],
-                                             angles=np.array(p.sent_q)[keep], info=info))
-        log.info("%s %s (%s) after %.2f s %s", status, job.label.utterance_id, job.source, dur, reason)
-        self._emit(Outcome(robot=self.cfg.robot, utterance_id=job.label.utterance_id, status=status,
-                           reason=reason, label=job.label.label, source=job.source, latency_ms=lat,
-                           duration_s=dur))
+        sent, outcome = p.result(self.cfg.robot, status, reason, now, self.cfg.overlap)
+        if sent is not None:
+            self._out.sent.append(sent)
+        log.info("%s %s (%s) after %.2f s %s", status, outcome.utterance_id, outcome.source, outcome.duration_s,
+                 reason)
+        self._emit(outcome)
 
     def _emit(self, o: Outcome) -> None:
         self.done[o.utterance_id] = 0.0

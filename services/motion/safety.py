@@ -332,3 +332,21 @@ def violations(times: Any, angles: Any, limit_lower: np.ndarray = LOWER, limit_u
             acc = np.where(np.isnan(acc), 0.0, acc)
             out["acceleration"] = int(np.count_nonzero(acc > amax))
     return out
+
+
+def track(pose: np.ndarray, vel: np.ndarray, target: np.ndarray, v_ref: np.ndarray, dt: float,
+          cfg: SafetyConfig) -> np.ndarray:
+    """The last guard on the 50 Hz stream: the next position from ``pose`` (moving at
+    ``vel``) towards ``target`` (moving at ``v_ref``, the plan's own velocity) with
+    |v| <= vmax and |dv/dt| <= amax. A smooth plan is followed exactly (the feed-forward
+    is its velocity); a corner sharper than amax allows (coarse keyframes, a cross-fade)
+    is rounded, approaching the plan again on a braking curve so it does not overshoot,
+    and never so fast towards a limit that braking at amax could not stop before it."""
+    err = target - pose - v_ref * dt  # distance from the plan, ahead of this tick's feed-forward
+    corr = np.sign(err) * np.minimum(np.abs(err) / dt, np.sqrt(cfg.amax * np.abs(err)))
+    dv = cfg.amax * dt
+    v = np.clip(np.clip(v_ref + corr, vel - dv, vel + dv), -cfg.vmax, cfg.vmax)
+    h = cfg.amax * dt  # discrete stopping distance <= v^2 / 2a + v dt
+    v_up = -h + np.sqrt(h * h + 2.0 * cfg.amax * np.maximum(cfg.upper - pose, 0.0))
+    v_down = -h + np.sqrt(h * h + 2.0 * cfg.amax * np.maximum(pose - cfg.lower, 0.0))
+    return np.clip(pose + np.clip(v, -v_down, v_up) * dt, cfg.lower, cfg.upper)

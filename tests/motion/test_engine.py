@@ -262,3 +262,17 @@ def test_stream_sent_stays_within_velocity_and_acceleration_limits(case):
     v = np.diff(q, axis=0) / DT
     assert np.all(np.abs(v) <= sc.vmax + 1e-9)
     assert np.all(np.abs(np.diff(v, axis=0)) / DT <= sc.amax * (1 + 1e-6) + 1e-6)
+
+
+def test_a_gesture_refused_at_the_switch_leaves_the_previous_one_to_end_at_rest():
+    e, c = engine(max_duration_s=5.0)
+    q = REST_POSE.copy()
+    q[[2, 6]] = 0.2  # both arms held out: the gesture's end blends a long way back to rest
+    e.on_label(label("a"), c.t)
+    e.on_trajectory(traj("a").model_copy(update={"times": np.array([0.0, 2.0]), "angles": np.stack([q, q])}), c.t)
+    e.on_label(label("b"), c.t)
+    e.on_trajectory(traj("b", duration=6.0), c.t)  # refused when it would start: too long after safety
+    outs = run_until(e, c, lambda o: False, max_s=8.0)
+    assert [(o.utterance_id, o.status) for o in outcomes(outs)] == [("a", "executed"), ("b", "dropped")]
+    np.testing.assert_allclose(e.pose, REST_POSE, atol=1e-6)
+    assert e.current is None and e.fading is None and e._settled()
