@@ -126,7 +126,10 @@ class Engine:
 
     def on_upstream(self, missing: list[str], now: float) -> None:
         """Watched upstream services went out of reach (a link cut, a crash): drop
-        what is planned and go to the safe pose; when they are back, accept work again."""
+        what is planned and go to the safe pose; when they are back, accept work again.
+        One outage (one ``upstream_lost``, one stop) lasts from the first watched service
+        gone until all are back: a cut that takes gsd, then sgen, then brings back gsd
+        first is one loss, and a partial return does not restart the safe move."""
         lost = ", ".join(sorted(missing)) or None
         if lost == self.upstream_lost:
             return
@@ -135,7 +138,10 @@ class Engine:
         if lost is None:
             log.info("upstream back (%s): accepting gestures again", was)
             return
-        self.counters["upstream_lost"] += 1
+        if was is not None:  # the same outage: one more service gone, or some back but not all
+            log.info("upstream still lost (%s, was %s)", lost, was)
+            return
+        self.counters["upstream_lost"] += 1  # one per outage: from the first service gone until all are back
         log.warning("upstream lost (%s): to the safe pose", lost)
         self._stop_all(f"upstream lost: {lost}", now, keep_pose=not self.active, target=SAFE_POSE)
 

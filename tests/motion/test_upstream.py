@@ -50,6 +50,39 @@ def test_engine_drops_the_gesture_goes_to_safe_pose_and_resumes():
     assert [(o.utterance_id, o.status) for out in outs for o in out.outcomes] == [("c", "executed")]
 
 
+def test_one_cut_is_one_loss_and_a_partial_return_does_not_restart_the_safe_move():
+    """A cut takes gsd, then sgen (two liveliness changes), and brings them back one at a
+    time: one upstream loss, one stop, one safe move; work resumes only when all are back."""
+    e = _engine()
+    e.on_label(label("a", "NEITHER"), 0.0)
+    e.on_trajectory(traj("a", "sgen", duration=3.0), 0.0)
+    t, _ = _play(e, 0.0, 1.0)
+    e.on_upstream(["gsd"], t)
+    move = e.current
+    assert move is not None and move.job is None  # the safe move
+    t, outs = _play(e, t, 0.1)
+    e.on_upstream(["gsd", "sgen"], t)
+    assert e.current is move  # not restarted
+    t, outs2 = _play(e, t, 0.1)
+    e.on_upstream(["sgen"], t)  # gsd back, sgen not yet
+    assert e.current is move and e.upstream_lost == "sgen"
+    e.on_label(label("b", "NEITHER"), t)  # still lost: answered at once, never played
+    e.on_trajectory(traj("b", "sgen"), t)
+    t, outs3 = _play(e, t, 3.0)
+    got = [(o.utterance_id, o.status, o.reason) for out in outs + outs2 + outs3 for o in out.outcomes]
+    assert got == [("a", "dropped", "upstream lost: gsd"), ("b", "dropped", "upstream lost: sgen")]
+    assert e.counters["upstream_lost"] == 1
+    np.testing.assert_allclose(e.pose, np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper), atol=1e-3)
+    e.on_upstream([], t)
+    assert e.upstream_lost is None
+    e.on_label(label("c", "NEITHER"), t)
+    e.on_trajectory(traj("c", "sgen"), t)
+    t, outs = _play(e, t, 4.0)
+    assert [(o.utterance_id, o.status) for out in outs for o in out.outcomes] == [("c", "executed")]
+    e.on_upstream(["sgen"], t)  # a second outage is a second loss
+    assert e.counters["upstream_lost"] == 2
+
+
 def test_arbiter_watches_liveliness_of_services_it_has_seen(endpoint):
     a = Bus(TransportConfig(listen=[endpoint]), "motion")
     b = Bus(TransportConfig(connect=[endpoint]), "test")
