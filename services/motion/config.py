@@ -22,6 +22,12 @@ class Settings(BaseModel):
     blend_s: float = Field(0.4, gt=0, le=5, description="cross-fade time when one gesture replaces another")
     max_queue: int = Field(8, ge=1, description="gestures waiting at most; the oldest is dropped beyond")
     max_duration_s: float = Field(120.0, gt=0, description="a gesture longer than this after the safety stage is rejected")
+    max_lateness_s: float = Field(
+        15.0, ge=0, allow_inf_nan=False,
+        description="a gesture that would start more than this many seconds after its sentence was heard "
+                    "(the arbiter's own clock: the utterance's arrival, else its first label or trajectory) is "
+                    "dropped as stale, when joined or while queued (sentences said during a link cut are "
+                    "labelled only after it); 0: never")
     heartbeat_timeout_s: float = Field(0.0, ge=0, description="> 0: deadman; while moving, some upstream message (label, trajectory, command) must arrive this often, else go to the safe pose")
     watch_services: list[str] = Field(
         default_factory=list,
@@ -46,6 +52,7 @@ class Settings(BaseModel):
         return EngineConfig(
             robot=robot, unknown_policy=self.unknown_policy, join_timeout_s=self.join_timeout_s,
             orphan_ttl_s=self.orphan_ttl_s, overlap=self.overlap, blend_s=self.blend_s, max_queue=self.max_queue,
-            max_duration_s=self.max_duration_s, heartbeat_timeout_s=self.heartbeat_timeout_s,
+            max_duration_s=self.max_duration_s, max_lateness_s=self.max_lateness_s,
+            heartbeat_timeout_s=self.heartbeat_timeout_s,
             stiffness_idle_s=self.stiffness_idle_s, dt=1.0 / self.control_hz,
             safety=SafetyConfig(margin=self.margin, vel_scale=self.vel_scale, accel_per_s=self.accel_per_s))

@@ -18,7 +18,7 @@ from typing import Callable
 
 import numpy as np
 
-from common.messages import Label, MotionCommand, Trajectory
+from common.messages import Label, MotionCommand, Trajectory, Utterance
 from services.motion.backends.base import Backend, BackendError, call_with_deadline
 from services.motion.engine import Engine, TickOut
 
@@ -47,6 +47,10 @@ class Controller:
         self._wake = threading.Event()
 
     # -- inputs (bus threads) -----------------------------------------------------
+    def on_utterance(self, msg: Utterance) -> None:
+        with self.lock:
+            self.engine.on_utterance(msg.utterance_id, self.clock())
+
     def on_label(self, msg: Label) -> None:
         with self.lock:
             self.engine.on_label(msg, self.clock())

@@ -7,7 +7,10 @@ with a fake clock. ``services.motion.controller`` runs it at 50 Hz against a bac
 
 Every label received ends in exactly one Outcome: executed (its motion finished
 playing, including the blend back to rest or into the next gesture) or dropped with
-a reason (inactive, estop, timed out, rejected, superseded, backend fault, ...).
+a reason (inactive, estop, timed out, rejected, superseded, stale, backend fault, ...).
+
+A gesture that would start more than ``max_lateness_s`` after its sentence was heard
+(``on_utterance``, else its first label or trajectory) is dropped as stale.
 """
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ import numpy as np
 
 from common.joints import REST_POSE, SAFE_POSE
 from common.messages import Label, Outcome, Trajectory
-from services.motion.jobs import Job, Pending, Playing, Source, TickOut, wanted_source
+from services.motion.jobs import Heard, Job, Pending, Playing, Source, TickOut, wanted_source
 from services.motion.safety import SafetyConfig, SafetyError, make_safe, min_jerk, track
 
 log = logging.getLogger(__name__)
@@ -36,6 +39,7 @@ class EngineConfig:
     blend_s: float = 0.4
     max_queue: int = 8
     max_duration_s: float = 120.0
+    max_lateness_s: float = 0.0  #: > 0: a gesture starting later than this after its sentence is dropped
     heartbeat_timeout_s: float = 0.0  #: > 0: deadman, upstream must speak this often while moving
     stiffness_idle_s: float = 1.0
     dt: float = 0.02
@@ -55,6 +59,7 @@ class Engine:
         self.stiff = False
         self.pending: dict[str, Pending] = {}
         self.done: dict[str, float] = {}  #: utterance ids already answered (for duplicates / late input)
+        self.heard = Heard()  #: when each sentence was first heard (lateness counts from there)
         self.queue: deque[Job] = deque()
         self.current: Playing | None = None
         self.fading: Playing | None = None
@@ -70,6 +75,12 @@ class Engine:
         self._out = TickOut()
 
     # -- inputs ----------------------------------------------------------------
+    def on_utterance(self, uid: str, now: float) -> None:
+        """ASR published a sentence: its gesture's lateness counts from now."""
+        self.counters["utterances"] += 1
+        if uid not in self.done:
+            self.heard.note(uid, now)
+
     def on_label(self, label: Label, now: float) -> None:
         self.last_upstream = now
         uid = label.utterance_id
@@ -185,11 +196,12 @@ class Engine:
         if p.label is None:
             return
         src = wanted_source(p.label.label, self.cfg.unknown_policy)
+        heard = self.heard.first(uid, p.first_seen)
         if src == "rest":
-            job = Job(p.label, "rest", np.zeros(1), REST_POSE[None, :].copy(), now)
+            job = Job(p.label, "rest", np.zeros(1), REST_POSE[None, :].copy(), now, heard)
         elif src in p.trajs:
             tr = p.trajs[src][0]
-            job = Job(p.label, src, np.array(tr.times, float), np.array(tr.angles, float), now)
+            job = Job(p.label, src, np.array(tr.times, float), np.array(tr.angles, float), now, heard)
         else:
             return
         del self.pending[uid]
@@ -201,6 +213,8 @@ class Engine:
             reason = ("estop active" if self.estop else "inactive" if not self.active
                       else f"backend fault: {self.fault}" if self.fault else f"upstream lost: {self.upstream_lost}")
             self._drop_label(job.label, job.source, reason)
+            return
+        if self._drop_stale(job, now):
             return
         if self.cfg.overlap == "preempt":
             for old in list(self.queue):
@@ -218,6 +232,7 @@ class Engine:
     def tick(self, now: float) -> TickOut:
         out, self._out = self._out, TickOut()
         self._expire(now)
+        self._expire_queue(now)
         cur = self.current
         if cur is not None and cur.job is not None and self.cfg.heartbeat_timeout_s > 0 \
                 and now - self.last_upstream > self.cfg.heartbeat_timeout_s:
@@ -307,7 +322,8 @@ class Engine:
             return
         self.current = Playing(job, plan, now, now + self._wall)
         self.counters["started"] += 1
-        log.info("start %s (%s, %.2f s planned)", job.label.utterance_id, job.source, plan.duration)
+        log.info("start %s (%s, %.2f s planned, %.2f s after its sentence was heard)", job.label.utterance_id,
+                 job.source, plan.duration, now - job.heard)
         self._out.changed = True
 
     def _start_internal(self, target: np.ndarray, now: float) -> None:
@@ -338,6 +354,20 @@ class Engine:
         self._out.changed = True
 
     # -- outcomes ----------------------------------------------------------------
+    def _expire_queue(self, now: float) -> None:
+        """Drop the waiting gestures that would start too late, before the switch to
+        the next is decided (if all are, the current one ends as if alone)."""
+        for job in list(self.queue):
+            if self._drop_stale(job, now):
+                self.queue.remove(job)
+
+    def _drop_stale(self, job: Job, now: float) -> bool:
+        reason = job.stale(now, self.cfg.max_lateness_s)
+        if reason:
+            self.counters["stale"] += 1
+            self._drop_label(job.label, job.source, reason)
+        return reason is not None
+
     def _expire(self, now: float) -> None:
         for uid, p in list(self.pending.items()):
             if p.label is not None and now - p.label_time > self.cfg.join_timeout_s:
@@ -367,6 +397,7 @@ class Engine:
 
     def _emit(self, o: Outcome) -> None:
         self.done[o.utterance_id] = 0.0
+        self.heard.forget(o.utterance_id)
         self.counters[o.status] += 1
         self.last_outcomes.append(o)
         self._out.outcomes.append(o)

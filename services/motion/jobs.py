@@ -1,6 +1,7 @@
 """The arbiter's bookkeeping types: what waits, what plays, what a tick returns."""
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -19,6 +20,39 @@ class Job:
     times: np.ndarray
     angles: np.ndarray
     received: float
+    heard: float  #: when the arbiter first heard of its sentence (monotonic): lateness counts from here
+
+    def stale(self, now: float, max_lateness_s: float) -> str | None:
+        """The drop reason if this gesture would start more than ``max_lateness_s``
+        after its sentence was heard (0: never stale), else None."""
+        late = now - self.heard
+        if max_lateness_s <= 0 or late <= max_lateness_s:
+            return None
+        return f"stale: would start {late:.1f} s after its sentence was heard (max_lateness_s {max_lateness_s:g})"
+
+
+class Heard:
+    """When this arbiter first heard each utterance (its Utterance, or else the first
+    label or trajectory about it), on its own monotonic clock: no other host's clock,
+    no capture clock and no recorded stamp enters, so neither clock skew nor a replay
+    makes a gesture look late. Bounded: the most recent ``size`` utterances."""
+
+    def __init__(self, size: int = 4096):
+        self.size = size
+        self._t: OrderedDict[str, float] = OrderedDict()
+
+    def note(self, uid: str, now: float) -> None:
+        if uid not in self._t:
+            self._t[uid] = now
+            while len(self._t) > self.size:
+                self._t.popitem(last=False)
+
+    def first(self, uid: str, default: float) -> float:
+        """When ``uid`` was first heard: noted here, or ``default`` if that is earlier."""
+        return min(self._t.get(uid, default), default)
+
+    def forget(self, uid: str) -> None:
+        self._t.pop(uid, None)
 
 
 @dataclass

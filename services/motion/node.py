@@ -1,6 +1,8 @@
 """The motion arbiter on the bus. CONTRACT:
 
 Reads (robot = --robot):
+- ``keys.UTTERANCE`` (asr/utterance): Utterance, only its id and when it arrived: a
+  gesture's lateness counts from then (the arbiter's own clock, no other host's)
 - ``keys.LABEL`` (medgest/<robot>/gsd/label): Label
 - ``keys.MIMIC_TRAJECTORY`` (mimic/trajectory): Trajectory, source "mimic"
 - ``keys.SGEN_TRAJECTORY`` (sgen/trajectory): Trajectory, source "sgen"
@@ -15,10 +17,19 @@ Writes:
 - ``keys.MOTION_STATE``: MotionState at ``state_hz`` and on every change
 - ServiceState on medgest/<robot>/state/motion (StatePublisher)
 Settings: services/motion/config.py (backend, auto_activate, unknown_policy, join_timeout_s,
-overlap, blend_s, heartbeat_timeout_s, control_hz, margin, vel_scale, accel_per_s, ...).
+overlap, blend_s, max_lateness_s, heartbeat_timeout_s, control_hz, margin, vel_scale,
+accel_per_s, ...).
+With ``max_lateness_s`` > 0 (default 15 s), a gesture that would start more than that
+after its sentence was heard (the Utterance's arrival; else its first label or
+trajectory) is dropped with reason "stale: ...", when joined or while it waits in the
+queue, and counted in MotionState.counters["stale"]: sentences said during a link cut
+are labelled after the return, and their gestures would come too late for the listener.
+15 s is about three sentences; gestures start within 1 s of being heard in normal
+speech, and 3 s after a classifier restart (tests/deploy/test_pipeline_hosts.py).
 With ``watch_services`` set, losing one of them (seen once, then its liveliness gone:
 a crash or a link cut past the lease) drops what is planned and sends the robot to
-the safe pose; gestures are accepted again when it is back.
+the safe pose; gestures are accepted again when all are back (one outage, one
+``upstream_lost`` in the counters, however many of them come and go meanwhile).
 Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts at
 once and needs ``release`` then ``activate``. A trajectory whose source does not match
 its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
@@ -32,7 +43,7 @@ import time
 
 from common import keys
 from common.bus import Bus
-from common.messages import Label, MotionCommand, MotionState, Trajectory
+from common.messages import Label, MotionCommand, MotionState, Trajectory, Utterance
 from common.presence import Presence
 from common.service import StatePublisher
 from services.motion import backends
@@ -91,6 +102,7 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
                 bus.reject(stream, reason)
         return handler
 
+    bus.subscribe(keys.UTTERANCE, Utterance, ctl.on_utterance)
     bus.subscribe(keys.LABEL, Label, ctl.on_label)
     bus.subscribe(keys.MIMIC_TRAJECTORY, Trajectory, on_traj(keys.MIMIC_TRAJECTORY, "mimic"))
     bus.subscribe(keys.SGEN_TRAJECTORY, Trajectory, on_traj(keys.SGEN_TRAJECTORY, "sgen"))
