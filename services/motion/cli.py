@@ -1,4 +1,8 @@
-"""``medgest motion run | check | render | command`` (stdlib + common at the top)."""
+"""``medgest motion run | check | render | bridge | command`` (stdlib + common at the top).
+
+``command`` and its one-word forms (``medgest motion activate``...) join the bus like
+every tool: transport flags, or ``--settings HOST.toml`` whose [transport] table sets
+them (deploy/hosts/robot.toml on the robot host), flags overriding the file."""
 from __future__ import annotations
 
 import argparse
@@ -47,18 +51,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_service_args(g)
     g.set_defaults(func=_bridge)
 
-    from common.bus import add_transport_args
+    # the transport flags and --settings HOST.toml ([transport]) of every bus tool
+    from common.tools import _add_bus_args
 
     m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
-    m.add_argument("command", choices=COMMANDS)
+    # not dest "command": that is medgest's own (which tool), named in its error lines
+    m.add_argument("motion_command", metavar="command", choices=COMMANDS)
     m.add_argument("--reason", default="operator")
-    add_transport_args(m)
+    _add_bus_args(m)
     m.set_defaults(func=_command)
     for name, text in COMMANDS.items():  # the same, one word: medgest motion estop
         a = acts.add_parser(name, help=text)
         a.add_argument("--reason", default="operator")
-        add_transport_args(a)
-        a.set_defaults(func=_command, command=name)
+        _add_bus_args(a)
+        a.set_defaults(func=_command, motion_command=name)
 
 
 def _safety_args(p: argparse.ArgumentParser) -> None:
@@ -165,14 +171,14 @@ def _command(args: argparse.Namespace) -> int:
     import threading
 
     from common import keys
-    from common.bus import Bus, transport_from_args
+    from common.bus import Bus
     from common.messages import MotionCommand
+    from common.tools import _transport
 
-    try:
-        transport = transport_from_args(args)
-    except ValueError as exc:
-        raise UsageError(str(exc).splitlines()[0]) from None
+    transport = _transport(args)  # --settings' [transport] table, then flags (UsageError: one line)
     robot = transport.robot
+    if robot == keys.ANY_ROBOT:
+        raise UsageError("a motion command goes to one robot: give --robot (or [transport] robot), not '*'")
     try:
         with Bus(transport, "motion-command") as bus:
             pub = bus.session.declare_publisher(keys.key(robot, keys.MOTION_COMMAND))
@@ -183,9 +189,9 @@ def _command(args: argparse.Namespace) -> int:
                 deadline.wait(0.01)
             matched = pub.matching_status.matching
             pub.undeclare()
-            bus.publish(keys.MOTION_COMMAND, MotionCommand(robot=robot, command=args.command, reason=args.reason))
+            bus.publish(keys.MOTION_COMMAND, MotionCommand(robot=robot, command=args.motion_command, reason=args.reason))
     except ConnectionError as exc:
         print(f"medgest motion: {exc}", file=sys.stderr)
         return 1
-    print(f"sent {args.command} to {robot}" + ("" if matched else " (no arbiter seen listening)"))
+    print(f"sent {args.motion_command} to {robot}" + ("" if matched else " (no arbiter seen listening)"))
     return 0 if matched else 1

@@ -109,3 +109,47 @@ def test_estop_command_reaches_the_arbiter(medgest, endpoint, capsys):
         (cmd,) = got.wait_for(1, 10)
     assert cmd.command == "estop" and cmd.reason == "test"
     assert "sent estop" in capsys.readouterr().out
+
+
+def _host_file(tmp_path, **transport) -> str:
+    lines = ["[transport]"] + [f"{k} = {json.dumps(v)}" for k, v in transport.items()]
+    lines += ["[motion]", 'backend = "naoqi"']  # the host's other tables are not the command's
+    path = tmp_path / "robot.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("argv", [["activate"], ["command", "deactivate"]])
+def test_commands_join_the_bus_from_the_host_file_and_flags_override_it(medgest, endpoint, tmp_path, capsys, argv):
+    from common import keys
+    from common.bus import Bus, TransportConfig
+    from common.messages import MotionCommand
+    from tests.conftest import Collector
+
+    host = _host_file(tmp_path, mode="peer", connect=[endpoint], robot="pepper7")
+    got, other = Collector(), Collector()
+    with Bus(TransportConfig(listen=[endpoint], robot="pepper7"), "motion") as arbiter:
+        arbiter.subscribe(keys.MOTION_COMMAND, MotionCommand, got)
+        arbiter.subscribe(keys.MOTION_COMMAND, MotionCommand, other, robot="pepper8")
+        assert medgest(["motion", *argv, "--settings", host]) == 0  # [transport]: endpoint and robot
+        (cmd,) = got.wait_for(1, 10)
+        assert cmd.robot == "pepper7" and cmd.command == argv[-1]
+        assert "sent" in capsys.readouterr().out
+        assert medgest(["motion", *argv, "--settings", host, "--robot", "pepper8"]) == 0  # a flag wins
+        (cmd,) = other.wait_for(1, 10)
+        assert cmd.robot == "pepper8" and len(got.items) == 1
+
+
+@pytest.mark.parametrize("text,needle", [
+    (None, "does not exist"),
+    ("[transport\n", "not valid TOML"),
+    ('[transport]\nmode = "sideways"\n', "mode"),
+    ('[transport]\nrobot = "*"\n', "one robot"),
+])
+def test_command_with_a_bad_host_file_is_one_line_exit_2(medgest, tmp_path, capsys, text, needle):
+    path = tmp_path / "host.toml"
+    if text is not None:
+        path.write_text(text)
+    assert medgest(["motion", "estop", "--settings", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("medgest motion: ") and needle in err and "\n" not in err and "Traceback" not in err
