@@ -23,17 +23,19 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
         r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
         r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
-        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab)")
+        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab|perch|resist|bite|upload|isolate|prop)")
 LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?!,)"
                          r"(?! (is|are|was|can|will|might|should|helps|has)\b)"
-                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad))\b))"
+                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad)|towards|away|down|up)\b))"
+                         r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b)"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
                          r"(?<=give)|(?! us\b))"
                          r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(a|an|some|sips|another|nothing|plenty|one|two|"
-                         r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly)\b"
+                         r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b"
+                         r"|let me (have|see) (your|a|the)\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s))")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
@@ -48,7 +50,7 @@ ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|wi
                        r"(thing|movement|side|hand|arm|leg|one)\b")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
-POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya)( please| just| now| maybe| quickly| also)* "
+POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)")
 WANT_YOU = re.compile(r"\b(i'd like|i would like|i want|i need|i'm going to get|i am going to get|i'll get|"
@@ -63,8 +65,9 @@ MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!tel
                        r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
 # verbs of state or perception: "you should be fine", "you need to know" direct no action
 STATIVE = (r"(?!(?:be|feel|know|expect|notice|see|worry|hear|find|think|understand|remember that|realise|realize|"
-            r"tell|talk|describe|explain|say|ask)\b)")
-YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) " + ACT + r"\b.*\bfor me\b")
+            r"tell|talk|describe|explain|say|ask|get (a|an) (letter|call|text|message|appointment))\b)")
+YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
+                         r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )\byou( really| also| just| definitely| probably)? (should|need to|must|have to|'ll need to|will need to|"
                      r"ought to|'ve got to|might want to|may want to|want to|would need to|'d need to|'ll have to|"
                      r"will have to|'ll want to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
@@ -112,7 +115,8 @@ TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would
 GRANT = re.compile(LEAD + r"(go ahead|go right ahead|please do|by all means|you may|yes you can|of course you can|course you can|"
                     r"that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)")
 ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
-                         r"fine|good)( with you| for you| by you| to you)?( \w+)?\W*$")
+                         r"fine|good)( with you| for you| by you| to you)?( \w+)?( before (i|we) (begin|start|carry on|go "
+                         r"ahead|do (it|this|that)))?\W*$")
 OKAY_END = re.compile(r", (ok|okay|alright|all right)\?$")
 EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
                         r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
@@ -123,8 +127,7 @@ RECOMMEND = re.compile(r"\b(we|i) (would )?(recommend|suggest|advise|'d recommen
                         r"(\w+ )?" + ACT)
 HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?"
-                       r"(see|follow up|return|"
-                       + ACT[1:])
+                       r"(see|follow up|return|" + ACT[1:] + r"\b")
 COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
                        r"otherwise|whenever)\b[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)")
 PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
@@ -145,7 +148,7 @@ DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|al
 UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
                          r"any questions|does that sound|have you got that|you with me|are you following|"
                          r"do you follow|that make sense)")
-THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|mum|mom|dad|"
+THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|"
                     r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b")
 
 # permission asked in forms the narrow patterns above miss: "ok if i take a look?", "you don't mind me
@@ -155,7 +158,12 @@ ASK_PERM = re.compile(
     r"\b(you|you're|you are|are you)( be)? (alright|all right|ok|okay) (if|for me to|with me)\b|"
     r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
     r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
-    r"\bwould you agree to\b|\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
+    r"\bwould you agree to\b|\b(am i|are we) (ok|okay|alright|all right|fine) to\b|"
+    r"\bwould you (be open to|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
+    r"\bis that something you('d| would) (want|like)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it)?[,]? "
+    r"(i|we) (can|could)\b|\b(i|we) can \w+ .{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
+    r"me|us|to have|someone)\b|\bwould you like (someone|anyone|somebody) (else )?(present|here|with you|in the room)\b|"
+    r"\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
     r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us) to\b(?! (go over|explain|repeat|say|run "
     r"through|write (it|that|them) down)\b)|"
     r"\bshall (i|we) (just )?(go ahead|proceed|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
@@ -194,7 +202,7 @@ SAFETY_NET = re.compile(r"\b((call|ring|dial|phone) (999|911|111|one one one|nin
 # a first-person plan of any action, for "<plan>, is that alright?"
 FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
                       r"we're going to|i want to|i need to|let me|i'd just like to|the plan is|we could|i could|i can|"
-                      r"we can|i'd like us to)\b")
+                      r"we can|i'd like us to|can i|could i|may i)\b")
 GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|ok|okay|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
                      r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can|go ahead|go on|"
                      r"go for it|do it|please do|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
@@ -223,5 +231,5 @@ ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(ca
                       r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
                       r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
                       r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"
-                      r"try to remember|run (me )?through)\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
+                      r"try to remember|run (me )?through|repeat (that|it)|say (that|it) again|read me (what|the))\b|\bwould you say\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
                       r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
