@@ -19,8 +19,11 @@ with CTranslate2 directly: encode, greedy/beam generation *with* timestamp token
 alignment for word times, as faster-whisper does. Measured on our espeak clinician
 sentences and jfk.flac (benchmarks/asr_bench.py): the same WER at 10 s, ~0.13 s per
 sentence instead of ~0.45 s. A result that looks degenerate (compression ratio above
-2.4, Whisper's own rule, or the token budget used up) is decoded again the standard
-way with the 30 s window; so is a clip longer than 29 s or one with a prompt.
+2.4, Whisper's own rule; a run of three or more words repeated at once, which the
+ratio misses in a short text: jfk.flac's first clip gave "and so my fellow america
+and so my fellow america"; the token budget used up) or unsure (mean log probability
+below ``logprob_threshold``, Whisper's own rule for a failed decode) is decoded again
+the standard way with the 30 s window; so is a clip longer than 29 s or one with a prompt.
 ``window_s = 0`` (the default here; the service's setting is 10) always uses the
 standard 30 s path.
 """
@@ -51,6 +54,17 @@ class Transcript:
     language: str
     seconds: float  #: wall time spent
     window_s: float = 30.0  #: encoder window used
+
+
+def repeats(text: str, n: int = 3) -> bool:
+    """True when a run of ``n`` or more words follows itself at once ("and so my fellow
+    and so my fellow"): the loop a short window sometimes falls into."""
+    w = [t for t in (x.strip(".,?!;:\"'").lower() for x in text.split()) if t]
+    for size in range(n, len(w) // 2 + 1):
+        for i in range(len(w) - 2 * size + 1):
+            if w[i:i + size] == w[i + size:i + 2 * size]:
+                return True
+    return False
 
 
 def check_device(device: str) -> None:
@@ -157,13 +171,16 @@ class WhisperTranscriber:
         tokens = res.sequences_ids[0]
         text_tokens = [t for t in tokens if t < tok.eot]
         text = tok.decode(text_tokens).strip()
-        if len(tokens) >= budget - 1 or (text and get_compression_ratio(text) > 2.4):
+        if len(tokens) >= budget - 1 or (text and get_compression_ratio(text) > 2.4) or repeats(text):
             log.debug("short window gave a degenerate result (%d tokens): %r", len(tokens), text[:80])
             return None, window
         avg_logprob = res.scores[0] * len(tokens) / (len(tokens) + 1)
         if res.no_speech_prob > self.no_speech_threshold and avg_logprob < self.logprob_threshold:
             log.debug("dropped no-speech clip %r (p=%.2f)", text, res.no_speech_prob)
             return [], window
+        if avg_logprob < self.logprob_threshold:  # Whisper's own "decoding failed" rule
+            log.debug("short window unsure (avg logprob %.2f): %r", avg_logprob, text[:80])
+            return None, window
         if not text_tokens:
             return [], window
         n_frames = min(len(clip), n_win) // HOP

@@ -114,14 +114,16 @@ def test_sentence_broken_by_a_pause_is_rebuilt_when_confirming(tiny, tmp_path):
 
 
 def test_the_short_whisper_window_gives_the_same_sentences(tiny_fast, clinic_speech):
+    fallbacks = tiny_fast.fallbacks
     c = core(tiny_fast, speculate=True, pause_s=0.06)
     heard = run_samples(c, clinic_speech.samples, chunk_ms=64, start=T0)
     check_five(heard, clinic_speech, T0)
     c.close()
+    assert tiny_fast.transcribe(clinic_speech.samples[:3 * R], 0).window_s == 10.0
+    assert tiny_fast.fallbacks == fallbacks  # clear speech never needs the 30 s window
+    # real speech: a clip the short window gets wrong is redone with 30 s
     jfk = run_samples(core(tiny_fast, speculate=False), load_file(JFK))
     assert wer(jfk_reference(), " ".join(h.text for h in jfk)) <= 0.10
-    assert tiny_fast.transcribe(clinic_speech.samples[:3 * R], 0).window_s == 10.0
-    assert tiny_fast.fallbacks == 0
 
 
 def test_a_clip_longer_than_the_window_limit_uses_whispers_30_s(tiny_fast):
