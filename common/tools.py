@@ -22,7 +22,7 @@ from common.service import install_stop_handlers
 log = logging.getLogger(__name__)
 
 
-def _add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
+def add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
     add_transport_args(p)
     p.add_argument("--settings", default=None, metavar="FILE",
                    help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it")
@@ -30,13 +30,13 @@ def _add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("status", help="list the medgest services alive on the bus, per robot")
-    _add_bus_args(p)
+    add_bus_args(p)
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--timeout", type=float, default=1.5, help="seconds to wait for answers")
     p.set_defaults(func=cmd_status)
 
     p = sub.add_parser("record", help="record bus traffic into an MCAP file")
-    _add_bus_args(p)
+    add_bus_args(p)
     p.add_argument("--out", required=True, help="output .mcap file")
     p.add_argument("keyexprs", nargs="*", default=None, metavar="KEYEXPR",
                    help="key expressions to record (default: every stream and service state of --robot, "
@@ -45,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_record)
 
     p = sub.add_parser("replay", help="publish an MCAP recording back with its original timing")
-    _add_bus_args(p)
+    add_bus_args(p)
     p.add_argument("file", help=".mcap file made by medgest record")
     p.add_argument("--speed", type=float, default=1.0, help="time factor (2 = twice as fast, 0 = no waits)")
     p.add_argument("--topic", action="append", default=None, help="only this key (repeatable)")
@@ -54,7 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("router", help="run a zenoh router (Python-hosted) for a LAN")
-    _add_bus_args(p, "router")
+    add_bus_args(p, "router")
     p.set_defaults(func=cmd_router)
 
 
@@ -83,7 +83,7 @@ def record_keys(robot: str) -> list[str]:
     return [*out, f"{keys.key(robot, keys.SGEN_BVH)}/*", keys.state_key(robot, "*")]
 
 
-def _transport(args: argparse.Namespace, table: str = "transport"):
+def host_transport(args: argparse.Namespace, table: str = "transport"):
     """The transport of a tool: its ``table`` of ``--settings`` (if given), then flags."""
     from pydantic import ValidationError
 
@@ -110,7 +110,7 @@ def _transport(args: argparse.Namespace, table: str = "transport"):
 
 def cmd_status(args: argparse.Namespace) -> int:
     setup_logging("WARNING", "status")
-    t = _transport(args)
+    t = host_transport(args)
     with Bus(t, "status") as bus:
         alive = alive_services(bus, args.timeout, robot=args.robot or keys.ANY_ROBOT)
     if args.json:
@@ -130,7 +130,7 @@ def cmd_record(args: argparse.Namespace) -> int:
     from common.recording import McapRecorder
 
     setup_logging(None, "record")
-    t = _transport(args)
+    t = host_transport(args)
     exprs = args.keyexprs or record_keys(t.robot)
     stop = threading.Event()
     install_stop_handlers(stop)
@@ -157,7 +157,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     setup_logging(None, "replay")
     if args.speed < 0:
         raise UsageError("--speed must be >= 0")
-    t = _transport(args)
+    t = host_transport(args)
     try:
         messages = list(read(args.file, args.topic))
     except RecordingError as exc:
@@ -179,7 +179,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 def cmd_router(args: argparse.Namespace) -> int:
     setup_logging(None, "router")
-    t = _transport(args, "router")
+    t = host_transport(args, "router")
     stop = threading.Event()
     install_stop_handlers(stop)
     with Bus(t, "router"):

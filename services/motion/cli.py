@@ -52,18 +52,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.set_defaults(func=_bridge)
 
     # the transport flags and --settings HOST.toml ([transport]) of every bus tool
-    from common.tools import _add_bus_args
+    from common.tools import add_bus_args
 
     m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
     # not dest "command": that is medgest's own (which tool), named in its error lines
     m.add_argument("motion_command", metavar="command", choices=COMMANDS)
     m.add_argument("--reason", default="operator")
-    _add_bus_args(m)
+    add_bus_args(m)
     m.set_defaults(func=_command)
     for name, text in COMMANDS.items():  # the same, one word: medgest motion estop
         a = acts.add_parser(name, help=text)
         a.add_argument("--reason", default="operator")
-        _add_bus_args(a)
+        add_bus_args(a)
         a.set_defaults(func=_command, motion_command=name)
 
 
@@ -173,9 +173,9 @@ def _command(args: argparse.Namespace) -> int:
     from common import keys
     from common.bus import Bus
     from common.messages import MotionCommand
-    from common.tools import _transport
+    from common.tools import host_transport
 
-    transport = _transport(args)  # --settings' [transport] table, then flags (UsageError: one line)
+    transport = host_transport(args)  # --settings' [transport] table, then flags (UsageError: one line)
     robot = transport.robot
     if robot == keys.ANY_ROBOT:
         raise UsageError("a motion command goes to one robot: give --robot (or [transport] robot), not '*'")
