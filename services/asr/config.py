@@ -25,7 +25,8 @@ class Settings(BaseModel):
     cpu_threads: int = Field(2, ge=0, le=64, description="CTranslate2 CPU threads (0: all cores)")
     window_s: float = Field(10.0, ge=0.0, le=30.0, description="Whisper encoder window per clip: the "
                             "clip padded to max(window_s, clip + 1 s) instead of 30 s (4x faster "
-                            "on CPU, same WER; a degenerate result is redone with 30 s); 0: always 30 s")
+                            "on CPU, same WER on clear speech; a degenerate or unsure result is redone with "
+                            "30 s); 0: always 30 s (a GPU host, or offline)")
     beam_size: int = Field(1, ge=1, le=10, description="beam width (1: greedy)")
     language: str = Field("en", description="spoken language code (English-only models need en)")
     vad: Literal["silero", "energy"] = Field("silero", description="voice activity model: silero (ONNX "

@@ -8,7 +8,10 @@ Reads   ``medgest/<robot>/audio/chunk``    common.messages.AudioChunk
         sample on the capture host's clock (the camera frames' clock).
 Writes  ``medgest/<robot>/asr/utterance`` common.messages.Utterance, one per sentence,
         published as soon as the sentence is final (the VAD saw ``min_silence_s`` of
-        silence after it; an unfinished sentence waits up to ``hold_s`` to be merged):
+        silence after it; an unfinished sentence waits up to ``hold_s`` to be merged;
+        a clip that is only a politeness tag such as "please" right after a sentence
+        is joined to it, or not published when that sentence is already out, see
+        services/asr/stream.py):
           utterance_id  f"{robot}-{run_start_ms}-{seq:04d}", unique and stable per run
           seq           0, 1, 2 ... per robot and run (a gap means a lost message)
           text          the sentence (Whisper's words, punctuation kept)
@@ -29,9 +32,13 @@ Rejects (logged, counted in bus.counters['rejected'], the service keeps running)
         overlap the previous one in time; chunks beyond the ``queue_chunks`` backlog.
         Silence and noise without speech publish nothing.
 Settings  services.asr.config.Settings (table [asr]): model=tiny.en, device=cpu,
-        compute_type=int8, beam_size=1, vad=silero, min_silence_s=0.3, pause_s=0.12,
-        hold_s=0.8, confirm_s=0 (no wait for sentences that end in "."), max_segment_s=20,
-        speculate=true, ... (each field documented in services/asr/config.py).
+        compute_type=int8, window_s=10 (short Whisper window), beam_size=1, vad=silero,
+        min_silence_s=0.3, pause_s=0.06, end_silence_s=0 (off), hold_s=0.8,
+        tail_gap_s=0.7, confirm_s=0 (no wait for sentences that end in "."),
+        max_segment_s=20, speculate=true, ... (each field documented in
+        services/asr/config.py). A GPU host: model=<CTranslate2 dir>, device=cuda,
+        compute_type=float16 (window_s=0 there: decoding is fast, keep Whisper's full
+        window); without a CUDA GPU the service exits 2 with one line.
 The model loads in ``run()`` (never at import), from disk only. When no audio has come
 for ``idle_flush_s`` the sentence in progress is finished (the source stopped).
 """
