@@ -140,8 +140,9 @@ AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do
                     r"one|two|more|someone)\b)|had|is|are|was|"
                     r"were|any|how|what|when|where|why|which|who|whereabouts|anything)\b")
 WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
-INFO = re.compile(r"\b(name|date of birth|birthday|address|phone number|postcode|next of kin|email|"
-                   r"contact details|nhs number|occupation|your age|how old)\b")
+# "date on birth": what ASR made of "date of birth" in the demo
+INFO = re.compile(r"\b(name|date (of|on|a|and) birth|birth ?date|birthday|address|phone number|postcode|next of kin|"
+                  r"email|contact details|nhs number|occupation|your age|how old)\b")
 DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|"
                      r"assistant|printer)\b|(show me|pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
                      r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right) ))")
