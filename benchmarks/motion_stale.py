@@ -19,9 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -37,40 +35,30 @@ SENTENCES = ("Please lift your left hand up to your shoulder.", "The swelling sh
 
 def measure(cut_s: float, every: float) -> dict:
     from common import keys
-    from common.netns import Lan
     from services.motion.config import Settings
-    from tests.deploy.cutrig import CutRig
+    from tests.deploy.cutrig import running_rig
 
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        certs = folder / "certs"
-        subprocess.run([str(REPO / "deploy" / "make-certs.sh"), "-o", str(certs),
-                        "router:10.77.1.1,10.77.2.1", "robot-pepper1", "gpu-pc"], check=True, capture_output=True)
-        with Lan() as lan:
-            rig = CutRig(lan, certs, folder)
-            try:
-                rig.start()
-                w = rig.watch["pepper1"]
-                rig.wait_idle()
-                t_cut = time.time()
-                lan.cut("robot")
-                said: list[str] = []
-                while time.time() - t_cut + every <= cut_s:
-                    said.append(rig.say(SENTENCES[len(said) % len(SENTENCES)], 2.0))
-                    time.sleep(max(0.0, t_cut + len(said) * every - time.time()))
-                time.sleep(max(0.0, cut_s - (time.time() - t_cut)))
-                lan.restore("robot")
-                t_back = time.time()
-                ended = w.wait(lambda evs: set(said) <= set(rig.outcomes()), 120)
-                outs = rig.outcomes()
-                said_t = {e["id"]: e["t"] for e in w.events if e["ev"] == "said"}
-                starts: dict[str, float] = {}
-                for s in rig.states(since=t_back - 1.0):
-                    if s["executing"] in said and s["executing"] not in starts:
-                        starts[s["executing"]] = s["stamp"]
-                labels = {e["id"]: e["label"] for e in w.events if e["ev"] == "recv" and e["stream"] == keys.LABEL}
-            finally:
-                rig.close()
+    with running_rig() as rig:
+        lan = rig.lan
+        w = rig.watch["pepper1"]
+        rig.wait_idle()
+        t_cut = time.time()
+        lan.cut("robot")
+        said: list[str] = []
+        while time.time() - t_cut + every <= cut_s:
+            said.append(rig.say(SENTENCES[len(said) % len(SENTENCES)], 2.0))
+            time.sleep(max(0.0, t_cut + len(said) * every - time.time()))
+        time.sleep(max(0.0, cut_s - (time.time() - t_cut)))
+        lan.restore("robot")
+        t_back = time.time()
+        ended = w.wait(lambda evs: set(said) <= set(rig.outcomes()), 120)
+        outs = rig.outcomes()
+        said_t = {e["id"]: e["t"] for e in w.events if e["ev"] == "said"}
+        starts: dict[str, float] = {}
+        for s in rig.states(since=t_back - 1.0):
+            if s["executing"] in said and s["executing"] not in starts:
+                starts[s["executing"]] = s["stamp"]
+        labels = {e["id"]: e["label"] for e in w.events if e["ev"] == "recv" and e["stream"] == keys.LABEL}
     rows = []
     for uid in said:
         o = outs.get(uid, {})

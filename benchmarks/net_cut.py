@@ -26,9 +26,7 @@ import json
 import logging
 import os
 import statistics
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -73,25 +71,14 @@ def moves() -> dict:
 
 
 def network(runs: int, cut_s: float) -> dict:
-    from common.netns import Lan
-    from tests.deploy.cutrig import CutRig
+    from tests.deploy.cutrig import running_rig
 
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        certs = folder / "certs"
-        subprocess.run([str(REPO / "deploy" / "make-certs.sh"), "-o", str(certs),
-                        "router:10.77.1.1,10.77.2.1", "robot-pepper1", "gpu-pc"], check=True, capture_output=True)
-        with Lan() as lan:
-            rig = CutRig(lan, certs, folder)
-            try:
-                rig.start()
-                results = []
-                for i in range(runs):
-                    r = rig.measure(cut_s)
-                    print(json.dumps({"run": i, **r}), file=sys.stderr, flush=True)
-                    results.append(r)
-            finally:
-                rig.close()
+    with running_rig() as rig:
+        results = []
+        for i in range(runs):
+            r = rig.measure(cut_s)
+            print(json.dumps({"run": i, **r}), file=sys.stderr, flush=True)
+            results.append(r)
     summary = {}
     for k in ("cut_s", "detect_s", "safe_move_start_s", "safe_reached_s", "services_back_s", "resumed_s"):
         v = [r[k] for r in results]

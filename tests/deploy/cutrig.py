@@ -14,7 +14,10 @@ from __future__ import annotations
 
 import json
 import subprocess
+import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -253,3 +256,19 @@ class CutRig:
             "resumed_with": resumed["executing"],
             "after_return": {u: (outs[u]["status"], outs[u]["source"], outs[u]["reason"]) for u in said},
         }
+
+
+@contextmanager
+def running_rig(**kw: Any) -> Iterator[CutRig]:
+    """A started rig in a fresh folder with its own certificates, closed on exit (benchmarks)."""
+    from tests.deploy.conftest import make_certs
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        certs = make_certs(folder / "certs", "router:10.77.1.1,10.77.2.1", "robot-pepper1", "gpu-pc")
+        with Lan() as lan:
+            rig = CutRig(lan, certs, folder, **kw)
+            try:
+                yield rig.start()
+            finally:
+                rig.close()
