@@ -22,8 +22,9 @@ sentence instead of ~0.45 s. A result that looks degenerate (compression ratio a
 2.4, Whisper's own rule; a run of three or more words repeated at once, which the
 ratio misses in a short text: jfk.flac's first clip gave "and so my fellow america
 and so my fellow america"; the token budget used up) or unsure (mean log probability
-below ``logprob_threshold``, Whisper's own rule for a failed decode) is decoded again
-the standard way with the 30 s window; so is a clip longer than 29 s or one with a prompt.
+below ``logprob_threshold``, Whisper's own rule for a failed decode) is decoded again at
+20 s, and if that fails too the standard way with the 30 s window; so is a clip longer
+than 29 s or one with a prompt.
 ``window_s = 0`` (the default here; the service's setting is 10) always uses the
 standard 30 s path.
 """
@@ -44,6 +45,9 @@ RATE = 16000
 HOP = 160  #: mel frame = 10 ms
 TOKENS_PER_S = 50  #: encoder frames per second (alignment time unit)
 MAX_WINDOW_S = 30
+#: a degenerate short-window result is decoded once more at this window before the 30 s path
+#: (jfk.flac's looping clips decode cleanly at 20 s, at ~0.25 s instead of ~0.45 s)
+RETRY_WINDOW_S = 20
 _PREPEND = "\"'\u201c\u00bf([{-"
 _APPEND = "\"'.\u3002,\uff0c!\uff01?\uff1f:\uff1a\u201d)]}\u3001"
 
@@ -121,9 +125,11 @@ class WhisperTranscriber:
         t_start = time.perf_counter()
         clip = np.asarray(clip, np.float32).reshape(-1)
         if self.window_s > 0 and not prompt and len(clip) <= (MAX_WINDOW_S - 1) * RATE:
-            words, window = self._short_window(clip, offset)
-            if words is not None:
-                return Transcript(words, self.language or "en", time.perf_counter() - t_start, window)
+            # the short window, then once more at RETRY_WINDOW_S (still cheaper than 30 s)
+            for w_s in dict.fromkeys((self.window_s, max(self.window_s, RETRY_WINDOW_S))):
+                words, window = self._short_window(clip, offset, w_s)
+                if words is not None:
+                    return Transcript(words, self.language or "en", time.perf_counter() - t_start, window)
             self.fallbacks += 1
         words, language = self._standard(clip, offset, prompt)
         return Transcript(words, language, time.perf_counter() - t_start, float(MAX_WINDOW_S))
@@ -144,8 +150,8 @@ class WhisperTranscriber:
         return words, info.language or (self.language or "")
 
     # -- the short-window path: CTranslate2 directly ----------------------------
-    def _short_window(self, clip: np.ndarray, offset: int) -> tuple[list[Word] | None, float]:
-        """Words of ``clip`` decoded with a short encoder window, or None (degenerate)."""
+    def _short_window(self, clip: np.ndarray, offset: int, window_s: float) -> tuple[list[Word] | None, float]:
+        """Words of ``clip`` decoded with an encoder window of ``window_s``, or None (degenerate)."""
         from faster_whisper.transcribe import (
             get_compression_ratio,
             get_ctranslate2_storage,
@@ -155,7 +161,7 @@ class WhisperTranscriber:
 
         fw, tok = self._model, self._tok
         clip_s = len(clip) / RATE
-        window = float(min(MAX_WINDOW_S, max(self.window_s, math.ceil(clip_s + 1.0))))
+        window = float(min(MAX_WINDOW_S, max(window_s, math.ceil(clip_s + 1.0))))
         n_win = int(window * RATE)
         # as faster-whisper does: the clip's own mel, then zeros (a quiet floor) to the window
         mel = fw.feature_extractor(clip)[:, :len(clip) // HOP]
