@@ -17,7 +17,6 @@ default: the deployed setting. Prints one JSON object.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
@@ -25,6 +24,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
+
+from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
 
 #: our own sentences (not from the shared transcripts)
 SENTENCES = ("Please lift your left hand up to your shoulder.", "The swelling should go down in a few days.",
@@ -93,11 +94,7 @@ def main() -> int:
         os.environ["MEDGEST_MOTION__MAX_LATENESS_S"] = f"{args.max_lateness:g}"  # the rig's services inherit it
     res = {"load_avg": [round(x, 2) for x in os.getloadavg()], **measure(args.cut_s, args.every),
            "load_avg_after": [round(x, 2) for x in os.getloadavg()]}
-    text = json.dumps(res, indent=2)
-    print(text)
-    if args.out:
-        Path(args.out).write_text(text + "\n")
-    return 0
+    return emit(res, args.out)
 
 
 if __name__ == "__main__":

@@ -34,6 +34,8 @@ import numpy as np
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
+from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
+
 from common.joints import INDEX, REST_POSE  # noqa: E402
 from common.messages import Trajectory  # noqa: E402
 
@@ -108,11 +110,7 @@ def main() -> int:
         res["load_avg_after"] = [round(x, 2) for x in os.getloadavg()]
     res["setup"] = {"cut_s": args.cut_s, "runs": args.runs, "motion_backend": "record", "state_hz": 50,
                     "gsd_backend": os.environ.get("MEDGEST_GSD__BACKEND", "deploy/hosts/gpu.toml's")}
-    text = json.dumps(res, indent=2)
-    print(text)
-    if args.out:
-        Path(args.out).write_text(text + "\n")
-    return 0
+    return emit(res, args.out)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ the same machine load. Prints one JSON object: per transport p50/p90/p99 of the 
 from __future__ import annotations
 
 import argparse
-import json
 import socket
 import subprocess
 import sys
@@ -26,6 +25,8 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
+
+from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
 
 from common.bus import TransportConfig, zenoh_config  # noqa: E402
 from common.secure import TlsFiles  # noqa: E402
@@ -120,11 +121,7 @@ def main() -> int:
     res["met"] = res["tls_minus_tcp"]["p99_us"] <= 1000
     res["setup"] = {"size": args.size, "rounds": args.rounds, "n_per_round": args.n, "hop": "half round trip",
                     "mtls": True, "where": "two processes, zenoh peers on 127.0.0.1"}
-    text = json.dumps(res, indent=2)
-    print(text)
-    if args.out:
-        Path(args.out).write_text(text + "\n")
-    return 0
+    return emit(res, args.out)
 
 
 if __name__ == "__main__":
