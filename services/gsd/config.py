@@ -21,7 +21,8 @@ class Settings(BaseModel):
     all_robots: bool = Field(
         False, description="subscribe to the utterances of every robot (medgest/*/asr/utterance)")
     head_path: Path = Field(DEFAULT_HEAD, description="weights of the embedded backend's trained head (.npz)")
-    onnx_threads: int = Field(1, ge=1, le=64, description="onnxruntime intra-op threads for the embedder")
+    onnx_threads: int = Field(2, ge=1, le=64, description="onnxruntime intra-op threads for the embedder "
+                              "(2: p50 ~5 ms a sentence on 2 cores, 1: ~9 ms)")
     ollama_host: str | None = Field(
         None, description="Ollama server URL (default: the OLLAMA_HOST variable, else http://127.0.0.1:11434)")
     ollama_model: str = Field("qwen3:8b", description="Ollama model used by the ollama and cascade backends")

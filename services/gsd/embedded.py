@@ -25,7 +25,7 @@ def featurise(emb: np.ndarray, texts: list[str], rule_scale: float = RULE_SCALE)
 class EmbeddedBackend:
     name = "embedded"
 
-    def __init__(self, head: Head, embedder=None, threads: int = 1):
+    def __init__(self, head: Head, embedder=None, threads: int = 2):
         from services.gsd.embed import Embedder
 
         self.head = head

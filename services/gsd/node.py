@@ -20,7 +20,7 @@ Rejects (logged, counted in bus.counters['rejected'], the service keeps running)
         undecodable or invalid utterances (common.bus), utterances whose text has no words,
         utterances beyond the ``queue_size`` backlog.
 Settings  services.gsd.config.Settings (table [gsd]): backend=embedded (embedded | rules |
-        ollama | cascade), all_robots=false, head_path, onnx_threads=1, ollama_host,
+        ollama | cascade), all_robots=false, head_path, onnx_threads=2, ollama_host,
         ollama_model=qwen3:8b, ollama_timeout_s=30, ollama_retries=2, cascade_threshold=0.75,
         queue_size=64, state_period_s=1.
 The backend (and its model) loads in ``run()``, never at import.
