@@ -23,21 +23,32 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
         r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
         r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
-        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab|perch|resist|bite|upload|isolate|prop)")
+        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab|perch|resist|bite|upload|isolate|prop|"
+        r"face (the|your|me|away|towards|forwards?|down|up|this|that|left|right)|download|squirt|hook|click|unmute|mute|"
+        r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
+        r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
+        r"taper|titrate|alternate|hand (this|that|these|those|it|them|the)|share (your|the) screen)")
 LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
-         r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say)[,.!]?\s+)*")
-IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?!,)"
+         r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
+         r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now)[,.!]?\s+)*")
+IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
+                         r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has)\b)"
-                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad)|towards|away|down|up)\b))"
-                         r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b)"
+                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
+                         r"spot|part)|towards|away|down|up|as|when|while)\b))"
+                         r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b(?! (your|the|my|his|her|their|it|this|that|both|one|each|all|top|"
+                         r"tiptoes?|heels?|toes|half|one|two|me)\b))"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
                          r"(?<=give)|(?! us\b))"
                          r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(a|an|some|sips|another|nothing|plenty|one|two|"
                          r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b"
                          r"|let me (have|see) (your|a|the)\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
-                         r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s))")
+                         r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
+                         r"|tell me (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i)( [\w']+){0,2} (can |start to )?(feel|"
+                         r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
+                         r"sounds|touch\w*)\b)")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
 ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|with the|same (thing )?(on|with) "
                        r"(the|this|your)) (other|left|right|opposite) (side|hand|arm|leg|foot|eye|ear|knee|way|one)|"
@@ -50,27 +61,33 @@ ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|wi
                        r"(thing|movement|side|hand|arm|leg|one)\b")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
-POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also)*,? "
+POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)")
 WANT_YOU = re.compile(r"\b(i'd like|i would like|i want|i need|i'm going to get|i am going to get|i'll get|"
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we need|we want|i'd want) you to\b"
-                       r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)")
+                       r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)"
+                       # "what you'll want to do is ...", "what we'll do is, you'll go ..."
+                       r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat you"
+                       r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
+                       r" do( now| next| tonight| first| then| at home)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
 IF_YOU_COULD = re.compile(r"\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
-                           r"would just like to)( just| please| now| maybe)* " + ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
+                           r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
                            r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
-                           r"jump|take|bring|hold)\b")
+                           r"jump|take|bring|hold)\b(?![^?]*\b(does|do|did|is|are|was|has) (the|it|that|this|your|you)\b[^?]*\?)")
 MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
                        r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
 # verbs of state or perception: "you should be fine", "you need to know" direct no action
 STATIVE = (r"(?!(?:be|feel|know|expect|notice|see|worry|hear|find|think|understand|remember that|realise|realize|"
-            r"tell|talk|describe|explain|say|ask|get (a|an) (letter|call|text|message|appointment))\b)")
+            r"tell|talk|describe|explain|say|ask|get (a|an|the|your) (letter|call|text|message|appointment|results?|email|"
+            r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
                          r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
-SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )\byou( really| also| just| definitely| probably)? (should|need to|must|have to|'ll need to|will need to|"
-                     r"ought to|'ve got to|might want to|may want to|want to|would need to|'d need to|'ll have to|"
-                     r"will have to|'ll want to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
+SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )"
+                     r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably)? (should|need to|must|have to|will need to|"
+                     r"ought to|got to|might want to|may want to|want to|would need to|"
+                     r"will have to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
                      + r"[a-z]+")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 YOU_CAN = re.compile(LEAD + r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
@@ -98,13 +115,16 @@ MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| plea
                     r"eyes|feet|skin|knee|back|heart|breathing)|go ahead|proceed|carry on|continue|start the|"
                     r"come in|sit in|inject|vaccinate|operate|scan)\b")
 OK_IF = re.compile(r"\b(is it|would it be|will it be|is that|would that be|it's|that's|is everything|are we)"
-                    r"( alright| all right| ok| okay| fine| good| cool)( with you)?( if (i|we)| for me to| for us to| to(?! (meet|see|"
+                    r"( alright| all right| ok| okay| fine| good| cool)( with you)?( if (i|we)| for (me|us|my \w+|the \w+|our \w+|a \w+|"
+                    r"him|her|them|one of (my|our) \w+) to| to(?! (meet|see|"
                     r"hear|know|be|have you|talk to you)\b))\b")
 MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
-HAPPY = re.compile(r"\b((are|would|will|do) you (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
+HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all)"
+                    r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
                     r"agreeable|willing|content)( for me| for us| with me| with us| if i| if we| with (that|this|"
                     r"the|an|a|having|being|going)| to (go ahead|proceed|have|let|be examined|try|take|start|see|"
-                    r"continue|carry on|be referred|get))|(we're|we are|are we) (ok|okay|alright|all right|good) to|"
+                    r"continue|carry on|be referred|get)| (showing|letting|having|being))|"
+                    r"(we're|we are|are we) (ok|okay|alright|all right|good) to|"
                     r"happy to (go ahead|proceed|continue|carry on)\b)")
 PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
                          r"consent (to|for)|permission (to|for)|do i have your|agree to (have|having|be|us|me|"
@@ -122,14 +142,19 @@ EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd lik
                         r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
                         r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
                         r"(exam|physical|examination))\b")
-HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly) (can|could|do|would) you\b")
+HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 RECOMMEND = re.compile(r"\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you "
                         r"(\w+ )?" + ACT)
 HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?"
                        r"(see|follow up|return|" + ACT[1:] + r"\b")
 COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
-                       r"otherwise|whenever)\b[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)")
+                       r"otherwise|whenever)\b[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
+                       r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
+                       r"whenever)\b[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
+                       r"(?![^.!]*\?)|"
+                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever)\b[^,.?!]{3,60}? (just|then) " + ACT
+                       + r"\b(?! you\b)")
 PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
                    r"let's|i want to|i need to|i'm now going to|i'm going to now)( just| now| quickly| also)*"
                    r"( going to| gonna)?( just| now| quickly| also)* (listen|examine|check|have|take|feel|look|"
@@ -141,11 +166,13 @@ AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do
                     r"were|any|how|what|when|where|why|which|who|whereabouts|anything)\b")
 WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
 # "date on birth": what ASR made of "date of birth" in the demo
-INFO = re.compile(r"\b(name|date (of|on|a|and) birth|birth ?date|birthday|address|phone number|postcode|next of kin|"
-                  r"email|contact details|nhs number|occupation|your age|how old)\b")
+INFO = re.compile(r"\b(name|date (of|on|a|and) birth|birth ?date|address|(phone|contact|mobile|telephone) number|postcode|"
+                  r"next of kin|your email|email address|contact details|nhs number|occupation|your age|how old)\b")
 DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|"
-                     r"assistant|printer)\b|(show me|pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
-                     r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right) ))")
+                     r"assistant|printer)\b|(pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
+                     r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right|mouth|eyes?|hands?|fists?) )|"
+                     r"show me (the|his|her|their) ([\w-]+ )?(last|latest|previous|recent|most recent|chart|notes?|results?|scans?|"
+                     r"x-rays?|xrays?|labs?|images?|file|records?|letter|reports?|ecg|mri|ct|bloods?|films?|imaging)\b)")
 UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
                          r"any questions|does that sound|have you got that|you with me|are you following|"
                          r"do you follow|that make sense)")
@@ -195,21 +222,29 @@ ASK_PERM = re.compile(
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?|"
-                       r"if you agree|if you don't mind(?! (me )?asking)|with your (permission|consent|agreement))\b")
-SAFETY_NET = re.compile(r"\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+                       r"if you agree|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?asking)|"
+                       r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$")
+SAFETY_NET = re.compile(r"(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
                          r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
 # a first-person plan of any action, for "<plan>, is that alright?"
 FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
                       r"we're going to|i want to|i need to|let me|i'd just like to|the plan is|we could|i could|i can|"
-                      r"we can|i'd like us to|can i|could i|may i)\b")
-GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|ok|okay|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
+                      r"we can|i'd like us to|can i|could i|may i|before (i|we)|(he|she|they|we)('ll| will|'d| would)? (need|needs|usually|"
+                      r"normally|have to|has to|should)|we('d| would) (usually|normally|also|just))\b")
+GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
                      r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can|go ahead|go on|"
                      r"go for it|do it|please do|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
                      r"i don't mind|i give|the \w+ can)|go for it|i give (my |you my )?(permission|consent)|"
+                     # "of course, examine whatever you need to", "yep, happy for you to send it", "fine by me"
+                     r"(?:(yes|yeah|yep|sure|of course|absolutely|certainly|no problem|fine|no|that's fine|that's okay|"
+                     r"that's ok|that's alright)[,.!]?\s+)+(that's (fine|okay|ok)[,.]?\s+)?(feel free to|(i'm )?happy for (you|him|"
+                     r"her|them|the \w+) to|you can (send|share|record|film|photograph|have a look|look)|i don't mind (the|a|an|you|him|"
+                     r"her|them|my|it|that|students?)\b|(examine|record|film|share|send|photograph) (it|this|that|whatever|away|"
+                     r"them|me)\b)|^(fine|okay|ok) by me\b|"
                      r"i don't mind( at all)?[,.]? (go|you)|i'm (happy|okay|ok|fine) (for you|with you|for him|for her|to have)|"
-                     r"(of course|course|yes|yeah|sure|ok|okay)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can)|"
+                     r"(of course|course|yes|yeah|sure)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can)|"
                      r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b|"
     r"((yes|yeah|sure|ok|okay|mm|no|alright)[,]? )+(that's |it's )?((absolutely|totally|perfectly) )?(fine|okay|ok|alright)?[,]? ?"
     r"you can (examine|have|talk|share|do|go|leave|look|take|call|record|use|press|move|stay|check|speak|tell|send|refer)\b|"
@@ -224,11 +259,14 @@ REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box
 DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
                       r"begin|open|close)( the| a| a new| this)? (dictation|recording|note|encounter|scribe|transcription|"
                       r"template|order|prescription|visit)|(add|change|insert|delete|update|amend|remove)( \w+){0,3} "
-                      r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record)|note to self)\b")
+                      r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
+                      r"assessment|exam|impression)|note to self|(insert|paste|use) (the )?(smart ?|dot ?)?(phrase|template)|"
+                      r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to)\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
 ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
                       r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
-                      r"properly|normally|this morning|yesterday|after the|since|these days|recently)\b|"
+                      r"properly|normally|this morning|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
+                      r" \w+|or (do|does|is|are|did) (you|it))\b|"
                       r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
                       r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
                       r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"

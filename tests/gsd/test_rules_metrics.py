@@ -63,6 +63,36 @@ LOOK_ALIKES = [
     ("Have sips of water until six in the morning.", "INSTRUCTION"),
 ]
 
+# forms v4 learnt from written sets 3 and 4, each beside the look-alike it must leave alone
+LOOK_ALIKES_V4 = [
+    ("You'll need to come back to the clinic on Tuesday.", "INSTRUCTION"),  # the clitic form never matched
+    ("you'll need to get some bloods done next week", "INSTRUCTION"),
+    ("how many steps can you manage before you have to sit down", "NEITHER"),
+    ("Lie on your tummy with your arms by your sides.", "INSTRUCTION"),
+    ("hold on a sec, let me find the form", "NEITHER"),
+    ("right so, stand, stand up without using your arms", "INSTRUCTION"),
+    ("No fever, no cough, nothing like that?", "NEITHER"),
+    ("Tell me when you can feel the buzzing stop.", "INSTRUCTION"),
+    ("Tell me when the pain first started.", "NEITHER"),
+    ("so what you'll want to do is take the first one tonight", "INSTRUCTION"),
+    ("if your sugar goes low, have a glass of orange juice", "INSTRUCTION"),
+    ("if it's getting worse, are you finding it hard to sleep?", "NEITHER"),
+    ("Fine by me, you can have a look.", "CONSENT"),
+    ("Sure, happy for you to send it to the hospital.", "CONSENT"),
+    ("okay you can get dressed and take a seat", "INSTRUCTION"),
+    ("She'll need a quick swab of her throat, is that alright with you?", "CONSENT"),
+    ("i'll call the ward and let them know you're coming", "NEITHER"),
+    ("put that down as intermittent rather than constant", "NEITHER"),
+    ("Show me the palm of your hand.", "INSTRUCTION"),
+    ("show me the chest x-ray from march", "NEITHER"),
+    ("Blow out hard like you're blowing out candles on a birthday cake.", "INSTRUCTION"),
+]
+
+
+@pytest.mark.parametrize("text, label", LOOK_ALIKES_V4)
+def test_rules_v4_forms_and_their_look_alikes(text, label):
+    assert rules.RulesBackend().classify(text).label == label
+
 
 @pytest.mark.parametrize("text, label", LOOK_ALIKES)
 def test_rules_tell_learnt_forms_from_their_look_alikes(text, label):
