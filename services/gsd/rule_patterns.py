@@ -32,7 +32,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now)[,.!]?\s+)*")
-IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
+IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has)\b)"
                          r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
@@ -61,18 +61,20 @@ ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|wi
                        r"(thing|movement|side|hand|arm|leg|one)\b")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
-POLITE = re.compile(r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
+POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
+                    r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)")
-WANT_YOU = re.compile(r"\b(i'd like|i would like|i want|i need|i'm going to get|i am going to get|i'll get|"
+WANT_YOU = re.compile(r"\b(i'd like|i would like|i (really |just )?want|i need|i'm going to get|i am going to get|i'll get|"
+                       r"(can|could|may) (i|we) (just )?get|"
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we need|we want|i'd want) you to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat you"
                        r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
-                       r" do( now| next| tonight| first| then| at home)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
-IF_YOU_COULD = re.compile(r"\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+                       r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
+IF_YOU_COULD = re.compile(r"\bif you('ll| will)( just| please| now)* " + ACT + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
                            r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
                            r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
                            r"jump|take|bring|hold)\b(?![^?]*\b(does|do|did|is|are|was|has) (the|it|that|this|your|you)\b[^?]*\?)")
@@ -182,7 +184,7 @@ THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor
 # permission asked in forms the narrow patterns above miss: "ok if i take a look?", "you don't mind me
 # having a look?", "would you like me to call your son?", "would you let me press on it?"
 ASK_PERM = re.compile(
-    r"(^(?:(?:so|and|right|just|um|now)[,]?\s+)*(ok|okay|alright|all right)( with you)? (if|to) |"
+    r"(^(?:(?:so|and|right|just|um|now)[,]?\s+)*(ok|okay|alright|all right)( with you)? (if (i|we|my|the|one)\b|to) |"
     r"\b(you|you're|you are|are you)( be)? (alright|all right|ok|okay) (if|for me to|with me)\b|"
     r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
     r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
@@ -207,6 +209,7 @@ ASK_PERM = re.compile(
     r"\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
     r"have a (gentle |quick |little )?(feel|look|listen|go)|numb|clean|draw|send|ring|contact|involve|bring (in )?(a|the|my|one)|"
     r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
+    r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
     r"\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
     r"address|details|number)|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
     r"call you|speak to you|start (by|with)|come back|move on|just check (that|what|when|whether|if)|take (your|a) (history|"
@@ -223,7 +226,11 @@ ASK_PERM = re.compile(
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?|"
                        r"if you agree|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?asking)|"
-                       r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$")
+                       r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
+                       # said on its own after a proposal: "is that ok with you?", "would that be alright?"
+                       r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
+                       r"( with you| by you| for you)(,? \w+)?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
+                       r"alright|all right|fine)(,? \w+)?\W*$")
 SAFETY_NET = re.compile(r"(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
@@ -261,12 +268,15 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|p
                       r"template|order|prescription|visit)|(add|change|insert|delete|update|amend|remove)( \w+){0,3} "
                       r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
                       r"assessment|exam|impression)|note to self|(insert|paste|use) (the )?(smart ?|dot ?)?(phrase|template)|"
-                      r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to)\b")
+                      r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to|"
+                      r"use (my|the|our) ([\w-]+ ){0,4}template|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
+                      r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
 ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
                       r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
                       r"properly|normally|this morning|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
-                      r" \w+|or (do|does|is|are|did) (you|it))\b|"
+                      r" \w+|or (do|does|is|are|did) (you|it))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"
+                      r"normally|properly)\W*$|"
                       r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
                       r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
                       r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"

@@ -86,6 +86,20 @@ LOOK_ALIKES_V4 = [
     ("Show me the palm of your hand.", "INSTRUCTION"),
     ("show me the chest x-ray from march", "NEITHER"),
     ("Blow out hard like you're blowing out candles on a birthday cake.", "INSTRUCTION"),
+    # v5: forms real transcript sentences showed (dev2), checked on the sentences they change
+    ("What can I do for you this afternoon?", "NEITHER"),
+    ("Can I take a quick look at your throat?", "CONSENT"),
+    ("okay if you press just here does that hurt", "NEITHER"),
+    ("okay if i press just here?", "CONSENT"),
+    ("would that be alright with you?", "CONSENT"),
+    ("Is that OK?", "NEITHER"),
+    ("if you'll just breathe in and out through your mouth", "INSTRUCTION"),
+    ("i really want you to cut down on the salt", "INSTRUCTION"),
+    ("so can i get you to roll onto your left side?", "INSTRUCTION"),
+    ("use my standard knee exam template", "NEITHER"),
+    ("out of ten, where would you put the pain today?", "NEITHER"),
+    ("can you wiggle your toes okay?", "NEITHER"),
+    ("can you wiggle your toes for me?", "INSTRUCTION"),
 ]
 
 
