@@ -19,7 +19,7 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"kneel|budge|suck|rinse|uncross|circle|draw|write|arrive|wait|spell|sip|shower|bathe|elevate|ice|"
         r"wrap|soak|dry|clean|massage|pace|jog|swim|cycle|weigh|note|track|log|collect|phone|ring|text|"
         r"email|contact|visit|attend|return|fast|limit|quit|switch|swap|add|mix|dissolve|crush|spray|insert|"
-        r"inject|hum|whistle|read|copy|wiggle|waggle|splay|abduct|grasp|release|uncurl|bounce|hunch|slump|"
+        r"inject|hum|whistle|read|copy(?! forward)|wiggle|refrain|waggle|splay|abduct|grasp|release|uncurl|bounce|hunch|slump|"
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
         r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
         r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
@@ -31,18 +31,23 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
 LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
-         r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now)[,.!]?\s+)*")
+         r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
+         r"absolutely)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
-                         r"(?! (is|are|was|can|will|might|should|helps|has)\b)"
+                         r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
+                         r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)"
+                         # "massage and scar gel will help": a remedy named, not a direction
+                         r"(?! and [a-z ]{1,30}\b(will|can|should|may|might|would) help\b)"
                          r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
                          r"spot|part)|towards|away|down|up|as|when|while)\b))"
                          r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b(?! (your|the|my|his|her|their|it|this|that|both|one|each|all|top|"
                          r"tiptoes?|heels?|toes|half|one|two|me)\b))"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
                          r"(?<=give)|(?! us\b))"
-                         r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(a|an|some|sips|another|nothing|plenty|one|two|"
-                         r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b"
+                         r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(?!a (couple|few) (more )?(questions|things)\b)"
+                         r"(a|an|some|sips|another|nothing|plenty|one|two|"
+                         r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b(?![^.!]*\?)"
                          r"|let me (have|see) (your|a|the)\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
@@ -58,7 +63,7 @@ ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|wi
                        r"(one more|another|a|big|deep|nice|last)( big| deep| nice| last| good| small| slow)* (breath|"
                        r"cough|squeeze|push|one)( in| out)?( and (hold|relax|out|blow)[a-z ]*)?)"
                        r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
-                       r"(thing|movement|side|hand|arm|leg|one)\b")
+                       r"(thing|movement|side|hand|arm|leg|one)\b(?! (is|was|looks|seems|feels)\b)")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
 POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
@@ -82,7 +87,7 @@ MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!tel
                        r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
 # verbs of state or perception: "you should be fine", "you need to know" direct no action
 STATIVE = (r"(?!(?:be|feel|know|expect|notice|see|worry|hear|find|think|understand|remember that|realise|realize|"
-            r"tell|talk|describe|explain|say|ask|get (a|an|the|your) (letter|call|text|message|appointment|results?|email|"
+            r"tell|talk|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
                          r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
@@ -93,16 +98,16 @@ SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!whe
                      + r"[a-z]+")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 YOU_CAN = re.compile(LEAD + r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
-                      + ACT + r"\b(?! you\b)")
+                      + ACT + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
-GO_AHEAD = re.compile(r"(?<!let's )(?<!'ll )(?<!gonna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
+GO_AHEAD = re.compile(r"(?<!let's )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
 MEDICATION = re.compile(r"\b(take|use|apply|put|spray|have)\b.{0,40}\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
                          r"with food|before bed|at night|in the morning)\b")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
 # test it is the clinician's plan ("let's take a look at your labs")
-LETS = re.compile(LEAD + r"let's (have you|get you|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
+LETS = re.compile(LEAD + r"let's (have you|get you\b(?! (checked|set up|seen|booked|sorted|referred|started|on|some|an?|the)\b)|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
                    r"(all |just |now )*(take (a|another|one more) (deep |big |nice |slow )*breath|breathe|sit (up|forward|back)|"
                    r"stand( up)?|lie (down|back|flat)|roll (over|onto)|bend|walk|relax|raise|lift|turn (your|over|onto)|"
                    r"move your|try (that|it) again|do (that|it) again|have a (go|try) (at|with)))")
@@ -116,10 +121,10 @@ MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| plea
                     r"measure|shine|tap|test your|check your (chest|tummy|blood pressure|pulse|ears|throat|reflexes|"
                     r"eyes|feet|skin|knee|back|heart|breathing)|go ahead|proceed|carry on|continue|start the|"
                     r"come in|sit in|inject|vaccinate|operate|scan)\b")
-OK_IF = re.compile(r"\b(is it|would it be|will it be|is that|would that be|it's|that's|is everything|are we)"
+OK_IF = re.compile(r"\b((is it|would it be|will it be|is that|would that be|it's|that's|is everything|are we)"
                     r"( alright| all right| ok| okay| fine| good| cool)( with you)?( if (i|we)| for (me|us|my \w+|the \w+|our \w+|a \w+|"
-                    r"him|her|them|one of (my|our) \w+) to| to(?! (meet|see|"
-                    r"hear|know|be|have you|talk to you)\b))\b")
+                    r"him|her|them|one of (my|our) \w+) to)|(is it|would it be|will it be|is that|would that be|is everything|are we)"
+                    r"( alright| all right| ok| okay| fine| good| cool)( with you)? to(?! (meet|see|hear|know|be|have you|talk to you)\b))\b")
 MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
 HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all)"
                     r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
@@ -134,8 +139,9 @@ PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )
 TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would be) (ok|okay|alright|all right|"
                       r"fine|good)|if you('re| are)? (ok|okay|happy|comfortable|alright|fine) with (that|it|this)|"
                       r"if you don't mind|if that suits you|if you'll let me|with your permission)\W*$")
-GRANT = re.compile(LEAD + r"(go ahead|go right ahead|please do|by all means|you may|yes you can|of course you can|course you can|"
-                    r"that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)")
+GRANT = re.compile(r"^(?!no\b)" + LEAD + r"(go ahead|go right ahead|please do(?=(,? (yeah|yes|thanks|thank you))?\W*$)|by all means|you may(?=\W*$)|yes you can|"
+                    r"of course you can|course you can|that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)"
+                    r"(?!,? (and )?(just )?" + ACT + r"\b)")
 ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
                          r"fine|good)( with you| for you| by you| to you)?( \w+)?( before (i|we) (begin|start|carry on|go "
                          r"ahead|do (it|this|that)))?\W*$")
@@ -145,10 +151,10 @@ EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd lik
                         r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
                         r"(exam|physical|examination))\b")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
-RECOMMEND = re.compile(r"\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you "
-                        r"(\w+ )?" + ACT)
+RECOMMEND = re.compile(r"(\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you( just)?( to)? "
+                        r"|\b(it is|it's) (recommended|advised) that you )(\w+ )?" + ACT)
 HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
-                       r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?"
+                       r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
                        r"(see|follow up|return|" + ACT[1:] + r"\b")
 COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
                        r"otherwise|whenever)\b[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
@@ -191,7 +197,8 @@ ASK_PERM = re.compile(
     r"\bwould you agree to\b|\b(am i|are we) (ok|okay|alright|all right|fine) to\b|"
     r"\bwould you (be open to|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
     r"\bis that something you('d| would) (want|like)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it)?[,]? "
-    r"(i|we) (can|could)\b|\b(i|we) can \w+ .{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
+    r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to))|\b(i|we) can (?!(talk|discuss|chat|speak)\b)\w+ "
+    r".{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
     r"me|us|to have|someone)\b|\bwould you like (someone|anyone|somebody) (else )?(present|here|with you|in the room)\b|"
     r"\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
     r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us) to\b(?! (go over|explain|repeat|say|run "
@@ -211,7 +218,7 @@ ASK_PERM = re.compile(
     r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
     r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
     r"\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
-    r"address|details|number)|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
+    r"address|details|number)|check (that|this|it) with you|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
     r"call you|speak to you|start (by|with)|come back|move on|just check (that|what|when|whether|if)|take (your|a) (history|"
     r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double|drive|drink|"
     r"eat|go on|go back|exercise|swim|fly|work|shower|still|come off|stop taking|take (it|them|these|this)|have (a|some) "
@@ -224,14 +231,14 @@ ASK_PERM = re.compile(
     r"(ok|okay|alright|all right|fine)|\brecord(ed|ing|s)?\b.*\b(is that|would that be|are you) (ok|okay|alright|all right|"
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
-                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?|"
+                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
                        r"if you agree|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?asking)|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?"
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
                        r"( with you| by you| for you)(,? \w+)?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
-SAFETY_NET = re.compile(r"(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+SAFETY_NET = re.compile(r"(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
                          r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
@@ -272,7 +279,9 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|p
                       r"use (my|the|our) ([\w-]+ ){0,4}template|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
                       r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
-ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
+ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(what|which|how|where|when)( \w+){0,2} (would|could|can|"
+                      r"will) you\b|"
+                      r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
                       r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
                       r"properly|normally|this morning|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
                       r" \w+|or (do|does|is|are|did) (you|it))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"

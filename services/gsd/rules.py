@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v5"
+MODEL_ID = "gsd-rules-v6"
 
 _FILLERS = re.compile(r"\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
@@ -40,7 +40,7 @@ FEATURE_NAMES = ("imperative", "dont", "polite", "want_you", "if_you_could", "mi
                  "aux_question", "when_you", "info", "device", "understand", "third_party", "question_mark",
                  "short", "ask_ok_end", "okay_end", "exam_plan", "how_can", "recommend", "have_you", "cond_imp",
                  "you_can", "go_ahead", "ellipsis", "ask_perm", "tail_ok2", "fp_plan", "grant2", "reported",
-                 "device2", "ability", "youre_going", "safety_net")
+                 "device2", "ability", "youre_going", "safety_net", "real_question")
 _PATTERNS = (P.IMPERATIVE, P.DONT, P.POLITE, P.WANT_YOU, P.IF_YOU_COULD, P.MIND_ING, P.SHOULD, P.MEDICATION, P.LETS,
              P.MAY_I, P.OK_IF, P.MIND_IF, P.HAPPY, P.PERMISSION, P.TAIL_OK, P.GRANT, P.PLAN, P.AUX_Q, P.WHEN_YOU, P.INFO,
              P.DEVICE, P.UNDERSTAND, P.THIRD)
@@ -52,6 +52,12 @@ _EXTRA = (("ask_ok_end", P.ASK_OK_END), ("okay_end", P.OKAY_END), ("exam_plan", 
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can)\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "device2"}
+#: a question mark after a tag ("..., okay?", "lie back, for me?") does not make a direction a question
+#: a question proper inverts its subject ("do you", "is it", "have there been", "what")
+_INVERSION = re.compile(r"\b((do|does|did|are|is|was|were|have|has|had|can|could|will|would)(n't| not)? (you|he|she|they|it|we|"
+                        r"i|there|these|those|this|that|the|your|his|her|any)|what|when|where|which|how|why|who)\b")
+_TAG_END = re.compile(r"\b(ok|okay|alright|all right|yeah|yes|right|please|for me|can you|will you|would you|"
+                      r"can you do that( for me)?|is that (ok|okay|alright|all right)|have you got that)\W*$")
 
 
 def _clauses(t: str) -> list[str]:
@@ -72,6 +78,8 @@ def matches(text: str) -> dict[str, bool]:
     out["short"] = len(t.split()) <= 3
     for name, pat in _EXTRA:
         out[name] = any(pat.search(c) for c in clauses) if name in _CLAUSE_EXTRA else bool(pat.search(t))
+    out["real_question"] = (t.rstrip().endswith("?") and not _TAG_END.search(t.rstrip(" ?"))
+                            and bool(_INVERSION.search(t)))
     return out
 
 
@@ -96,7 +104,7 @@ def decide(m: dict[str, bool]) -> tuple[str, float]:
         return "CONSENT", 0.85
     consent = (m["may_i"] or m["ok_if"] or m["mind_if"] or m["happy"] or m["permission"]
                or (m["ask_perm"] and not m["info"]))
-    strong = (m["want_you"] or m["if_you_could"] or m["mind_ing"] or m["should"] or m["recommend"]
+    strong = (m["want_you"] or m["if_you_could"] or m["mind_ing"] or (m["should"] and not m["real_question"]) or m["recommend"]
               or m["have_you"] or m["cond_imp"] or m["go_ahead"] or m["youre_going"]
               or (m["polite"] and not (m["how_can"] or m["ability"])))
     weak = ((m["imperative"] or m["dont"] or m["medication"] or m["lets_you"] or m["you_can"] or m["ellipsis"]
@@ -111,7 +119,7 @@ def decide(m: dict[str, bool]) -> tuple[str, float]:
         return "NEITHER", 0.7
     if m["reported"] and not strong:
         return "NEITHER", 0.7
-    if strong or (weak and not m["aux_question"]):
+    if strong or (weak and not (m["aux_question"] or m["real_question"])):
         return "INSTRUCTION", 0.8
     return "NEITHER", 0.7
 

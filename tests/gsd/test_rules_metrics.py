@@ -100,6 +100,25 @@ LOOK_ALIKES_V4 = [
     ("out of ten, where would you put the pain today?", "NEITHER"),
     ("can you wiggle your toes okay?", "NEITHER"),
     ("can you wiggle your toes for me?", "INSTRUCTION"),
+    # v6: forms dev3 showed (sampled by what v5 said, so mostly its false alarms)
+    ("And you may need a course of steroids for this.", "NEITHER"),
+    ("Yes, you may.", "CONSENT"),
+    ("please do give us a ring if it gets any worse", "INSTRUCTION"),
+    ("No, go ahead.", "NEITHER"),
+    ("It's fine to keep taking the paracetamol.", "NEITHER"),
+    ("Is it okay to examine your tummy now?", "CONSENT"),
+    ("if you want, we can talk about the other options next time", "NEITHER"),
+    ("if you're happy to pop in on thursday, book it at the desk", "INSTRUCTION"),
+    ("do your knees feel stiff in the morning?", "NEITHER"),
+    ("do the exercises twice a day", "INSTRUCTION"),
+    ("so, say last week, were you sleeping any better?", "NEITHER"),
+    ("Lie back, for me?", "INSTRUCTION"),
+    ("and exercise makes it better?", "NEITHER"),
+    ("follow-up in three months.", "NEITHER"),
+    ("rest and ice will help with the swelling", "NEITHER"),
+    ("let's get you booked in for an x-ray", "NEITHER"),
+    ("let's get you up on the couch", "INSTRUCTION"),
+    ("what score would you give the pain?", "NEITHER"),
 ]
 
 
