@@ -22,8 +22,9 @@ class EvalSetError(ValueError):
 #: dev: error analysis while building; test: held out, only ever scored; random: a uniform random
 #: sample of sentences of 4-40 words at the corpora's real class balance (seen while building, like dev);
 #: dev2: 300 more, drawn after rules v4 (permission-looking, directive-looking, rest) and labelled blind;
-#: dev3: 300 drawn after v5 by what v5 said (110 INSTRUCTION, 50 CONSENT, 140 NEITHER with "you"), labelled blind
-PARTS = ("dev", "test", "random", "dev2", "dev3")
+#: dev3: 300 drawn after v5 by what v5 said (110 INSTRUCTION, 50 CONSENT, 140 NEITHER with "you"), labelled blind;
+#: dev4: 296 drawn after v6 (200 it called NEITHER that look directive, 70 INSTRUCTION, 26 CONSENT), labelled blind
+PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4")
 SPLITS = PARTS + ("all",)
 
 

@@ -45,7 +45,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"tiptoes?|heels?|toes|half|one|two|me)\b))"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
                          r"(?<=give)|(?! us\b))"
-                         r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful)\b)(?!a (couple|few) (more )?(questions|things)\b)"
+                         r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful|sense|idea|feeling)\b)(?!a (couple|few) (more )?(questions|things)\b)"
                          r"(a|an|some|sips|another|nothing|plenty|one|two|"
                          r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b(?![^.!]*\?)"
                          r"|let me (have|see) (your|a|the)\b"
@@ -55,7 +55,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
                          r"sounds|touch\w*)\b)")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
-ELLIPSIS = re.compile(LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|with the|same (thing )?(on|with) "
+ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|with the|same (thing )?(on|with) "
                        r"(the|this|your)) (other|left|right|opposite) (side|hand|arm|leg|foot|eye|ear|knee|way|one)|"
                        r"once more|one more( time)?|(and )?again( with [a-z ]+)?|in through your (nose|mouth)[a-z ]*|"
                        r"(and )?(in|out)(,? and (in|out))*|other side|same (thing|again|movement|exercise|one)( on| with)?"
@@ -70,10 +70,10 @@ POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which
                     r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)")
-WANT_YOU = re.compile(r"\b(i'd like|i would like|i (really |just )?want|i need|i'm going to get|i am going to get|i'll get|"
+WANT_YOU = re.compile(r"\b(i'd like|i would like|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|"
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
-                       r"i'm going to ask|i'm just going to ask|i'll ask|we need|we want|i'd want) you to\b"
+                       r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want) you to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat you"
@@ -86,19 +86,23 @@ IF_YOU_COULD = re.compile(r"\bif you('ll| will)( just| please| now)* " + ACT + r
 MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
                        r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
 # verbs of state or perception: "you should be fine", "you need to know" direct no action
-STATIVE = (r"(?!(?:be|feel|know|expect|notice|see|worry|hear|find|think|understand|remember that|realise|realize|"
+STATIVE = (r"(?!(?:be|feel|know|expect|notice|see(?! (the|a|an|your) (er|gp|doctor|nurse|specialist|dentist|optician|physio|"
+            r"pharmacist|a&e|a and e|emergency|urgent|consultant|surgeon))|have (the|your|those|these|them|it) (results?|tests?|"
+            r"bloods?|letter|report|scan)|worry|hear|find|think|understand|remember that|realise|realize|"
             r"tell|talk|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
                          r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
-SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )"
+SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
+                     r"(?<!don't think )(?<!not sure )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
                      + r"[a-z]+")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 YOU_CAN = re.compile(LEAD + r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
-                      + ACT + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)")
+                      + ACT + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
+                      r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
 GO_AHEAD = re.compile(r"(?<!let's )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
@@ -232,7 +236,7 @@ ASK_PERM = re.compile(
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
-                       r"if you agree|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?asking)|"
+                       r"if you agree|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?"
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
@@ -270,7 +274,7 @@ REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box
                        r"( \w+)? (said|says|told|tell|usually|often|normally|prefer|take|use|find|put|recommended)|"
                        r"(did|have|has) (they|he|she|anyone|someone|the \w+) (tell|told|ask|asked|say|said|advise|advised|"
                        r"recommend|recommended))\b")
-DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
+DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
                       r"begin|open|close)( the| a| a new| this)? (dictation|recording|note|encounter|scribe|transcription|"
                       r"template|order|prescription|visit)|(add|change|insert|delete|update|amend|remove)( \w+){0,3} "
                       r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
@@ -279,7 +283,7 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*((stop|start|p
                       r"use (my|the|our) ([\w-]+ ){0,4}template|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
                       r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
-ABILITY = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(what|which|how|where|when)( \w+){0,2} (would|could|can|"
+ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can|"
                       r"will) you\b|"
                       r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
                       r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"

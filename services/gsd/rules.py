@@ -16,9 +16,9 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v6"
+MODEL_ID = "gsd-rules-v7"
 
-_FILLERS = re.compile(r"\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
+_FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
 
 
@@ -100,7 +100,7 @@ def decide(m: dict[str, bool]) -> tuple[str, float]:
     """The rules-only decision and a rough confidence."""
     if m["device"] or m["device2"] or m["third_party"] or m["understand"]:
         return "NEITHER", 0.8
-    if m["grant"] or m["grant2"]:
+    if m["grant"] or (m["grant2"] and not m["medication"]):  # "yeah, you can take two twice a day" directs
         return "CONSENT", 0.85
     consent = (m["may_i"] or m["ok_if"] or m["mind_if"] or m["happy"] or m["permission"]
                or (m["ask_perm"] and not m["info"]))

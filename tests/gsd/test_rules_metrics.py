@@ -119,6 +119,18 @@ LOOK_ALIKES_V4 = [
     ("let's get you booked in for an x-ray", "NEITHER"),
     ("let's get you up on the couch", "INSTRUCTION"),
     ("what score would you give the pain?", "NEITHER"),
+    # v7: forms dev4 showed (mostly directions v6 missed)
+    ("yeah, you can take two of them three times a day", "INSTRUCTION"),
+    ("Yeah, you can record it.", "CONSENT"),
+    ("if it gets worse you should see the er straight away", "INSTRUCTION"),
+    ("you should have the results back by friday", "NEITHER"),
+    ("we'll ask you to stay at home for the next week", "INSTRUCTION"),
+    ("i certainly want you to ring me if the pain comes back", "INSTRUCTION"),
+    ("if you had to score it, what number would you give it?", "NEITHER"),
+    ("Well, thank you again.", "NEITHER"),
+    ("please use my knee exam template", "NEITHER"),
+    ("i don't think you need to come back for this", "NEITHER"),
+    ("you can get a fungal infection from damp socks", "NEITHER"),
 ]
 
 
