@@ -37,8 +37,14 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
                          r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)"
+                         r"(?!(?<=go) ahead and (just )?(do|have|take) (a|an|the|my) (quick |brief |full |physical |little )*(exam|"
+                         r"examination|physical|look|listen|feel|assessment|check)\b)"
                          # "massage and scar gel will help": a remedy named, not a direction
                          r"(?! and [a-z ]{1,30}\b(will|can|should|may|might|would) help\b)"
+                         # "just take a listen to your chest": the clinician's own look, "I'll" dropped
+                         r"(?!(?<=take) a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
+                         # "cough, okay, is it a dry cough?": a topic named, then the question
+                         r"(?! (ok|okay),? (is|are|do|does|did|how|what|when|where|any)\b)"
                          r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
                          r"spot|part)|towards|away|down|up|as|when|while)\b))"
                          r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b(?! (your|the|my|his|her|their|it|this|that|both|one|each|all|top|"
@@ -48,6 +54,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful|sense|idea|feeling)\b)(?!a (couple|few) (more )?(questions|things)\b)"
                          r"(a|an|some|sips|another|nothing|plenty|one|two|"
                          r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b(?![^.!]*\?)"
+                         r"(?! (quick |brief |full |physical |proper )*(exam|examination|physical|assessment|check)\b)"
                          r"|let me (have|see) (your|a|the)\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"

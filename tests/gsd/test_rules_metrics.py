@@ -131,6 +131,11 @@ LOOK_ALIKES_V4 = [
     ("please use my knee exam template", "NEITHER"),
     ("i don't think you need to come back for this", "NEITHER"),
     ("you can get a fungal infection from damp socks", "NEITHER"),
+    # v8: the clinician's own look with "I'll" dropped, a topic named before its question
+    ("just take a quick listen to your chest", "NEITHER"),
+    ("just take a look at the leaflet when you get home", "INSTRUCTION"),
+    ("go ahead and do a quick exam of your knee here", "NEITHER"),
+    ("cough, okay, is it a dry one or a wet one?", "NEITHER"),
 ]
 
 
