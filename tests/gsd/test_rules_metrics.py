@@ -63,7 +63,7 @@ LOOK_ALIKES = [
     ("Have sips of water until six in the morning.", "INSTRUCTION"),
 ]
 
-# forms v4 learnt from written sets 3 and 4, each beside the look-alike it must leave alone
+# forms v4-v8 learnt (written sets 3 and 4, then the blind-labelled dev2-dev4), each beside a look-alike it must leave alone
 LOOK_ALIKES_V4 = [
     ("You'll need to come back to the clinic on Tuesday.", "INSTRUCTION"),  # the clitic form never matched
     ("you'll need to get some bloods done next week", "INSTRUCTION"),
@@ -139,14 +139,10 @@ LOOK_ALIKES_V4 = [
 ]
 
 
-@pytest.mark.parametrize("text, label", LOOK_ALIKES_V4)
-def test_rules_v4_forms_and_their_look_alikes(text, label):
-    assert rules.RulesBackend().classify(text).label == label
-
-
-@pytest.mark.parametrize("text, label", LOOK_ALIKES)
+@pytest.mark.parametrize("text, label", LOOK_ALIKES + LOOK_ALIKES_V4)
 def test_rules_tell_learnt_forms_from_their_look_alikes(text, label):
     assert rules.RulesBackend().classify(text).label == label
+
 
 def test_normalise_undoes_tokenisation_fillers_and_restarts():
     assert rules.normalise("um , can i , can i have a look ?") == "can i have a look?"
