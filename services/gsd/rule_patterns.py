@@ -102,12 +102,13 @@ YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\b
                          r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )"
-                     r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably)? (should|need to|must|have to|will need to|"
+                     r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
                      + r"[a-z]+")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
-YOU_CAN = re.compile(LEAD + r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
+# "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
+YOU_CAN = re.compile(LEAD + r"(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?)"
                       + ACT + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
@@ -163,7 +164,8 @@ EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd lik
                         r"(exam|physical|examination))\b")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 RECOMMEND = re.compile(r"(\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you( just)?( to)? "
-                        r"|\b(it is|it's) (recommended|advised) that you )(\w+ )?" + ACT)
+                        r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
+                        r")(\w+ )?" + ACT)
 HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
                        r"(see|follow up|return|" + ACT[1:] + r"\b")
@@ -182,7 +184,7 @@ PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|
 AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do(?! (the|a|some|this|that|it|your|ten|"
                     r"both|these|those|them|five|three|exactly)\b)|did|has|have(?! (a|an|some|sips|another|nothing|plenty|"
                     r"one|two|more|someone)\b)|had|is|are|was|"
-                    r"were|any|how|what|when|where|why|which|who|whereabouts|anything)\b")
+                    r"were|any|how(?! about if you)|what|when|where|why|which|who|whereabouts|anything)\b")
 WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
 # "date on birth": what ASR made of "date of birth" in the demo
 INFO = re.compile(r"\b(name|date (of|on|a|and) birth|birth ?date|address|(phone|contact|mobile|telephone) number|postcode|"

@@ -136,6 +136,11 @@ LOOK_ALIKES_V4 = [
     ("just take a look at the leaflet when you get home", "INSTRUCTION"),
     ("go ahead and do a quick exam of your knee here", "NEITHER"),
     ("cough, okay, is it a dry one or a wet one?", "NEITHER"),
+    # v9: dev5
+    ("okay, how about if you stand up on your toes", "INSTRUCTION"),
+    ("and how about if you press on it, does that hurt?", "NEITHER"),
+    ("it's really important that you keep the dressing dry", "INSTRUCTION"),
+    ("you do also want to make sure you finish the course", "INSTRUCTION"),
 ]
 
 
