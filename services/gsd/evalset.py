@@ -24,8 +24,10 @@ class EvalSetError(ValueError):
 #: dev2: 300 more, drawn after rules v4 (permission-looking, directive-looking, rest) and labelled blind;
 #: dev3: 300 drawn after v5 by what v5 said (110 INSTRUCTION, 50 CONSENT, 140 NEITHER with "you"), labelled blind;
 #: dev4: 296 drawn after v6 (200 it called NEITHER that look directive, 70 INSTRUCTION, 26 CONSENT), labelled blind;
-#: dev5: 201 drawn after v8 from permission- and offer-looking sentences, labelled blind
-PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5")
+#: dev5: 201 drawn after v8 from permission- and offer-looking sentences, labelled blind;
+#: test2: 300 drawn after v9 by keywords only (80 permission-looking, 120 directive-looking, 100 rest), labelled
+#: blind, held out like test: only ever scored
+PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2")
 SPLITS = PARTS + ("all",)
 
 
