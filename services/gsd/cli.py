@@ -42,7 +42,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     s = acts.add_parser("eval-set", help="materialise the hand-labelled evaluation set from the transcripts")
     s.add_argument("--out", required=True, help="TSV to write (text<TAB>label); keep it out of git")
     s.add_argument("--transcripts", default=str(shared_data("transcripts")), help="shared transcripts folder")
-    s.add_argument("--split", default="all", choices=("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "all"),
+    s.add_argument("--split", default="all", choices=("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "all"),
                    help="dev (error analysis), test (held out), random (real class balance), all (default)")
     s.set_defaults(func=_eval_set)
 

@@ -42,7 +42,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          # "massage and scar gel will help": a remedy named, not a direction
                          r"(?! and [a-z ]{1,30}\b(will|can|should|may|might|would) help\b)"
                          # "just take a listen to your chest": the clinician's own look, "I'll" dropped
-                         r"(?!(?<=take) a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
+                         r"(?!(?<=take|have) a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
                          # "cough, okay, is it a dry cough?": a topic named, then the question
                          r"(?! (ok|okay),? (is|are|do|does|did|how|what|when|where|any)\b)"
                          r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
@@ -58,6 +58,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"|let me (have|see) (your|a|the)\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
+                         r"|see if you can (" + ACT + r"|feel|see|hear|reach)\b"
                          r"|tell me (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i)( [\w']+){0,2} (can |start to )?(feel|"
                          r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
                          r"sounds|touch\w*)\b)")
@@ -77,7 +78,7 @@ POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which
                     r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)")
-WANT_YOU = re.compile(r"\b(i'd like|i would like|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
+WANT_YOU = re.compile(r"\b(i'd (still |really )?like|i would (still |really )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|"
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want) you to\b"
@@ -86,7 +87,7 @@ WANT_YOU = re.compile(r"\b(i'd like|i would like|i (really |just |certainly |def
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat you"
                        r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
                        r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
-IF_YOU_COULD = re.compile(r"\bif you('ll| will)( just| please| now)* " + ACT + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+IF_YOU_COULD = re.compile(r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
                            r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
                            r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
                            r"jump|take|bring|hold)\b(?![^?]*\b(does|do|did|is|are|was|has) (the|it|that|this|your|you)\b[^?]*\?)")
@@ -101,7 +102,7 @@ STATIVE = (r"(?!(?:be|feel|know|expect|notice|see(?! (the|a|an|your) (er|gp|doct
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
                          r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
-                     r"(?<!don't think )(?<!not sure )"
+                     r"(?<!don't think )(?<!not sure )(?<!what )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
@@ -112,7 +113,7 @@ YOU_CAN = re.compile(LEAD + r"(?:how about if you (just )?|you can (just |also |
                       + ACT + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
-GO_AHEAD = re.compile(r"(?<!let's )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
+GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
 MEDICATION = re.compile(r"\b(take|use|apply|put|spray|have)\b.{0,40}\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
@@ -174,6 +175,7 @@ COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|afte
                        r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
                        r"whenever)\b[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
                        r"(?![^.!]*\?)|"
+                       r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever)\b[^,.?!]{3,60}? (just|then) " + ACT
                        + r"\b(?! you\b)")
 PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"

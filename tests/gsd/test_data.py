@@ -51,7 +51,7 @@ def test_eval_refs_are_references_only():
     assert len(refs) >= 300
     counts = Counter(lab for _, _, lab in refs)
     assert counts["CONSENT"] >= 30 and counts["INSTRUCTION"] >= 100
-    assert sum(len(read_refs(split=s)) for s in ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2")) == len(refs)
+    assert sum(len(read_refs(split=s)) for s in ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6")) == len(refs)
     assert all(len(r) == 3 and "\t" not in r[1] for r in refs)
     assert "text" not in REFS.read_text().splitlines()[0]
 

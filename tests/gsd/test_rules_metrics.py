@@ -141,6 +141,13 @@ LOOK_ALIKES_V4 = [
     ("and how about if you press on it, does that hurt?", "NEITHER"),
     ("it's really important that you keep the dressing dry", "INSTRUCTION"),
     ("you do also want to make sure you finish the course", "INSTRUCTION"),
+    # v10: dev6
+    ("and see if you can touch your nose with your finger", "INSTRUCTION"),
+    ("i would still like you to get the mole checked by your gp", "INSTRUCTION"),
+    ("if you wanna hop up onto the couch for me", "INSTRUCTION"),
+    ("let me go ahead and take a look at your ankle", "NEITHER"),
+    ("they'll tell you what you need to do next", "NEITHER"),
+    ("so i'm going to test your strength now push against my hand for me", "INSTRUCTION"),
 ]
 
 
