@@ -16,6 +16,7 @@ BACKEND_NAMES = ("embedded", "rules", "ollama", "cascade")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    from services.gsd.evalset import SPLITS  # light: csv and paths only
     acts = add_service_parser(sub, "gsd", help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER",
                               run_help="run the gsd service on the bus")
 
@@ -42,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     s = acts.add_parser("eval-set", help="materialise the hand-labelled evaluation set from the transcripts")
     s.add_argument("--out", required=True, help="TSV to write (text<TAB>label); keep it out of git")
     s.add_argument("--transcripts", default=str(shared_data("transcripts")), help="shared transcripts folder")
-    s.add_argument("--split", default="all", choices=("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "all"),
+    s.add_argument("--split", default="all", choices=SPLITS,
                    help="dev (error analysis), test (held out), random (real class balance), all (default)")
     s.set_defaults(func=_eval_set)
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from services.gsd import prompt
-from services.gsd.evalset import REFS, TRANSCRIPTS, letter_words, materialise, read_refs, tokens, transcript_runs
+from services.gsd.evalset import PARTS, REFS, TRANSCRIPTS, letter_words, materialise, read_refs, tokens, transcript_runs
 from services.gsd.trainset import build
 from services.gsd.tsv import read_labelled
 
@@ -51,7 +51,8 @@ def test_eval_refs_are_references_only():
     assert len(refs) >= 300
     counts = Counter(lab for _, _, lab in refs)
     assert counts["CONSENT"] >= 30 and counts["INSTRUCTION"] >= 100
-    assert sum(len(read_refs(split=s)) for s in ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6")) == len(refs)
+    assert sum(len(read_refs(split=s)) for s in PARTS) == len(refs)
+    assert len(read_refs(split="test")) == 227 and len(read_refs(split="test2")) == 300  # held-out halves stay put
     assert all(len(r) == 3 and "\t" not in r[1] for r in refs)
     assert "text" not in REFS.read_text().splitlines()[0]
 
