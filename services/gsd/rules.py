@@ -52,10 +52,10 @@ _EXTRA = (("ask_ok_end", P.ASK_OK_END), ("okay_end", P.OKAY_END), ("exam_plan", 
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can)\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "device2"}
-#: a question mark after a tag ("..., okay?", "lie back, for me?") does not make a direction a question
 #: a question proper inverts its subject ("do you", "is it", "have there been", "what")
 _INVERSION = re.compile(r"\b((do|does|did|are|is|was|were|have|has|had|can|could|will|would)(n't| not)? (you|he|she|they|it|we|"
                         r"i|there|these|those|this|that|the|your|his|her|any)|what|when|where|which|how|why|who)\b")
+#: a question mark after a tag ("..., okay?", "lie back, for me?") does not make a direction a question
 _TAG_END = re.compile(r"\b(ok|okay|alright|all right|yeah|yes|right|please|for me|can you|will you|would you|"
                       r"can you do that( for me)?|is that (ok|okay|alright|all right)|have you got that)\W*$")
 
