@@ -134,10 +134,12 @@ MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| plea
                     r"measure|shine|tap|test your|check your (chest|tummy|blood pressure|pulse|ears|throat|reflexes|"
                     r"eyes|feet|skin|knee|back|heart|breathing)|go ahead|proceed|carry on|continue|start the|"
                     r"come in|sit in|inject|vaccinate|operate|scan)\b")
-OK_IF = re.compile(r"\b((is it|would it be|will it be|is that|would that be|it's|that's|is everything|are we)"
-                    r"( alright| all right| ok| okay| fine| good| cool)( with you)?( if (i|we)| for (me|us|my \w+|the \w+|our \w+|a \w+|"
-                    r"him|her|them|one of (my|our) \w+) to)|(is it|would it be|will it be|is that|would that be|is everything|are we)"
-                    r"( alright| all right| ok| okay| fine| good| cool)( with you)? to(?! (meet|see|hear|know|be|have you|talk to you)\b))\b")
+_Q_SUBJ = r"(is it|would it be|will it be|is that|would that be|is everything|are we)"
+_OK_WORD = r"( alright| all right| ok| okay| fine| good| cool)( with you)?"
+# "is it / it's ok if i ..." asks; a bare "to" asks only as a question ("it's fine to take the ibuprofen" advises)
+OK_IF = re.compile(r"\b(" + _Q_SUBJ[:-1] + r"|it's|that's)" + _OK_WORD + r"( if (i|we)| for (me|us|my \w+|the \w+|"
+                   r"our \w+|a \w+|him|her|them|one of (my|our) \w+) to)|" + _Q_SUBJ + _OK_WORD
+                   + r" to(?! (meet|see|hear|know|be|have you|talk to you)\b))\b")
 MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
 HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all)"
                     r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
