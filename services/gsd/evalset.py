@@ -26,8 +26,9 @@ class EvalSetError(ValueError):
 #: dev4: 296 drawn after v6 (200 it called NEITHER that look directive, 70 INSTRUCTION, 26 CONSENT), labelled blind;
 #: dev5: 201 drawn after v8 from permission- and offer-looking sentences, labelled blind;
 #: test2: 300 drawn after v9 by keywords only (80 permission-looking, 120 directive-looking, 100 rest), labelled
-#: blind, held out like test: only ever scored; dev6: 300 drawn after test2 the same way (100 + 200), labelled blind
-PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6")
+#: blind, held out like test: only ever scored; dev6: 300 drawn after test2 the same way (100 + 200), labelled blind;
+#: dev7: 300 drawn after v10 where the rules and a MiniLM-only head disagree, labelled blind
+PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7")
 SPLITS = PARTS + ("all",)
 
 

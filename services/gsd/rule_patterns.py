@@ -35,7 +35,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"absolutely)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
-                         r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
+                         r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)(?!( [a-z]+){1,2} (means|makes|made|helps|helped|seems|sounds)\b)(?!(?<=dry) (cough|skin|eyes?|mouth|throat)\b)(?!(?:(?<=dry)|(?<=lower)|(?<=clean)|(?<=empty)|(?<=fast))\W*$)(?!(?<=lower) (mood|back|abdomen|abdominal|belly|tummy|chest|risk|levels?|energy|part)\b)"
                          r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)"
                          r"(?!(?<=go) ahead and (just )?(do|have|take) (a|an|the|my) (quick |brief |full |physical |little )*(exam|"
                          r"examination|physical|look|listen|feel|assessment|check)\b)"
@@ -71,24 +71,28 @@ ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?
                        r"(one more|another|a|big|deep|nice|last)( big| deep| nice| last| good| small| slow)* (breath|"
                        r"cough|squeeze|push|one)( in| out)?( and (hold|relax|out|blow)[a-z ]*)?)"
                        r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
-                       r"(thing|movement|side|hand|arm|leg|one)\b(?! (is|was|looks|seems|feels)\b)")
+                       r"(thing|movement|side|hand|arm|leg|one)\b(?! (is|was|looks|seems|feels)\b)(?![^.!]*\?)")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
-                   r"(?! (worry|be sorry|apologi[sz]e|mind me|panic)\b)")
+                   r"(?! (worry|be sorry|apologi[sz]e|mind me|panic|recall|remember|know|think|like|believe|care|understand|"
+                   r"be (worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
+                   r"(?!(?<=never) (had|been|was|were|did|got|noticed|seen|heard|felt|experienced|ever|that's|i|it's|really|before)\b)")
 POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
                     r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
-                     r"(?! (it )?without\b)")
+                     r"(?! (it )?without\b)(?!(?<=start) (by|with|off by) (telling|explaining|describing|talking|saying|"
+                     r"letting|giving|going through)\b)")
 WANT_YOU = re.compile(r"\b(i'd (still |really )?like|i would (still |really )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
-                       r"(can|could|may) (i|we) (just )?get|"
+                       r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want) you to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
-                       r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat you"
+                       r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat (i|we)('d| would) (have|get) you (to )?do is\b|\bwhat you"
                        r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
                        r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
-IF_YOU_COULD = re.compile(r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
-                           r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + r"|^(?:(?:and|so|right|okay|ok|now|"
+_NOT_INFO = r"(?!(?<=start) (by|with|off by) (telling|explaining|describing|talking|saying|letting|giving|going through)\b)"
+IF_YOU_COULD = re.compile(r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + _NOT_INFO + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+                           r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + _NOT_INFO + r"|^(?:(?:and|so|right|okay|ok|now|"
                            r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
                            r"jump|take|bring|hold)\b(?![^?]*\b(does|do|did|is|are|was|has) (the|it|that|this|your|you)\b[^?]*\?)")
 MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
@@ -97,7 +101,7 @@ MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!tel
 STATIVE = (r"(?!(?:be|feel|know|expect|notice|see(?! (the|a|an|your) (er|gp|doctor|nurse|specialist|dentist|optician|physio|"
             r"pharmacist|a&e|a and e|emergency|urgent|consultant|surgeon))|have (the|your|those|these|them|it) (results?|tests?|"
             r"bloods?|letter|report|scan)|worry|hear|find|think|understand|remember that|realise|realize|"
-            r"tell|talk|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your) (letter|call|text|message|appointment|results?|email|"
+            r"tell|talk|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your|those|these|some|any) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
                          r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
@@ -106,16 +110,19 @@ SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!whe
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
-                     + r"[a-z]+")
+                     + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
-YOU_CAN = re.compile(LEAD + r"(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?)"
-                      + ACT + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
+YOU_CAN = re.compile(LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
+                      r"(?=carry on|up (the|your) dose)|you could (also |just |always )*(?=(take|try|use|apply|keep (using|taking))\b)|"
+                      r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?)(carry on|up|"
+                      + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
-MEDICATION = re.compile(r"\b(take|use|apply|put|spray|have)\b.{0,40}\b(tablets?|pills?|capsules?|cream|"
+MEDICATION = re.compile(r"(\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
+                         r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
                          r"with food|before bed|at night|in the morning)\b")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
@@ -166,16 +173,23 @@ EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd lik
                         r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
                         r"(exam|physical|examination))\b")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
-RECOMMEND = re.compile(r"(\b(we|i) (would )?(recommend|suggest|advise|'d recommend|'d suggest|'d advise)( that)? you( just)?( to)? "
+RECOMMEND = re.compile(r"(\b(we|i)('d| would)?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)( that)? you( just)?( to)? "
+                        r"|\b(we|i)('d| would)?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise) (?=[a-z]+ing\b)"
+                        r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
+                        r"|\b(number (one|two|three)|the (first|main|best|most important|key|other|next) thing( to do| you can do| you should do)?"
+                        r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
                         r")(\w+ )?" + ACT)
-HAVE_YOU = re.compile(r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
+HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?![^?]*\?)[^?]*\bfor me\b|"
+                      r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
                        r"(see|follow up|return|" + ACT[1:] + r"\b")
+_NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\b)"
+_ADVERBIAL = r"|in the interim|for the time being|from now on|going forward|until then|for the moment"
 COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
-                       r"otherwise|whenever)\b[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
+                       r"otherwise|whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
                        r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
-                       r"whenever)\b[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
+                       r"whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
                        r"(?![^.!]*\?)|"
                        r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever)\b[^,.?!]{3,60}? (just|then) " + ACT
@@ -281,6 +295,11 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
     r"you can (examine|have|talk|share|do|go|leave|look|take|call|record|use|press|move|stay|check|speak|tell|send|refer)\b|"
     r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
     r" with me( \w+)?[.!]?$)")
+# advice given as what the clinician would do in the listener's place
+I_WOULD = re.compile(r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
+                     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit)\b|"
+                     r"\b(it's|it is|it would be|it'd be) (a good idea|best|worth|sensible|wise)( for you)? (to|that you|if you)( just)? "
+                     r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b")
 # someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
 REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
                        r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
@@ -293,7 +312,7 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|
                       r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
                       r"assessment|exam|impression)|note to self|(insert|paste|use) (the )?(smart ?|dot ?)?(phrase|template)|"
                       r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to|"
-                      r"use (my|the|our) ([\w-]+ ){0,4}template|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
+                      r"use (my|the|our) ([\w-]+ ){0,4}template|(please |also )*(note|add) (that|the following)|use (the )?review of (systems|symptoms)|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
                       r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
 ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can|"

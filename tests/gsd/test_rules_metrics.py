@@ -148,6 +148,25 @@ LOOK_ALIKES_V4 = [
     ("let me go ahead and take a look at your ankle", "NEITHER"),
     ("they'll tell you what you need to do next", "NEITHER"),
     ("so i'm going to test your strength now push against my hand for me", "INSTRUCTION"),
+    # v11: dev7 (drawn where the rules and a MiniLM-only model disagree)
+    ("in the interim, increase the spray to twice a day", "INSTRUCTION"),
+    ("i'll check your pulse, breathe normally", "INSTRUCTION"),
+    ("have you sit up straight for me", "INSTRUCTION"),
+    ("have any nausea or vomiting?", "NEITHER"),
+    ("don't remember exactly", "NEITHER"),
+    ("please don't be alarmed by the noise", "NEITHER"),
+    ("please note that the patient declined the flu shot", "NEITHER"),
+    ("could you start by telling me what's been going on?", "NEITHER"),
+    ("the main thing is to drink plenty of fluids", "INSTRUCTION"),
+    ("you shouldn't lift anything heavy for a week", "INSTRUCTION"),
+    ("but you can carry on with the cream for now", "INSTRUCTION"),
+    ("i would just avoid dairy for a few days", "INSTRUCTION"),
+    ("if i can get you to turn your head to the left", "INSTRUCTION"),
+    ("and when does the tightness, come on?", "NEITHER"),
+    ("rest and ice helps most sprains", "NEITHER"),
+    ("dry cough, okay.", "NEITHER"),
+    ("what i would suggest is you take it at night", "INSTRUCTION"),
+    ("it's best that you rest that ankle for a week", "INSTRUCTION"),
 ]
 
 
