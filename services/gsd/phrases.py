@@ -146,9 +146,10 @@ DEVICE_CMDS = [
     "nurse, could you pass me the gloves?", "can someone get the door please?", "sister, can you bring the ecg machine?",
     "could someone grab me a gown?", "nurse, can you take these bloods to the lab?", "computer, zoom in on that",
 ]
+# not a bare "does that sound okay?": said after a proposal it asks agreement (CONSENT, rules v12)
 UNDERSTAND = [
     "does that make sense?", "is that okay?", "okay?", "do you have any questions?", "does that all make sense?",
-    "is that clear?", "do you understand?", "are you with me so far?", "any questions about that?", "does that sound okay?",
+    "is that clear?", "do you understand?", "are you with me so far?", "any questions about that?", "is that all clear?",
     "have you got any questions for me?", "is there anything you'd like to ask?", "are you following?", "all right?",
     "is that alright?", "does that answer your question?", "is there anything i haven't covered?",
 ]

@@ -23,7 +23,7 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
         r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
         r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
-        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|dial|seek|grab|perch|resist|bite|upload|isolate|prop|"
+        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|self-isolate|self isolate|quarantine|dial|seek|grab|perch|resist|bite|upload|isolate|prop|"
         r"face (the|your|me|away|towards|forwards?|down|up|this|that|left|right)|download|squirt|hook|click|unmute|mute|"
         r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
         r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
@@ -32,10 +32,16 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely)[,.!]?\s+)*")
+         r"absolutely|straight away|right away)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
-                         r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)(?!( [a-z]+){1,2} (means|makes|made|helps|helped|seems|sounds)\b)(?!(?<=dry) (cough|skin|eyes?|mouth|throat)\b)(?!(?:(?<=dry)|(?<=lower)|(?<=clean)|(?<=empty)|(?<=fast))\W*$)(?!(?<=lower) (mood|back|abdomen|abdominal|belly|tummy|chest|risk|levels?|energy|part)\b)"
+                         r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
+                         # a verb-looking word heading a noun phrase: "increase stool burden means", "ice and rest makes it",
+                         # "dry cough", "lower mood"
+                         r"(?!( [a-z]+){1,2} (means|makes|made|helps|helped|seems|sounds)\b)(?!(?<=dry) (cough|skin|eyes?|mouth|throat)\b)"
+                         r"(?!(?:(?<=dry)|(?<=lower)|(?<=clean)|(?<=empty)|(?<=fast))\W*$)"
+                         r"(?!(?<=lower) (mood|back|abdomen|abdominal|belly|tummy|chest|risk|levels?|energy|part)\b)"
+                         r"(?!(?<=rest) of\b)(?!(?<=come) and go\b)(?!(?<=ring) finger\b)(?!(?<=keep|bear) in mind\b)(?!(?<=repeat) that\b)"
                          r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)"
                          r"(?!(?<=go) ahead and (just )?(do|have|take) (a|an|the|my) (quick |brief |full |physical |little )*(exam|"
                          r"examination|physical|look|listen|feel|assessment|check)\b)"
@@ -45,7 +51,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?!(?<=take|have) a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
                          # "cough, okay, is it a dry cough?": a topic named, then the question
                          r"(?! (ok|okay),? (is|are|do|does|did|how|what|when|where|any)\b)"
-                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
+                         r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|first|again|carefully|closely|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
                          r"spot|part)|towards|away|down|up|as|when|while)\b))"
                          r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b(?! (your|the|my|his|her|their|it|this|that|both|one|each|all|top|"
                          r"tiptoes?|heels?|toes|half|one|two|me)\b))"
@@ -84,15 +90,18 @@ POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which
 WANT_YOU = re.compile(r"\b(i'd (still |really )?like|i would (still |really )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
                        r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
-                       r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want) you to\b"
+                       r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want|"
+                       r"i wanna get|i want to get|would (really )?like) you( just)? to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
+                       r"|\bi (don't|do not) want you (to )?(" + ACT[1:-1] + r"|[a-z]+ing)\b"
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat (i|we)('d| would) (have|get) you (to )?do is\b|\bwhat you"
                        r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
                        r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
 _NOT_INFO = r"(?!(?<=start) (by|with|off by) (telling|explaining|describing|talking|saying|letting|giving|going through)\b)"
-IF_YOU_COULD = re.compile(r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + _NOT_INFO + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
-                           r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + _NOT_INFO + r"|^(?:(?:and|so|right|okay|ok|now|"
+IF_YOU_COULD = re.compile(r"\b(are you|would you be) able to (just )?" + ACT + r"\b[^?]*\bfor me\b|\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + _NOT_INFO + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+                           r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + _NOT_INFO
+                           + r"(?!(?:(?<=remember)|(?<=recall))\W*$)|^(?:(?:and|so|right|okay|ok|now|"
                            r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
                            r"jump|take|bring|hold)\b(?![^?]*\b(does|do|did|is|are|was|has) (the|it|that|this|your|you)\b[^?]*\?)")
 MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
@@ -104,12 +113,12 @@ STATIVE = (r"(?!(?:be|feel|know|expect|notice|see(?! (the|a|an|your) (er|gp|doct
             r"tell|talk|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your|those|these|some|any) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
-                         r"inject|spray|stop) (one|two|a|an|the|it|this|these|them|some)\b)")
+                         r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
-                     r"(?<!don't think )(?<!not sure )(?<!what )"
+                     r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
-                     r"will have to)( just| also| really| definitely| try to| keep| still)* " + STATIVE
+                     r"will have to)( just| also| really| definitely| try to| keep| still)* (?!you\b)" + STATIVE
                      + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
@@ -121,7 +130,7 @@ YOU_CAN = re.compile(LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
-MEDICATION = re.compile(r"(\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
+MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
                          r"with food|before bed|at night|in the morning)\b")
@@ -173,10 +182,11 @@ EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd lik
                         r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
                         r"(exam|physical|examination))\b")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
-RECOMMEND = re.compile(r"(\b(we|i)('d| would)?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)( that)? you( just)?( to)? "
+RECOMMEND = re.compile(r"(\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)( that)? you( just)?( to)? "
                         r"|\b(we|i)('d| would)?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise) (?=[a-z]+ing\b)"
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
-                        r"|\b(number (one|two|three)|the (first|main|best|most important|key|other|next) thing( to do| you can do| you should do)?"
+                        r"|\b(number (one|two|three)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
+                        r"( to do| you can do| you should do)?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
                         r")(\w+ )?" + ACT)
@@ -185,8 +195,9 @@ HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?!
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
                        r"(see|follow up|return|" + ACT[1:] + r"\b")
 _NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\b)"
-_ADVERBIAL = r"|in the interim|for the time being|from now on|going forward|until then|for the moment"
-COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
+_ADVERBIAL = (r"|in the interim|for the time being|from now on|going forward|until then|for the moment|on your way out|"
+              r"before you (leave|go)|in the (morning|evening|afternoon)|at (night|bedtime)|tonight|tomorrow|(each|every) (morning|night|day)")
+COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
                        r"otherwise|whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
                        r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
                        r"whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
@@ -213,7 +224,7 @@ DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|al
                      r"show me (the|his|her|their) ([\w-]+ )?(last|latest|previous|recent|most recent|chart|notes?|results?|scans?|"
                      r"x-rays?|xrays?|labs?|images?|file|records?|letter|reports?|ecg|mri|ct|bloods?|films?|imaging)\b)")
 UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
-                         r"any questions|does that sound|have you got that|you with me|are you following|"
+                         r"any questions|does that sound(?! (like )?(ok|okay|alright|all right|fine|good|a good plan)\b)|have you got that|you with me|are you following|"
                          r"do you follow|that make sense)")
 THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|"
                     r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b")
@@ -227,7 +238,7 @@ ASK_PERM = re.compile(
     r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
     r"\bwould you agree to\b|\b(am i|are we) (ok|okay|alright|all right|fine) to\b|"
     r"\bwould you (be open to|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
-    r"\bis that something you('d| would) (want|like)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it)?[,]? "
+    r"\bis that something you('d| would) (want|like)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
     r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to))|\b(i|we) can (?!(talk|discuss|chat|speak)\b)\w+ "
     r".{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
     r"me|us|to have|someone)\b|\bwould you like (someone|anyone|somebody) (else )?(present|here|with you|in the room)\b|"
@@ -263,13 +274,15 @@ ASK_PERM = re.compile(
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
-                       r"if you agree|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
+                       r"if you agree|if that works for you|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?"
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
-                       r"( with you| by you| for you)(,? \w+)?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
+                       r"( with you| by you| for you)(,? \w+)?\W*$|"
+                       r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|good|"
+                       r"a good plan)( with you| to you| for you)?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
-SAFETY_NET = re.compile(r"(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+SAFETY_NET = re.compile(r"(?<!need to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
                          r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
@@ -298,12 +311,16 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
 # advice given as what the clinician would do in the listener's place
 I_WOULD = re.compile(r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
                      r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit)\b|"
+                     r"\b(it's|it is) (definitely |really |probably )?worth (using|taking|keeping|getting|booking|calling|ringing|seeing)\b|"
+                     r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?[a-z]+ing\b|"
+                     r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"
                      r"\b(it's|it is|it would be|it'd be) (a good idea|best|worth|sensible|wise)( for you)? (to|that you|if you)( just)? "
                      r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b")
 # someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
 REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
                        r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
                        r"( \w+)? (said|says|told|tell|usually|often|normally|prefer|take|use|find|put|recommended)|"
+                       r"(she|he|they) (was|were) (instructed|told|advised|asked) to|"
                        r"(did|have|has) (they|he|she|anyone|someone|the \w+) (tell|told|ask|asked|say|said|advise|advised|"
                        r"recommend|recommended))\b")
 DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
@@ -312,7 +329,8 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|
                       r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
                       r"assessment|exam|impression)|note to self|(insert|paste|use) (the )?(smart ?|dot ?)?(phrase|template)|"
                       r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to|"
-                      r"use (my|the|our) ([\w-]+ ){0,4}template|(please |also )*(note|add) (that|the following)|use (the )?review of (systems|symptoms)|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
+                      r"use ((my|the|our) )?([\w-]+ ){0,4}template|(please |also )*(note|add) (that|the following)|.*\bthe following changes|"
+                      r"(just )?put (down )?that (he|she|they|the patient|patient)|use (the )?review of (systems|symptoms)|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
                       r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
 ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can|"

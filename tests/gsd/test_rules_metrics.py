@@ -167,6 +167,24 @@ LOOK_ALIKES_V4 = [
     ("dry cough, okay.", "NEITHER"),
     ("what i would suggest is you take it at night", "INSTRUCTION"),
     ("it's best that you rest that ankle for a week", "INSTRUCTION"),
+    # v12: dev8 (drawn like dev7). A bare "does that sound okay?" follows a proposal and asks agreement: labellers
+    # who read the context said so 8 times to 3 on the dev splits (a bare "is that ok?" splits them 4 to 4)
+    ("does that sound okay?", "CONSENT"),
+    ("i'll refer you to the physio, does that sound good?", "CONSENT"),
+    ("if you want to, we can take a swab today", "CONSENT"),
+    ("let's get you booked in for the injection if that works for you", "CONSENT"),
+    ("on your way out, stop at the front desk to book the scan", "INSTRUCTION"),
+    ("now, in the morning, rinse your mouth after the inhaler", "INSTRUCTION"),
+    ("i wanna get you to lift your leg up off the bed", "INSTRUCTION"),
+    ("i don't want you driving until the review", "INSTRUCTION"),
+    ("what i would suggest is, trying the gel first", "INSTRUCTION"),
+    ("it's worth taking a couple of days off work", "INSTRUCTION"),
+    ("are you able to bend that knee for me", "INSTRUCTION"),
+    ("rest of the abdomen is soft", "NEITHER"),
+    ("come and go, mostly in the evenings", "NEITHER"),
+    ("also keep in mind that the clinic is shut on fridays", "NEITHER"),
+    ("she was told to stop the aspirin before the op", "NEITHER"),
+    ("please make the following changes to the plan", "NEITHER"),
 ]
 
 
