@@ -32,7 +32,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -41,7 +41,9 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?!( [a-z]+){1,2} (means|makes|made|helps|helped|seems|sounds)\b)(?!(?<=dry) (cough|skin|eyes?|mouth|throat)\b)"
                          r"(?!(?:(?<=dry)|(?<=lower)|(?<=clean)|(?<=empty)|(?<=fast))\W*$)"
                          r"(?!(?<=lower) (mood|back|abdomen|abdominal|belly|tummy|chest|risk|levels?|energy|part)\b)"
-                         r"(?!(?<=rest) of\b)(?!(?<=come) and go\b)(?!(?<=ring) finger\b)(?!(?<=keep|bear) in mind\b)(?!(?<=repeat) that\b)"
+                         r"(?!(?<=rest) of\b)(?!(?<=come) and go\b)(?!(?<=try) not to (worry|panic|stress)\b)(?!(?<=step) in the right direction\b)"
+                         r"(?!(?<=look) at (your|his|her|the) (vital|vitals|labs?|results?|x-?rays?|scans?|bloods?|chart|notes|records?|images?|"
+                         r"echo|ecg|mri|ct)\b)(?!(?<=ring) finger\b)(?!(?<=keep|bear) in mind\b)(?!(?<=repeat) that\b)"
                          r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)"
                          r"(?!(?<=go) ahead and (just )?(do|have|take) (a|an|the|my) (quick |brief |full |physical |little )*(exam|"
                          r"examination|physical|look|listen|feel|assessment|check)\b)"
@@ -57,7 +59,8 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"tiptoes?|heels?|toes|half|one|two|me)\b))"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
                          r"(?<=give)|(?! us\b))"
-                         r"|have (?!(a|an) (good|great|nice|lovely|safe|happy|wonderful|sense|idea|feeling)\b)(?!a (couple|few) (more )?(questions|things)\b)"
+                         r"|have (?!a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
+                         r"(?!(a|an) (good|great|nice|lovely|safe|happy|wonderful|sense|idea|feeling)\b)(?!a (couple|few) (more )?(questions|things)\b)"
                          r"(a|an|some|sips|another|nothing|plenty|one|two|"
                          r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b(?![^.!]*\?)"
                          r"(?! (quick |brief |full |physical |proper )*(exam|examination|physical|assessment|check)\b)"
@@ -79,7 +82,7 @@ ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?
                        r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
                        r"(thing|movement|side|hand|arm|leg|one)\b(?! (is|was|looks|seems|feels)\b)(?![^.!]*\?)")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
-                   r"(?! (worry|be sorry|apologi[sz]e|mind me|panic|recall|remember|know|think|like|believe|care|understand|"
+                   r"(?! (worry|be sorry|apologi[sz]e|mind me|panic|(need|have) to worry|recall|remember|know|think|like|believe|care|understand|"
                    r"be (worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
                    r"(?!(?<=never) (had|been|was|were|did|got|noticed|seen|heard|felt|experienced|ever|that's|i|it's|really|before)\b)")
 POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
@@ -106,11 +109,12 @@ IF_YOU_COULD = re.compile(r"\b(are you|would you be) able to (just )?" + ACT + r
                            r"jump|take|bring|hold)\b(?![^?]*\b(does|do|did|is|are|was|has) (the|it|that|this|your|you)\b[^?]*\?)")
 MIND_ING = re.compile(r"\b(would|do|will) you mind (by )?(just |quickly )?(?!telling|starting|explaining|describing|"
                        r"repeating|spelling|confirming|giving me your|saying|answering|sharing|talking)\w+ing\b")
-# verbs of state or perception: "you should be fine", "you need to know" direct no action
-STATIVE = (r"(?!(?:be|feel|know|expect|notice|see(?! (the|a|an|your) (er|gp|doctor|nurse|specialist|dentist|optician|physio|"
-            r"pharmacist|a&e|a and e|emergency|urgent|consultant|surgeon))|have (the|your|those|these|them|it) (results?|tests?|"
-            r"bloods?|letter|report|scan)|worry|hear|find|think|understand|remember that|realise|realize|"
-            r"tell|talk|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your|those|these|some|any) (letter|call|text|message|appointment|results?|email|"
+# verbs of state or perception: "you should be fine", "you need to know" direct no action (an adverb is no verb:
+# "you should really be fine" must not backtrack to "really")
+STATIVE = (r"(?!(?:just|also|really|definitely|actually|still|be|feel|know|expect|notice|see(?! (the|a|an|your) (er|gp|doctor|nurse|specialist|dentist|optician|physio|"
+            r"pharmacist|a&e|a and e|emergency|urgent|consultant|surgeon))|have (the|your|those|these|them|it|all the) (results?|tests?|"
+            r"bloods?|letter|report|scan|information|info|details|number)|worry|hear|find|think|understand|remember that|realise|realize|"
+            r"tell|talk(?! to (?!me\b))|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your|those|these|some|any) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
                          r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some)\b)")
@@ -118,13 +122,13 @@ SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!whe
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
-                     r"will have to)( just| also| really| definitely| try to| keep| still)* (?!you\b)" + STATIVE
+                     r"will have to)( just| also| really| definitely| actually| try to| keep| still)* (?!you\b)" + STATIVE
                      + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
 YOU_CAN = re.compile(LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
                       r"(?=carry on|up (the|your) dose)|you could (also |just |always )*(?=(take|try|use|apply|keep (using|taking))\b)|"
-                      r"you can (just |also |always |then |go ahead and |keep on |carry on |continue )?)(carry on|up|"
+                      r"you can (just |also |always |certainly |definitely |still |then |go ahead and |keep on |carry on |continue )?)(carry on|up|"
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
@@ -179,13 +183,14 @@ ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does 
 OKAY_END = re.compile(r", (ok|okay|alright|all right)\?$")
 EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
                         r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
-                        r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check your|do a (quick )?"
+                        r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
+                        r"do a (quick )?"
                         r"(exam|physical|examination))\b")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 RECOMMEND = re.compile(r"(\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)( that)? you( just)?( to)? "
                         r"|\b(we|i)('d| would)?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise) (?=[a-z]+ing\b)"
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
-                        r"|\b(number (one|two|three)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
+                        r"|\b(number (one|two|three)|the best (course of action|option|plan)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
                         r"( to do| you can do| you should do)?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
@@ -282,7 +287,7 @@ TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|good|"
                        r"a good plan)( with you| to you| for you)?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
-SAFETY_NET = re.compile(r"(?<!need to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+SAFETY_NET = re.compile(r"(?<!need to )(?<!have to )(?<!going to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
                          r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
@@ -309,7 +314,9 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
     r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
-I_WOULD = re.compile(r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
+I_WOULD = re.compile(r"\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
+                     r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
+                     r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
                      r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit)\b|"
                      r"\b(it's|it is) (definitely |really |probably )?worth (using|taking|keeping|getting|booking|calling|ringing|seeing)\b|"
                      r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?[a-z]+ing\b|"
@@ -329,7 +336,7 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|
                       r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
                       r"assessment|exam|impression)|note to self|(insert|paste|use) (the )?(smart ?|dot ?)?(phrase|template)|"
                       r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to|"
-                      r"use ((my|the|our) )?([\w-]+ ){0,4}template|(please |also )*(note|add) (that|the following)|.*\bthe following changes|"
+                      r"use ((my|the|our) )?([\w-]+ ){0,4}template|use (the |my )?(last|previous) (visit|note|exam)|(please |also )*(note|add) (that|the following)|.*\bthe following changes|"
                       r"(just )?put (down )?that (he|she|they|the patient|patient)|use (the )?review of (systems|symptoms)|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
                       r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction

@@ -185,6 +185,19 @@ LOOK_ALIKES_V4 = [
     ("also keep in mind that the clinic is shut on fridays", "NEITHER"),
     ("she was told to stop the aspirin before the op", "NEITHER"),
     ("please make the following changes to the plan", "NEITHER"),
+    # v13: dev9 (drawn like dev7, plus the rules' own INSTRUCTION and CONSENT answers)
+    ("so let us discuss the options for your knee", "NEITHER"),
+    ("please let us know if the rash spreads", "INSTRUCTION"),
+    ("don't need to worry about that one", "NEITHER"),
+    ("right now i would say try not to worry", "NEITHER"),
+    ("have a listen to your back, have a feel of your tummy", "NEITHER"),
+    ("and look at your labs from last week", "NEITHER"),
+    ("you know, carry on with the stretches at home", "INSTRUCTION"),
+    ("you can certainly take them together", "INSTRUCTION"),
+    ("i'd probably advise you taking the rest of the week off", "INSTRUCTION"),
+    ("the best course of action is, you book in with the practice nurse", "INSTRUCTION"),
+    ("we're probably going to have to call an ambulance for you", "NEITHER"),
+    ("i'm just gonna check out your ears and your throat, okay?", "CONSENT"),
 ]
 
 
