@@ -23,7 +23,7 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
         r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
         r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
-        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|self-isolate|self isolate|quarantine|dial|seek|grab|perch|resist|bite|upload|isolate|prop|"
+        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|palpate|self-isolate|self isolate|quarantine|dial|seek|grab|perch|resist|bite|upload|isolate|prop|"
         r"face (the|your|me|away|towards|forwards?|down|up|this|that|left|right)|download|squirt|hook|click|unmute|mute|"
         r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
         r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
@@ -32,7 +32,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know|as well)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -44,7 +44,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?!(?<=rest) of\b)(?!(?<=come) and go\b)(?!(?<=try) not to (worry|panic|stress)\b)(?!(?<=step) in the right direction\b)"
                          r"(?!(?<=look) at (your|his|her|the) (vital|vitals|labs?|results?|x-?rays?|scans?|bloods?|chart|notes|records?|images?|"
                          r"echo|ecg|mri|ct)\b)(?!(?<=ring) finger\b)(?!(?<=keep|bear) in mind\b)(?!(?<=repeat) that\b)"
-                         r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)"
+                         r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)(?!(?<=go) from there\b)"
                          r"(?!(?<=go) ahead and (just )?(do|have|take) (a|an|the|my) (quick |brief |full |physical |little )*(exam|"
                          r"examination|physical|look|listen|feel|assessment|check)\b)"
                          # "massage and scar gel will help": a remedy named, not a direction
@@ -92,10 +92,11 @@ POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which
                      r"letting|giving|going through)\b)")
 WANT_YOU = re.compile(r"\b(i'd (still |really )?like|i would (still |really )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
-                       r"i'm gonna get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
+                       r"i'm gonna get|i'm gonna just get|i'm going to just get|i'll just get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
+                       r"i really need|i just need|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want|"
                        r"i wanna get|i want to get|would (really )?like) you( just)? to\b"
-                       r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware)\b)"
+                       r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware|be (honest|truthful|open))\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
                        r"|\bi (don't|do not) want you (to )?(" + ACT[1:-1] + r"|[a-z]+ing)\b"
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat (i|we)('d| would) (have|get) you (to )?do is\b|\bwhat you"
@@ -120,7 +121,7 @@ YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\b
                          r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
-                     r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| do also| do)? (should|need to|must|have to|will need to|"
+                     r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| still| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| actually| try to| keep| still)* (?!you\b)" + STATIVE
                      + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
@@ -198,7 +199,7 @@ RECOMMEND = re.compile(r"(\b(we|i)('d| would| do)?,?( always| strongly| probably
 HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?![^?]*\?)[^?]*\bfor me\b|"
                       r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
-                       r"(see|follow up|return|" + ACT[1:] + r"\b")
+                       r"(see|follow up|return|do|" + ACT[1:] + r"\b")
 _NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\b)"
 _ADVERBIAL = (r"|in the interim|for the time being|from now on|going forward|until then|for the moment|on your way out|"
               r"before you (leave|go)|in the (morning|evening|afternoon)|at (night|bedtime)|tonight|tomorrow|(each|every) (morning|night|day)")
@@ -208,6 +209,8 @@ COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright)[,]?\s+)*(if|wh
                        r"whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
                        r"(?![^.!]*\?)|"
                        r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
+                       r"(?<!i'll )(?<!we'll )(?<!he'll )(?<!she'll )(?<!they'll )\b(do )?come (back )?and see (me|us)\b|"
+                       r"\b(and|so) (then )?just (try to|make sure|remember to)\b|\bkeep doing what you're doing\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever)\b[^,.?!]{3,60}? (just|then) " + ACT
                        + r"\b(?! you\b)")
 PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
@@ -279,7 +282,7 @@ ASK_PERM = re.compile(
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
-                       r"if you agree|if that works for you|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
+                       r"if you agree|if that works for you|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?"
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
@@ -317,7 +320,8 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
 I_WOULD = re.compile(r"\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
                      r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
                      r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
-                     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit)\b|"
+                     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
+                     r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
                      r"\b(it's|it is) (definitely |really |probably )?worth (using|taking|keeping|getting|booking|calling|ringing|seeing)\b|"
                      r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?[a-z]+ing\b|"
                      r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"

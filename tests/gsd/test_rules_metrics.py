@@ -198,6 +198,20 @@ LOOK_ALIKES_V4 = [
     ("the best course of action is, you book in with the practice nurse", "INSTRUCTION"),
     ("we're probably going to have to call an ambulance for you", "NEITHER"),
     ("i'm just gonna check out your ears and your throat, okay?", "CONSENT"),
+    # v14: dev10 (drawn by keywords, like test2: the rules had missed 19 of its 32 directions)
+    ("no running for now, avoid the stairs if you can", "INSTRUCTION"),
+    ("if you could palpate just under your ribs there", "INSTRUCTION"),
+    ("i'm gonna just get you to do a couple of stretches", "INSTRUCTION"),
+    ("so to start, i'm going to have you do something for me", "INSTRUCTION"),
+    ("if it's still sore next week come back and see me", "INSTRUCTION"),
+    ("i'll come back and see you after lunch", "NEITHER"),
+    ("i really need you to come back if the swelling spreads", "INSTRUCTION"),
+    ("i really need you to be honest with me about the drinking", "NEITHER"),
+    ("you still need to finish the antibiotics", "INSTRUCTION"),
+    ("so, i would take the paracetamol regularly", "INSTRUCTION"),
+    ("i would take a look at the wound first", "NEITHER"),
+    ("if that sounds good, we can get you started on the patches", "CONSENT"),
+    ("we'll try the physio first and then go from there", "NEITHER"),
 ]
 
 
