@@ -30,8 +30,9 @@ class EvalSetError(ValueError):
 #: dev7: 300 drawn after v10 where the rules and a MiniLM-only head disagree, labelled blind; dev8: 300 drawn the
 #: same way after v11 (plus 40 of v11's INSTRUCTION answers), labelled blind; dev9: 300 drawn after v12 (120 like dev7,
 #: 165 of its INSTRUCTION and 15 of its CONSENT answers), labelled blind; dev10: 300 drawn after v13 by keywords only
-#: (90 permission-looking, 210 directive-looking), labelled blind
-PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10")
+#: (90 permission-looking, 210 directive-looking), labelled blind; dev11: 300 drawn after v14 (150 like dev7, 150 by
+#: directive-looking keywords), labelled blind
+PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11")
 SPLITS = PARTS + ("all",)
 
 

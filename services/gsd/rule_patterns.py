@@ -32,7 +32,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know|as well)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know|as well|otherwise)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -53,8 +53,9 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?!(?<=take|have) a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
                          # "cough, okay, is it a dry cough?": a topic named, then the question
                          r"(?! (ok|okay),? (is|are|do|does|did|how|what|when|where|any)\b)"
+                         r"(?!(?<=call) me (what|by|that)\b)(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|"
                          r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|first|again|carefully|closely|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
-                         r"spot|part)|towards|away|down|up|as|when|while)\b))"
+                         r"spot|part)|towards|away|down|up|as|when|while)\b)))"
                          r"(?! me (one|a) (moment|minute|second|sec)\b)(?! on\b(?! (your|the|my|his|her|their|it|this|that|both|one|each|all|top|"
                          r"tiptoes?|heels?|toes|half|one|two|me)\b))"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
@@ -68,7 +69,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
                          r"|see if you can (" + ACT + r"|feel|see|hear|reach)\b"
-                         r"|tell me (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i)( [\w']+){0,2} (can |start to )?(feel|"
+                         r"|(tell me|let me know) (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i)( [\w']+){0,2} (can |start to )?(feel|"
                          r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
                          r"sounds|touch\w*)\b)")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
@@ -288,7 +289,9 @@ TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
                        r"( with you| by you| for you)(,? \w+)?\W*$|"
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|good|"
-                       r"a good plan)( with you| to you| for you)?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
+                       r"a good plan)( with you| to you| for you)?\W*$|"
+                       r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*(that )?sounds?( like)? (ok|okay|alright|all right|fine|good|"
+                       r"a good plan|a plan)( with you| to you| for you)?\?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
 SAFETY_NET = re.compile(r"(?<!need to )(?<!have to )(?<!going to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
@@ -317,7 +320,9 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
     r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
-I_WOULD = re.compile(r"\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
+I_WOULD = re.compile(r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|"
+                     r"five|six|\d+)\b|\bfeel free to (reach out|call|contact|ring|get in touch|come back|email|message)\b|"
+                     r"\bi (wouldn't|would not) (take|use|eat|drink|lift|drive|go|stop|start)\b|\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
                      r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
                      r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
                      r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"

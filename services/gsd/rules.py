@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v14"
+MODEL_ID = "gsd-rules-v15"
 
 _FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
@@ -53,7 +53,7 @@ _EXTRA = (("ask_ok_end", P.ASK_OK_END), ("okay_end", P.OKAY_END), ("exam_plan", 
           ("ability", P.ABILITY), ("youre_going", P.YOURE_GOING), ("safety_net", P.SAFETY_NET), ("i_would", P.I_WOULD))
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can|breathe|"
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
-                           r"try (?:to|not to)|come back and see)\b)")
+                           r"try (?:to|not to)|come back and see|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "device2"}
 #: a question proper inverts its subject ("do you", "is it", "have there been", "what")

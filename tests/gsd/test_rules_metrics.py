@@ -212,6 +212,18 @@ LOOK_ALIKES_V4 = [
     ("i would take a look at the wound first", "NEITHER"),
     ("if that sounds good, we can get you started on the patches", "CONSENT"),
     ("we'll try the physio first and then go from there", "NEITHER"),
+    # v15: dev11 (150 drawn like dev7, 150 by directive-looking keywords)
+    ("and call me if the swelling gets worse, okay?", "INSTRUCTION"),
+    ("just let me know when it feels sore", "INSTRUCTION"),
+    ("let me know if you have any questions", "NEITHER"),
+    ("otherwise keep going with the same dose", "INSTRUCTION"),
+    ("i'd like to see you back in six weeks", "INSTRUCTION"),
+    ("feel free to ring the surgery if it comes back", "INSTRUCTION"),
+    ("i wouldn't take the ibuprofen on an empty stomach", "INSTRUCTION"),
+    ("sound good?", "CONSENT"),
+    ("sounds good.", "NEITHER"),
+    ("rest, make sure you drink plenty of water", "INSTRUCTION"),
+    ("we want to make sure the pain is settled, make sure you're comfortable", "NEITHER"),
 ]
 
 
