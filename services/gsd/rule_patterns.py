@@ -32,7 +32,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know|as well|otherwise)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know|as well|otherwise|basically)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -123,14 +123,14 @@ YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\b
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| still| do also| do)? (should|need to|must|have to|will need to|"
-                     r"ought to|got to|might want to|may want to|want to|would need to|"
+                     r"ought to|got to|gotta|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| actually| try to| keep| still)* (?!you\b)" + STATIVE
                      + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
 YOU_CAN = re.compile(LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
                       r"(?=carry on|up (the|your) dose)|you could (also |just |always )*(?=(take|try|use|apply|keep (using|taking))\b)|"
-                      r"you can (just |also |always |certainly |definitely |still |then |go ahead and |keep on |carry on |continue )?)(carry on|up|"
+                      r"you can (just |also |always |certainly |definitely |still |actually |then |go ahead and |keep on |carry on |continue )?)(carry on|up|"
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
@@ -139,11 +139,12 @@ GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?
 MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
-                         r"with food|before bed|at night|in the morning)\b")
+                         r"with food|before bed|at night|in the morning|before (meals|intercourse|sex|exercise)|after (meals|eating))\b")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
 # test it is the clinician's plan ("let's take a look at your labs")
 LETS = re.compile(LEAD + r"let's (have you|get you\b(?! (checked|set up|seen|booked|sorted|referred|started|on|some|an?|the)\b)|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
-                   r"(all |just |now )*(take (a|another|one more) (deep |big |nice |slow )*breath|breathe|sit (up|forward|back)|"
+                   r"(all |just |now )*(take (a|another|one more) (deep |big |nice |slow )*breath|breathe|sit (up|forward|back)|avoid|"
+                   r"cut (down|back) on|stay away from|"
                    r"stand( up)?|lie (down|back|flat)|roll (over|onto)|bend|walk|relax|raise|lift|turn (your|over|onto)|"
                    r"move your|try (that|it) again|do (that|it) again|have a (go|try) (at|with)))")
 

@@ -224,6 +224,12 @@ LOOK_ALIKES_V4 = [
     ("sounds good.", "NEITHER"),
     ("rest, make sure you drink plenty of water", "INSTRUCTION"),
     ("we want to make sure the pain is settled, make sure you're comfortable", "NEITHER"),
+    # v16: dev12 (300 by directive-looking keywords)
+    ("and basically just keep an eye on the rash", "INSTRUCTION"),
+    ("you gotta make sure you drink enough", "INSTRUCTION"),
+    ("let's avoid the ibuprofen for now", "INSTRUCTION"),
+    ("you just apply it before meals", "INSTRUCTION"),
+    ("you can actually ring them on the number in the letter", "INSTRUCTION"),
 ]
 
 
