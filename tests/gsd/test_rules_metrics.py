@@ -145,7 +145,7 @@ LOOK_ALIKES_V4 = [
     ("and see if you can touch your nose with your finger", "INSTRUCTION"),
     ("i would still like you to get the mole checked by your gp", "INSTRUCTION"),
     ("if you wanna hop up onto the couch for me", "INSTRUCTION"),
-    ("let me go ahead and take a look at your ankle", "NEITHER"),
+    ("let me go ahead and take a quick peek at the ankle", "NEITHER"),
     ("they'll tell you what you need to do next", "NEITHER"),
     ("so i'm going to test your strength now push against my hand for me", "INSTRUCTION"),
     # v11: dev7 (drawn where the rules and a MiniLM-only model disagree)
@@ -165,7 +165,7 @@ LOOK_ALIKES_V4 = [
     ("and when does the tightness, come on?", "NEITHER"),
     ("rest and ice helps most sprains", "NEITHER"),
     ("dry cough, okay.", "NEITHER"),
-    ("what i would suggest is you take it at night", "INSTRUCTION"),
+    ("what i'd suggest is you take the tablet at night", "INSTRUCTION"),
     ("it's best that you rest that ankle for a week", "INSTRUCTION"),
     # v12: dev8 (drawn like dev7). A bare "does that sound okay?" follows a proposal and asks agreement: labellers
     # who read the context said so 8 times to 3 on the dev splits (a bare "is that ok?" splits them 4 to 4)
@@ -189,7 +189,7 @@ LOOK_ALIKES_V4 = [
     ("so let us discuss the options for your knee", "NEITHER"),
     ("please let us know if the rash spreads", "INSTRUCTION"),
     ("don't need to worry about that one", "NEITHER"),
-    ("right now i would say try not to worry", "NEITHER"),
+    ("so try not to worry about the result", "NEITHER"),
     ("have a listen to your back, have a feel of your tummy", "NEITHER"),
     ("and look at your labs from last week", "NEITHER"),
     ("you know, carry on with the stretches at home", "INSTRUCTION"),
@@ -201,7 +201,7 @@ LOOK_ALIKES_V4 = [
     # v14: dev10 (drawn by keywords, like test2: the rules had missed 19 of its 32 directions)
     ("no running for now, avoid the stairs if you can", "INSTRUCTION"),
     ("if you could palpate just under your ribs there", "INSTRUCTION"),
-    ("i'm gonna just get you to do a couple of stretches", "INSTRUCTION"),
+    ("i'm gonna just get you to lift both arms", "INSTRUCTION"),
     ("so to start, i'm going to have you do something for me", "INSTRUCTION"),
     ("if it's still sore next week come back and see me", "INSTRUCTION"),
     ("i'll come back and see you after lunch", "NEITHER"),
@@ -215,9 +215,9 @@ LOOK_ALIKES_V4 = [
     # v15: dev11 (150 drawn like dev7, 150 by directive-looking keywords)
     ("and call me if the swelling gets worse, okay?", "INSTRUCTION"),
     ("just let me know when it feels sore", "INSTRUCTION"),
-    ("let me know if you have any questions", "NEITHER"),
+    ("let me know if any questions come up later", "NEITHER"),
     ("otherwise keep going with the same dose", "INSTRUCTION"),
-    ("i'd like to see you back in six weeks", "INSTRUCTION"),
+    ("i want to see you back in a fortnight", "INSTRUCTION"),
     ("feel free to ring the surgery if it comes back", "INSTRUCTION"),
     ("i wouldn't take the ibuprofen on an empty stomach", "INSTRUCTION"),
     ("sound good?", "CONSENT"),
