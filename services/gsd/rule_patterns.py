@@ -190,8 +190,9 @@ EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd lik
                         r"do a (quick )?"
                         r"(exam|physical|examination))\b")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
-RECOMMEND = re.compile(r"(\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)( that)? you( just)?( to)? "
-                        r"|\b(we|i)('d| would)?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise) (?=[a-z]+ing\b)"
+# "i would (strongly) recommend", "we do advise", "i would, suggest"
+_ADVISE = r"\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
+RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
                         r"|\b(number (one|two|three)|the best (course of action|option|plan)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
                         r"( to do| you can do| you should do)?|^(so )?(first|second|next)"
@@ -321,18 +322,23 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
     r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
-I_WOULD = re.compile(r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|"
-                     r"five|six|\d+)\b|\bfeel free to (reach out|call|contact|ring|get in touch|come back|email|message)\b|"
-                     r"\bi (wouldn't|would not) (take|use|eat|drink|lift|drive|go|stop|start)\b|\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
-                     r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
-                     r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
-                     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
-                     r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
-                     r"\b(it's|it is) (definitely |really |probably )?worth (using|taking|keeping|getting|booking|calling|ringing|seeing)\b|"
-                     r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?[a-z]+ing\b|"
-                     r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"
-                     r"\b(it's|it is|it would be|it'd be) (a good idea|best|worth|sensible|wise)( for you)? (to|that you|if you)( just)? "
-                     r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b")
+I_WOULD = re.compile(
+    # "i'd like to see you back in a month", "feel free to contact us", "i wouldn't take that"
+    r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|five|six|\d+)\b|"
+    r"\bfeel free to (reach out|call|contact|ring|get in touch|come back|email|message)\b|"
+    r"\bi (wouldn't|would not) (take|use|eat|drink|lift|drive|go|stop|start)\b|"
+    # "i'd probably advise you taking a day off", "we recommend getting it once a year"
+    + _ADVISE + r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
+    r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|"
+    # "i would just avoid dairy", "i would take ibuprofen regularly" (not "i would take a look")
+    r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
+    r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
+    r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
+    r"\b(it's|it is) (definitely |really |probably )?worth (using|taking|keeping|getting|booking|calling|ringing|seeing)\b|"
+    r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?[a-z]+ing\b|"
+    r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"
+    r"\b(it's|it is|it would be|it'd be) (a good idea|best|worth|sensible|wise)( for you)? (to|that you|if you)( just)? "
+    r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b")
 # someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
 REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
                        r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
