@@ -323,11 +323,11 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
 I_WOULD = re.compile(
-    # "i'd like to see you back in a month", "feel free to contact us", "i wouldn't take that"
+    # "we'd like to see you in six weeks", "feel free to contact us", "i wouldn't take that"
     r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|five|six|\d+)\b|"
     r"\bfeel free to (reach out|call|contact|ring|get in touch|come back|email|message)\b|"
     r"\bi (wouldn't|would not) (take|use|eat|drink|lift|drive|go|stop|start)\b|"
-    # "i'd probably advise you taking a day off", "we recommend getting it once a year"
+    # "i'd advise you taking some time off", "we recommend getting the jab yearly"
     + _ADVISE + r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
     r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|"
     # "i would just avoid dairy", "i would take ibuprofen regularly" (not "i would take a look")
