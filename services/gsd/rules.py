@@ -30,7 +30,7 @@ def normalise(text: str) -> str:
         t = pat.sub(rep, t)
     t = _FILLERS.sub("", t)
     t = re.sub(r"\b(gon|wan|got) na\b", r"\1na", t).replace("lem me", "let me")
-    t = re.sub(r"\blet us (?!know\b)", "let's ", t)
+    t = re.sub(r"\blet us (?!know\b)", "let's ", t)  # "let us discuss" is "let's"; "let us know" directs
     t = re.sub(r"\b([\w']+)(,? \1\b)+", r"\1", t)  # stutters: "i i i", "stand, stand up" -> one
     t = re.sub(r"\b([\w']+ [\w']+),? \1\b", r"\1", t)  # restarts: "can i, can i" -> "can i"
     return re.sub(r"\s+", " ", t).strip()
