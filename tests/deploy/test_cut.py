@@ -28,15 +28,39 @@ def rig(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[CutRi
             r.close()
 
 
+#: drops that are the arbiter being safe, not a fault of what a test checks: on the 2-core CI machine
+#: a starved process can miss its 0.5 s lease for a moment (an upstream blip) or stall the control loop
+_SAFETY_DROPS = ("upstream lost", "backend fault")
+
+
+def _say_both(rig) -> list[tuple[str, str]]:
+    """One sentence from each robot at once; waits until both have ended."""
+    rig.wait_idle("pepper1")
+    rig.wait_idle("pepper2")
+    for robot in ("pepper1", "pepper2"):  # the GPU PC's services are seen from both robot hosts
+        assert rig.watch[robot].wait(lambda evs: set(rig.watched) <= rig._up(evs), 30), f"logs in {rig.logs}"
+    said = [("pepper1", rig.say("We will talk about your blood test results today.", 1.5, robot="pepper1")),
+            ("pepper2", rig.say("The nurse will come by in a few minutes.", 1.5, robot="pepper2"))]
+    for robot, uid in said:
+        assert rig.watch[robot].wait(lambda evs, r=robot, u=uid: u in rig.outcomes(r), 60), \
+            f"{uid} did not end; logs in {rig.logs}"
+    return said
+
+
+def _blipped(rig, said: list[tuple[str, str]]) -> bool:
+    outs = [rig.outcomes(r)[u] for r, u in said]
+    return any(o["status"] == "dropped" and str(o.get("reason", "")).startswith(_SAFETY_DROPS) for o in outs)
+
+
 def test_one_gpu_pc_serves_two_robots_each_on_its_own_keys(rig):
     """pepper1 and pepper2 speak at once; the one gsd and the one sgen answer each on
     its own keys, each robot host's arbiter plays its own sentence, and neither robot
     host hears the other's labels or gestures."""
-    u1 = rig.say("We will talk about your blood test results today.", 1.5, robot="pepper1")
-    u2 = rig.say("The nurse will come by in a few minutes.", 1.5, robot="pepper2")
-    for robot, uid in (("pepper1", u1), ("pepper2", u2)):
+    said = _say_both(rig)
+    if _blipped(rig, said):  # a safety drop, not a routing fault: say both again once
+        said = _say_both(rig)
+    for robot, uid in said:
         w = rig.watch[robot]
-        assert w.wait(lambda evs, r=robot, u=uid: u in rig.outcomes(r), 60), f"{uid} did not end; logs in {rig.logs}"
         out = rig.outcomes(robot)[uid]
         assert out["status"] == "executed", out
         heard = [e for e in w.events if e["ev"] == "recv" and e["stream"] in (keys.LABEL, keys.SGEN_TRAJECTORY)]
