@@ -295,8 +295,9 @@ class Bus:
                 pub = zext.declare_advanced_publisher(
                     self.session, key, congestion_control=q.congestion, priority=q.priority,
                     express=q.express, cache=zext.CacheConfig(max_samples=q.history),
-                    sample_miss_detection=zext.MissDetectionConfig(heartbeat=None,
-                                                                   sporadic_heartbeat=q.heartbeat_s),
+                    # periodic, not sporadic: a sporadic heartbeat goes out once after a sample, so
+                    # a lease lapse that swallows both leaves the subscriber unaware it missed one
+                    sample_miss_detection=zext.MissDetectionConfig(heartbeat=q.heartbeat_s),
                     publisher_detection=True)
             else:
                 pub = self.session.declare_publisher(

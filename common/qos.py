@@ -6,7 +6,9 @@ rather than drop; operator commands are reliable and top priority.
 
 Streams with ``history > 0`` are *recoverable*: the bus publishes them with a Zenoh
 AdvancedPublisher that keeps the last ``history`` samples, sends a heartbeat with
-its sequence number, and announces itself; subscribers use an AdvancedSubscriber
+its last sequence number every ``heartbeat_s`` (always, not only after a new sample:
+a heartbeat lost with the sample it follows would hide that loss for good), and
+announces itself; subscribers use an AdvancedSubscriber
 that asks for that history when it (re)starts or sees a publisher appear, detects
 gaps from the sequence numbers and fetches what it missed. So a restarted service,
 or one whose link dropped past the session lease, catches up on what it missed
@@ -38,7 +40,7 @@ class QoS:
     history: int = 0
     #: oldest sample (seconds) a (re)starting subscriber asks for; None: any age
     max_age_s: float | None = None
-    #: period of the publisher's sporadic heartbeat that lets subscribers see a lost last sample
+    #: period of the publisher's heartbeat that lets subscribers see a lost last sample
     heartbeat_s: float = 0.5
 
     @property

@@ -106,6 +106,34 @@ def test_cut_past_the_lease_recovers_every_utterance_from_the_cache(net):
     print(f"5 s cut (lease {net.lease_ms} ms): the backlog arrived {after:.2f} s after the link returned")
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("sent_after_s", [0.0, 1.5])
+def test_the_last_label_sent_into_a_cut_arrives_after_the_return(net, sent_after_s):
+    """The GPU PC labels a sentence just as (0 s) or after (1.5 s, past the lease) the
+    robot host's link goes down, and says nothing after it, so no newer label reveals
+    the gap: the robot host still gets it from the publisher's cache once the link is
+    back (common.qos: the publisher's heartbeat and its reappearance both tell the
+    subscriber what it missed). The arbiter would otherwise wait for that label."""
+    robot = net.agent("robot")
+    gpu = net.agent("gpu")
+    robot.send("sub", stream=keys.LABEL)
+    assert gpu.ask("matched", "matched", stream=keys.LABEL)["ok"]
+    gpu.send("pub", stream=keys.LABEL, i=1)
+    assert robot.wait(lambda evs: robot.received(keys.LABEL), 10)
+    net.lan.cut("robot")
+    t_cut = time.monotonic()
+    time.sleep(sent_after_s)
+    gpu.send("pub", stream=keys.LABEL, i=2)
+    time.sleep(max(0.0, 3.0 - (time.monotonic() - t_cut)))  # the link stays down 3 s in all
+    net.lan.restore("robot")
+    t_back = time.monotonic()
+    got = robot.wait(lambda evs: next((e for e in evs if e["ev"] == "recv" and e["id"] == "pepper1-u0002"), None), 10)
+    assert got, f"the label sent into the cut never arrived: {robot.received(keys.LABEL)}"
+    print(f"label sent {sent_after_s} s into the cut arrived {got['_t'] - t_back:.2f} s after the return")
+    assert got["_t"] - t_back < 3.0
+    assert robot.received(keys.LABEL) == ["pepper1-u0001", "pepper1-u0002"]
+
+
 def test_a_rogue_host_without_credentials_gets_nothing_and_sends_nothing(net, tmp_path):
     robot = net.agent("robot")
     gpu = net.agent("gpu")
