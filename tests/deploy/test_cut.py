@@ -33,32 +33,35 @@ def rig(certs: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[CutRi
 _SAFETY_DROPS = ("upstream lost", "backend fault")
 
 
-def _say_both(rig) -> list[tuple[str, str]]:
-    """One sentence from each robot at once; waits until both have ended."""
+def _say_both(rig) -> tuple[list[tuple[str, str]], bool]:
+    """One sentence from each robot at once; waits until both have ended, or until an
+    arbiter counted an outage after its sentence was said (then a label or gesture may
+    have been lost in the lapse, and the sentence may never end). (said, blipped)."""
     rig.wait_idle("pepper1")
     rig.wait_idle("pepper2")
     for robot in ("pepper1", "pepper2"):  # the GPU PC's services are seen from both robot hosts
         assert rig.watch[robot].wait(lambda evs: set(rig.watched) <= rig._up(evs), 30), f"logs in {rig.logs}"
+    lost = {r: rig.states(r)[-1]["upstream_lost"] for r in ("pepper1", "pepper2")}
     said = [("pepper1", rig.say("We will talk about your blood test results today.", 1.5, robot="pepper1")),
             ("pepper2", rig.say("The nurse will come by in a few minutes.", 1.5, robot="pepper2"))]
+    blipped = False
     for robot, uid in said:
-        assert rig.watch[robot].wait(lambda evs, r=robot, u=uid: u in rig.outcomes(r), 60), \
-            f"{uid} did not end; logs in {rig.logs}"
-    return said
-
-
-def _blipped(rig, said: list[tuple[str, str]]) -> bool:
-    outs = [rig.outcomes(r)[u] for r, u in said]
-    return any(o["status"] == "dropped" and str(o.get("reason", "")).startswith(_SAFETY_DROPS) for o in outs)
+        def ended_or_lapsed(evs, r=robot, u=uid):
+            return u in rig.outcomes(r) or rig.states(r)[-1]["upstream_lost"] > lost[r]
+        assert rig.watch[robot].wait(ended_or_lapsed, 60), f"{uid} did not end; logs in {rig.logs}"
+        out = rig.outcomes(robot).get(uid)
+        if out is None or (out["status"] == "dropped" and str(out.get("reason", "")).startswith(_SAFETY_DROPS)):
+            blipped = True
+    return said, blipped
 
 
 def test_one_gpu_pc_serves_two_robots_each_on_its_own_keys(rig):
     """pepper1 and pepper2 speak at once; the one gsd and the one sgen answer each on
     its own keys, each robot host's arbiter plays its own sentence, and neither robot
     host hears the other's labels or gestures."""
-    said = _say_both(rig)
-    if _blipped(rig, said):  # a safety drop, not a routing fault: say both again once
-        said = _say_both(rig)
+    said, blipped = _say_both(rig)
+    if blipped:  # an outage or a safety drop, not a routing fault: say both again once
+        said, _ = _say_both(rig)
     for robot, uid in said:
         w = rig.watch[robot]
         out = rig.outcomes(robot)[uid]
