@@ -31,9 +31,10 @@ class EvalSetError(ValueError):
 #: same way after v11 (plus 40 of v11's INSTRUCTION answers), labelled blind; dev9: 300 drawn after v12 (120 like dev7,
 #: 165 of its INSTRUCTION and 15 of its CONSENT answers), labelled blind; dev10: 300 drawn after v13 by keywords only
 #: (90 permission-looking, 210 directive-looking), labelled blind; dev11: 300 drawn after v14 (150 like dev7, 150 by
-#: directive-looking keywords), labelled blind; dev12: 300 drawn after v15 by directive-looking keywords, labelled blind
+#: directive-looking keywords), labelled blind; dev12: 300 drawn after v15 by directive-looking keywords, labelled blind;
+#: dev13: 300 drawn after v16 (150 like dev7, 150 of its NEITHER answers with directive-looking keywords), labelled blind
 PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11",
-         "dev12")
+         "dev12", "dev13")
 SPLITS = PARTS + ("all",)
 
 
