@@ -27,12 +27,13 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"face (the|your|me|away|towards|forwards?|down|up|this|that|left|right)|download|squirt|hook|click|unmute|mute|"
         r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
         r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
-        r"taper|titrate|alternate|hand (this|that|these|those|it|them|the)|share (your|the) screen)")
+        r"taper|titrate|alternate|hand (this|that|these|those|it|them|the)|share (your|the) screen|"
+        r"do (your best|what feels (good|right|comfortable|ok|okay)))")
 LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know|as well|otherwise|basically)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -130,8 +131,8 @@ SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!whe
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
 YOU_CAN = re.compile(LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
-                      r"(?=carry on|up (the|your) dose)|you could (also |just |always )*(?=(take|try|use|apply|keep (using|taking))\b)|"
-                      r"you can (just |also |always |certainly |definitely |still |actually |then |go ahead and |keep on |carry on |continue )?)(carry on|up|"
+                      r"(?=carry on|up (the|your) dose)|you could,? (also |just |always |either )*(?=(take|try|use|apply|keep (using|taking)|get|put|buy|pick up|leave|book|call|ring|contact|go)\b)|"
+                      r"you can (just |also |always |certainly |definitely |still |actually |then |either |go ahead and |keep on |carry on |continue )?)(carry on|up|"
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
@@ -141,6 +142,10 @@ MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spra
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
                          r"with food|before bed|at night|in the morning|before (meals|intercourse|sex|exercise)|after (meals|eating))\b")
+# a dose said on its own: "two tablets in the morning", "one puff twice a day"
+DOSE = re.compile(r"^(?:(?:so|and|then|okay|ok|just|yeah)[,.]?\s+)*(one|two|three|four|half a|a|\d+) (tablets?|pills?|capsules?|puffs?|"
+                  r"drops?|sprays?|teaspoons?|spoonfuls?|sachets?)( of [a-z]+)? (in the morning|at night|twice|once|three times|"
+                  r"four times|every|a day|daily|before|after|with food)\b")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
 # test it is the clinician's plan ("let's take a look at your labs")
 LETS = re.compile(LEAD + r"let's (have you|get you\b(?! (checked|set up|seen|booked|sorted|referred|started|on|some|an?|the)\b)|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
@@ -291,8 +296,8 @@ TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?"
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
                        r"( with you| by you| for you)(,? \w+)?\W*$|"
-                       r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|good|"
-                       r"a good plan)( with you| to you| for you)?\W*$|"
+                       r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah|yes)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|"
+                       r"good|a good plan)( with you| to you| for you)?(,? [a-z]+)?\W*$|"
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*(that )?sounds?( like)? (ok|okay|alright|all right|fine|good|"
                        r"a good plan|a plan)( with you| to you| for you)?\?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
@@ -324,8 +329,14 @@ GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolute
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
 I_WOULD = re.compile(
+    # "why don't you cut back to one a day" (not "why don't you tell me ...": information), "do give me a call"
+    r"^(?:(?:so|and|but|okay|ok|well|maybe)[,.]?\s+)*why don't you (just )?(?!tell|say|describe|explain|talk|think)" + ACT + r"\b|"
+    r"^(?:(?:so|and|but|okay|ok|well|yeah)[,.]?\s+)*do (give|call|ring|let|come|take|try|keep|book|contact|get in touch)\b|"
     # "we'd like to see you in six weeks", "feel free to contact us", "i wouldn't take that"
     r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|five|six|\d+)\b|"
+    # "we'd like to see you use the spray twice a day": the listener's action, not a visit
+    r"\b(i'd like|i would like|i want|we'd like|we want) to see you (take|taking|try|use|do|get|keep|start|stop|cut|lose|"
+    r"eat|drink|exercise|walk|book|make)\b|"
     r"\bfeel free to (reach out|call|contact|ring|get in touch|come back|email|message)\b|"
     r"\bi (wouldn't|would not) (take|use|eat|drink|lift|drive|go|stop|start)\b|"
     # "i'd advise you taking some time off", "we recommend getting the jab yearly"
@@ -333,10 +344,13 @@ I_WOULD = re.compile(
     r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|"
     # "i would just avoid dairy", "i would take ibuprofen regularly" (not "i would take a look")
     r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
+    r"try (to|and) (rest|keep|avoid|stay|cut|get|drink|eat|arrange|book|see)|use (a|an|some|the|this|that|[0-9])|"
     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
     r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
-    r"\b(it's|it is) (definitely |really |probably )?worth (using|taking|keeping|getting|booking|calling|ringing|seeing)\b|"
-    r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?[a-z]+ing\b|"
+    r"\b(it's|it is|it might be|it may be|it'd be|it would be) (definitely |really |probably |well )?worth (using|taking|keeping|getting|"
+    r"booking|calling|ringing|seeing)\b|"
+    r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?(you )?(definitely |just |probably |really )?([a-z]+ing|"
+    + ACT + r")\b|"
     r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"
     r"\b(it's|it is|it would be|it'd be) (a good idea|best|worth|sensible|wise)( for you)? (to|that you|if you)( just)? "
     r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b")

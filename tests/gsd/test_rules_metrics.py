@@ -230,6 +230,31 @@ LOOK_ALIKES_V4 = [
     ("let's avoid the ibuprofen for now", "INSTRUCTION"),
     ("you just apply it before meals", "INSTRUCTION"),
     ("you can actually ring them on the number in the letter", "INSTRUCTION"),
+    # v17: dev13 (150 drawn like dev7, 150 of v16's NEITHER answers with directive-looking keywords);
+    # "how about when you ...?" in an exam stays a symptom question (the labellers split about evenly)
+    ("and how about when you lift your heel off the floor?", "NEITHER"),
+    ("i'd really like to see you use your inhaler every morning", "INSTRUCTION"),
+    ("i'd like to see your results first", "NEITHER"),
+    ("i would try to rest the ankle for a few days", "INSTRUCTION"),
+    ("i would use a stronger cream if it flares", "INSTRUCTION"),
+    ("and also you could get some antihistamines from the chemist", "INSTRUCTION"),
+    ("you could get a rash from it", "NEITHER"),
+    ("additionally, let's cut down on the caffeine", "INSTRUCTION"),
+    ("well then do what feels comfortable", "INSTRUCTION"),
+    ("i'll do my best to get you seen", "NEITHER"),
+    ("so, do give us a ring if the rash spreads", "INSTRUCTION"),
+    ("do you give him the drops at night?", "NEITHER"),
+    ("why don't you cut back to one coffee a day", "INSTRUCTION"),
+    ("why don't you tell me what happened", "NEITHER"),
+    ("one tablet at night", "INSTRUCTION"),
+    ("two tablets were left in the packet", "NEITHER"),
+    ("it might be worth keeping a food diary", "INSTRUCTION"),
+    ("what i would suggest is, keep the knee raised", "INSTRUCTION"),
+    ("maybe you could, leave the window open at night", "INSTRUCTION"),
+    ("yeah, does that sound ok?", "CONSENT"),
+    ("does that sound good, mary?", "CONSENT"),
+    ("you can either use ice or heat on it", "INSTRUCTION"),
+    ("i would try and book the scan before you travel", "INSTRUCTION"),
 ]
 
 
