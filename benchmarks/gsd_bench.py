@@ -9,7 +9,9 @@
    half (only ever scored) and ``all``.
 2. Runs ``medgest gsd eval`` once per backend and split, each in its own process (so
    ``peak_rss_mb`` is that backend's), one sentence at a time as the service does.
-3. Prints a table and writes every result to --out.
+3. Prints a table (with a 95 % bootstrap interval of weighted and macro F1 over the split's
+   sentences: the splits hold a few hundred, so a sentence or two moves them) and writes every
+   result to --out.
 Targets (issue 4, this machine): embedded weighted F1 >= 0.95, macro F1 >= 0.90, zero
 UNKNOWN, p50 <= 10 ms per sentence, <= 400 MB peak RSS. The paper's best (qwen3:8b on an
 RTX 4090): accuracy 0.90, weighted precision 0.93, weighted F1 0.91 at 7.2 GB GPU memory.
@@ -61,9 +63,11 @@ def main() -> int:
     results["machine"]["loadavg_after"] = os.getloadavg()
     print(f"load average before/after: {results['machine']['loadavg_before'][0]:.2f} / "
           f"{results['machine']['loadavg_after'][0]:.2f} on {os.cpu_count()} cores (latency rises with other load)")
-    print(f"{'backend':10s} {'split':5s} " + " ".join(f"{k:>18s}" for k in KEYS))
+    print(f"{'backend':10s} {'split':5s} " + " ".join(f"{k:>18s}" for k in KEYS)
+          + f" {'weighted_f1 95% CI':>18s} {'macro_f1 95% CI':>18s}")
     for r in results["runs"]:
         cells = [f"{r[k]:18.3f}" if isinstance(r[k], float) else f"{r[k]:18d}" for k in KEYS]
+        cells += [f"{'%.3f-%.3f' % tuple(r['ci95'][k]):>18s}" for k in ("weighted_f1", "macro_f1")]
         print(f"{r['backend']:10s} {r['split']:5s} " + " ".join(cells))
     Path(args.out).write_text(json.dumps(results, indent=2))
     print(f"wrote {args.out}")

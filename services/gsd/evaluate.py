@@ -55,6 +55,32 @@ def metrics(gold: list[str], pred: list[str]) -> dict:
     }
 
 
+def bootstrap_ci(gold: list[str], pred: list[str], resamples: int = 2000, seed: int = 0,
+                 level: float = 0.95) -> dict[str, list[float]]:
+    """Percentile bootstrap interval of weighted and macro F1 over sentences: how far the
+    scores of a few hundred sentences can move by the luck of the draw (a split with 4
+    CONSENT moves macro F1 by ~0.1 per sentence). Deterministic for a given seed."""
+    if len(gold) != len(pred) or not gold:
+        raise ValueError("need as many predictions as gold labels, at least one")
+    k = len(LABELS)
+    g = np.array([LABELS.index(x) for x in gold])
+    p = np.array([LABELS.index(x) if x in LABELS else k for x in pred])  # k: UNKNOWN, never right
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, len(g), size=(resamples, len(g)))
+    gi, pi = g[idx], p[idx]
+    support = np.stack([(gi == c).sum(1) for c in range(k)], 1).astype(float)
+    predicted = np.stack([(pi == c).sum(1) for c in range(k)], 1).astype(float)
+    tp = np.stack([((gi == c) & (pi == c)).sum(1) for c in range(k)], 1).astype(float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f1 = np.where(support + predicted > 0, 2 * tp / (support + predicted), 0.0)
+    weighted = (f1 * support).sum(1) / len(g)
+    present = support > 0
+    macro = (f1 * present).sum(1) / present.sum(1)
+    lo, hi = (1 - level) / 2 * 100, (1 + level) / 2 * 100
+    return {name: [float(np.percentile(v, lo)), float(np.percentile(v, hi))]
+            for name, v in (("weighted_f1", weighted), ("macro_f1", macro))}
+
+
 def run_eval(backend: Backend, rows: list[tuple[str, str]], progress: bool = True) -> tuple[dict, list[dict]]:
     """Classify every row one at a time (as the service does); metrics + per-row records."""
     from tqdm import tqdm
@@ -77,6 +103,7 @@ def run_eval(backend: Backend, rows: list[tuple[str, str]], progress: bool = Tru
         "latency_ms_p95": float(np.percentile(lat, 95)),
         "peak_rss_mb": peak_rss_mb(),
         "decided_by": {b: sum(r["backend"] == b for r in records) for b in sorted({r["backend"] for r in records})},
+        "ci95": bootstrap_ci([g for _, g in rows], preds),
     })
     return out, records
 

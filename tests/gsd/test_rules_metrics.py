@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from services.gsd import rules
-from services.gsd.evaluate import metrics
+from services.gsd.evaluate import bootstrap_ci, metrics
 from services.gsd.tsv import TsvError, read_labelled
 
 GUIDELINE_EXAMPLES = [
@@ -291,6 +291,22 @@ def test_metrics_by_hand():
     assert m["macro_f1"] == pytest.approx(sum(f1s) / 3)
     assert m["weighted_f1"] == pytest.approx((2 * f1s[0] + f1s[1] + 3 * f1s[2]) / 6)
     assert m["weighted_recall"] == pytest.approx(m["accuracy"])
+
+
+def test_bootstrap_interval_holds_the_score_and_narrows_with_more_sentences():
+    gold = ["NEITHER"] * 40 + ["INSTRUCTION"] * 8 + ["CONSENT"] * 2
+    pred = ["NEITHER"] * 38 + ["INSTRUCTION"] * 2 + ["INSTRUCTION"] * 6 + ["NEITHER"] * 2 + ["CONSENT", "NEITHER"]
+    m = metrics(gold, pred)
+    ci = bootstrap_ci(gold, pred)
+    for k in ("weighted_f1", "macro_f1"):
+        lo, hi = ci[k]
+        assert lo <= m[k] <= hi and hi - lo > 0.02
+    assert bootstrap_ci(gold, pred) == ci  # deterministic
+    big = bootstrap_ci(gold * 10, pred * 10)
+    assert big["macro_f1"][1] - big["macro_f1"][0] < (ci["macro_f1"][1] - ci["macro_f1"][0]) / 2
+    assert bootstrap_ci(gold, gold) == {"weighted_f1": [1.0, 1.0], "macro_f1": [1.0, 1.0]}
+    # an off-label answer is never right
+    assert bootstrap_ci(["NEITHER"] * 5, ["UNKNOWN"] * 5)["weighted_f1"] == [0.0, 0.0]
 
 
 def test_tsv_errors_name_the_file_and_row(tmp_path):
