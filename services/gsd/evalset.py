@@ -32,9 +32,12 @@ class EvalSetError(ValueError):
 #: 165 of its INSTRUCTION and 15 of its CONSENT answers), labelled blind; dev10: 300 drawn after v13 by keywords only
 #: (90 permission-looking, 210 directive-looking), labelled blind; dev11: 300 drawn after v14 (150 like dev7, 150 by
 #: directive-looking keywords), labelled blind; dev12: 300 drawn after v15 by directive-looking keywords, labelled blind;
-#: dev13: 300 drawn after v16 (150 like dev7, 150 of its NEITHER answers with directive-looking keywords), labelled blind
+#: dev13: 300 drawn after v16 (150 like dev7, 150 of its NEITHER answers with directive-looking keywords), labelled blind;
+#: test3: 500 drawn after v17 uniformly from the sentences of 4-40 words that no other split or pair holds, labelled
+#: blind, held out: only ever scored. The earlier splits drew most directions, so it is nearly all NEITHER: a check of
+#: false alarms on everyday consultation speech, not a sample at the corpora's balance
 PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11",
-         "dev12", "dev13")
+         "dev12", "dev13", "test3")
 SPLITS = PARTS + ("all",)
 
 
