@@ -204,7 +204,8 @@ RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"( to do| you can do| you should do)?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
-                        r")(\w+ )?" + ACT)
+                        # "i would advise you to see a gp": seeing someone is the listener's act here
+                        r")(\w+ )?(?:" + ACT + r"|see (a|an|the|your|someone|somebody|them|him|her|us|me)\b)")
 HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?![^?]*\?)[^?]*\bfor me\b|"
                       r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
@@ -383,3 +384,11 @@ ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can
                       r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"
                       r"try to remember|run (me )?through|repeat (that|it)|say (that|it) again|read me (what|the))\b|\bwould you say\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
                       r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
+# soft advice in the middle of a turn: "and then for the pain you could also take ibuprofen", "then you can maybe
+# try and cut down" (not "if you can take it", "what you can use", "so you can see", "options you can try",
+# "medications you could take", "you know you can call me": a choice named or recalled)
+SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that )(?<!what )(?<!where )(?<!how )(?<!which )"
+                  r"(?<!options )(?<!things )(?<!something )(?<!anything )(?<!medications )(?<!medicines )(?<!know )(?<!like )"
+                  r"\byou (could|can|might|may) (also |just |always |maybe |even |still |probably |definitely |certainly )*"
+                  r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|"
+                  r"contact|elevate|ice|bring)\b(?! (a|an|the) (look|listen)\b)")

@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v17"
+MODEL_ID = "gsd-rules-v18"
 
 _FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
@@ -42,7 +42,7 @@ FEATURE_NAMES = ("imperative", "dont", "polite", "want_you", "if_you_could", "mi
                  "short", "ask_ok_end", "okay_end", "exam_plan", "how_can", "recommend", "have_you", "cond_imp",
                  "you_can", "go_ahead", "ellipsis", "ask_perm", "tail_ok2", "fp_plan", "grant2", "reported",
                  "device2", "ability", "youre_going", "safety_net", "i_would", "real_question",
-                 "open_question", "dose")
+                 "open_question", "dose", "soft")
 _PATTERNS = (P.IMPERATIVE, P.DONT, P.POLITE, P.WANT_YOU, P.IF_YOU_COULD, P.MIND_ING, P.SHOULD, P.MEDICATION, P.LETS,
              P.MAY_I, P.OK_IF, P.MIND_IF, P.HAPPY, P.PERMISSION, P.TAIL_OK, P.GRANT, P.PLAN, P.AUX_Q, P.WHEN_YOU, P.INFO,
              P.DEVICE, P.UNDERSTAND, P.THIRD)
@@ -51,7 +51,7 @@ _EXTRA = (("ask_ok_end", P.ASK_OK_END), ("okay_end", P.OKAY_END), ("exam_plan", 
           ("go_ahead", P.GO_AHEAD), ("ellipsis", P.ELLIPSIS), ("ask_perm", P.ASK_PERM), ("tail_ok2", P.TAIL_OK2),
           ("fp_plan", P.FP_PLAN), ("grant2", P.GRANT2), ("reported", P.REPORTED), ("device2", P.DEVICE2),
           ("ability", P.ABILITY), ("youre_going", P.YOURE_GOING), ("safety_net", P.SAFETY_NET), ("i_would", P.I_WOULD),
-          ("dose", P.DOSE))
+          ("dose", P.DOSE), ("soft", P.SOFT))
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can|breathe|"
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back and see|make sure (?:you|to)\b(?!'re| are))\b)")
@@ -112,6 +112,7 @@ def decide(m: dict[str, bool]) -> tuple[str, float]:
                or (m["ask_perm"] and not m["info"]))
     strong = (m["want_you"] or m["if_you_could"] or m["mind_ing"] or (m["should"] and not m["real_question"]) or m["recommend"]
               or m["have_you"] or m["cond_imp"] or m["go_ahead"] or m["youre_going"] or m["i_would"] or m["dose"]
+              or (m["soft"] and not m["open_question"])
               or (m["polite"] and not (m["how_can"] or m["ability"])))
     weak = ((m["imperative"] or m["dont"] or m["medication"] or m["lets_you"] or m["you_can"] or m["ellipsis"]
              or m["safety_net"]) and not m["ability"])

@@ -255,6 +255,15 @@ LOOK_ALIKES_V4 = [
     ("does that sound good, mary?", "CONSENT"),
     ("you can either use ice or heat on it", "INSTRUCTION"),
     ("i would try and book the scan before you travel", "INSTRUCTION"),
+    # v18: soft advice in the middle of a turn
+    ("and for the aches you could also take some paracetamol", "INSTRUCTION"),
+    ("then you can maybe try and cut back on the sugar", "INSTRUCTION"),
+    ("next time maybe you can bring the tablets with you", "INSTRUCTION"),
+    ("there are a few options you can try", "NEITHER"),
+    ("these are medicines you could take later on", "NEITHER"),
+    ("do you think you can still lift the shopping ok?", "NEITHER"),
+    ("i would recommend that you see a physio", "INSTRUCTION"),
+    ("we'd recommend you see if it settles", "NEITHER"),
 ]
 
 
