@@ -33,7 +33,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly)[,.!]?\s+)*")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -93,7 +93,7 @@ POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which
                     r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)" + _NOT_INFO)
-WANT_YOU = re.compile(r"\b(i'd (still |really )?like|i would (still |really )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
+WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |really |also )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
                        r"i'm gonna get|i'm gonna just get|i'm going to just get|i'll just get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i really need|i just need|"
@@ -120,7 +120,9 @@ STATIVE = (r"(?!(?:just|also|really|definitely|actually|still|be|feel|know|expec
             r"bloods?|letter|report|scan|information|info|details|number)|worry|hear|find|think|understand|remember that|realise|realize|"
             r"tell|talk(?! to (?!me\b))|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your|those|these|some|any) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
-YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|(take|use|apply|put|start|"
+YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|"
+                         # an exam step: "you're going to tap just below your thumb"
+                         r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn) |(take|use|apply|put|start|"
                          r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
@@ -242,7 +244,7 @@ DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|al
                      r"show me (the|his|her|their) ([\w-]+ )?(last|latest|previous|recent|most recent|chart|notes?|results?|scans?|"
                      r"x-rays?|xrays?|labs?|images?|file|records?|letter|reports?|ecg|mri|ct|bloods?|films?|imaging)\b)")
 UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
-                         r"any questions|does that sound(?! (like )?(ok|okay|alright|all right|fine|good|a good plan)\b)|have you got that|you with me|are you following|"
+                         r"any questions|(?<!how )does that sound(?! (like )?(ok|okay|alright|all right|fine|good|a good plan)\b)|have you got that|you with me|are you following|"
                          r"do you follow|that make sense)")
 THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|"
                     r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b")
@@ -292,7 +294,7 @@ ASK_PERM = re.compile(
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
-                       r"if you agree|if that works for you|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
+                       r"if you agree|if that works for you|if you('re| are) open to (that|it|this|the idea|trying)|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?"
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
@@ -300,7 +302,8 @@ TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah|yes)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|"
                        r"good|a good plan)( with you| to you| for you)?(,? [a-z]+)?\W*$|"
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*(that )?sounds?( like)? (ok|okay|alright|all right|fine|good|"
-                       r"a good plan|a plan)( with you| to you| for you)?\?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
+                       r"a good plan|a plan)( with you| to you| for you)?\?\W*$|"
+                       r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah)[,.]?\s+)*how does (that|this) sound( to you)?\?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
 SAFETY_NET = re.compile(r"(?<!need to )(?<!have to )(?<!going to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
@@ -385,7 +388,7 @@ ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can
                       r"try to remember|run (me )?through|repeat (that|it)|say (that|it) again|read me (what|the))\b|\bwould you say\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
                       r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
 # soft advice in the middle of a turn: "and then for the pain you could also take ibuprofen", "then you can maybe
-# try and cut down" (not "if you can take it", "what you can use", "so you can see", "options you can try",
+# try to cut back" (not "if you can take it", "what you can use", "so you can see", "options you can try",
 # "medications you could take", "you know you can call me": a choice named or recalled)
 SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that )(?<!what )(?<!where )(?<!how )(?<!which )"
                   r"(?<!options )(?<!things )(?<!something )(?<!anything )(?<!medications )(?<!medicines )(?<!know )(?<!like )"

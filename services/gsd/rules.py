@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v18"
+MODEL_ID = "gsd-rules-v19"
 
 _FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]

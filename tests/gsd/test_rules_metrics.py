@@ -264,6 +264,14 @@ LOOK_ALIKES_V4 = [
     ("do you think you can still lift the shopping ok?", "NEITHER"),
     ("i would recommend that you see a physio", "INSTRUCTION"),
     ("we'd recommend you see if it settles", "NEITHER"),
+    # v19: dev14 (v18's NEITHER answers with directive- or permission-looking keywords)
+    ("if you're open to it, we could try a lower dose", "CONSENT"),
+    ("how does that sound?", "CONSENT"),
+    ("how does the pain feel now?", "NEITHER"),
+    ("i'd also like you to keep a food diary", "INSTRUCTION"),
+    ("you're going to press just above your knee", "INSTRUCTION"),
+    ("you're going to feel a sharp scratch", "NEITHER"),
+    ("certainly keep taking the inhaler", "INSTRUCTION"),
 ]
 
 
