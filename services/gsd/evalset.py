@@ -36,9 +36,11 @@ class EvalSetError(ValueError):
 #: test3: 500 drawn after v17 uniformly from the sentences of 4-40 words that no other split or pair holds, labelled
 #: blind, held out: only ever scored. The earlier splits drew most directions, so it is nearly all NEITHER: a check of
 #: false alarms on everyday consultation speech, not a sample at the corpora's balance; dev14: 300 drawn after v18
-#: from its NEITHER answers (200 with directive-looking, 100 with permission-looking keywords), labelled blind
+#: from its NEITHER answers (200 with directive-looking, 100 with permission-looking keywords), labelled blind;
+#: dev15: all 272 sentences that rules v19 called INSTRUCTION and no other split or pair held (it called none CONSENT),
+#: labelled blind: a census of its remaining positive answers, to check their precision
 PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11",
-         "dev12", "dev13", "test3", "dev14")
+         "dev12", "dev13", "test3", "dev14", "dev15")
 SPLITS = PARTS + ("all",)
 
 
