@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v19"
+MODEL_ID = "gsd-rules-v20"
 
 _FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
@@ -56,6 +56,10 @@ _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back and see|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
+#: a turn that opens with the clinician's own plan ("we'll ...", "i'm going to ...")
+_OWN_PLAN = re.compile(r"^(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
+                       r"i'm gonna|we're going to|we're gonna)\b")
+_AND = re.compile(r"^(and|and then|and also|then)\b(?!,? just\b)(?!.*\bme\b)")  # "..., and then come back to see me": the listener
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "device2"}
 #: a question proper inverts its subject ("do you", "is it", "have there been", "what")
 _INVERSION = re.compile(r"\b((do|does|did|are|is|was|were|have|has|had|can|could|will|would)(n't| not)? (you|he|she|they|it|we|"
@@ -74,9 +78,12 @@ def matches(text: str) -> dict[str, bool]:
     t = normalise(text)
     clauses = _clauses(t) or [t]
     out: dict[str, bool] = {}
+    # "we will run the bloods, and also check your iron": a verb after "and" shares the plan's subject
+    own = bool(_OWN_PLAN.match(clauses[0]))
     for i, pat in enumerate(_PATTERNS):
         if i in _CLAUSE_PATS:
-            out[FEATURE_NAMES[i]] = any(pat.search(c) for c in clauses)
+            out[FEATURE_NAMES[i]] = any(pat.search(c) for k, c in enumerate(clauses)
+                                        if not (i == 0 and k and own and _AND.match(c)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
     out["question_mark"] = "?" in t

@@ -272,6 +272,15 @@ LOOK_ALIKES_V4 = [
     ("you're going to press just above your knee", "INSTRUCTION"),
     ("you're going to feel a sharp scratch", "NEITHER"),
     ("certainly keep taking the inhaler", "INSTRUCTION"),
+    # v20: dev15 (every remaining sentence v19 called INSTRUCTION): its false alarms
+    ("don't.", "NEITHER"),
+    ("never, okay.", "NEITHER"),
+    ("please insert the discharge paragraph here", "NEITHER"),
+    ("and copy and paste the usual advice", "NEITHER"),
+    ("just give me a quick second", "NEITHER"),
+    ("we'll take some bloods, and also check your thyroid", "NEITHER"),
+    ("i'll write the prescription, and just take one at night", "INSTRUCTION"),
+    ("so we'll book the scan, and then come back to see me after it", "INSTRUCTION"),
 ]
 
 
