@@ -83,7 +83,7 @@ def matches(text: str) -> dict[str, bool]:
     for i, pat in enumerate(_PATTERNS):
         if i in _CLAUSE_PATS:
             out[FEATURE_NAMES[i]] = any(pat.search(c) for k, c in enumerate(clauses)
-                                        if not (i == 0 and k and own and _AND.match(c)))
+                                        if not (pat is P.IMPERATIVE and k and own and _AND.match(c)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
     out["question_mark"] = "?" in t
