@@ -143,7 +143,7 @@ GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
 MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
-                         r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|every \w+ hours|"
+                         r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|(once|twice|three times|four times) daily|every \w+ hours|"
                          r"with food|before bed|at night|in the morning|before (meals|intercourse|sex|exercise)|after (meals|eating))\b")
 # a dose said on its own: "two tablets in the morning", "one puff twice a day"
 DOSE = re.compile(r"^(?:(?:so|and|then|okay|ok|just|yeah)[,.]?\s+)*(one|two|three|four|half a|a|\d+) (tablets?|pills?|capsules?|puffs?|"
@@ -155,7 +155,9 @@ LETS = re.compile(LEAD + r"let's (have you|get you\b(?! (checked|set up|seen|boo
                    r"(all |just |now )*(take (a|another|one more) (deep |big |nice |slow )*breath|breathe|sit (up|forward|back)|avoid|"
                    r"cut (down|back) on|stay away from|"
                    r"stand( up)?|lie (down|back|flat)|roll (over|onto)|bend|walk|relax|raise|lift|turn (your|over|onto)|"
-                   r"move your|try (that|it) again|do (that|it) again|have a (go|try) (at|with)))")
+                   r"move your|try (that|it) again|do (that|it) again|have a (go|try) (at|with))|"
+                   # "let's try and keep yourself hydrated": "yourself" makes it the listener's act
+                   r"(?=.*\byourself\b))")
 
 MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| please| now| also| then|,)* "
                     r"(have a (quick |little |closer )?(look|listen|feel|peek)|take a (quick |little |closer )?(look|"

@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v20"
+MODEL_ID = "gsd-rules-v21"
 
 _FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
@@ -60,7 +60,7 @@ _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
 _OWN_PLAN = re.compile(r"^(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
                        r"i'm gonna|we're going to|we're gonna)\b")
 _AND = re.compile(r"^(and|and then|and also|then)\b(?!,? just\b)(?!.*\bme\b)")  # "..., and then come back to see me": the listener
-_CLAUSE_EXTRA = {"you_can", "ellipsis", "device2"}
+_CLAUSE_EXTRA = {"you_can", "ellipsis", "device2", "dose"}
 #: a question proper inverts its subject ("do you", "is it", "have there been", "what")
 _INVERSION = re.compile(r"\b((do|does|did|are|is|was|were|have|has|had|can|could|will|would)(n't| not)? (you|he|she|they|it|we|"
                         r"i|there|these|those|this|that|the|your|his|her|any)|what|when|where|which|how|why|who)\b")

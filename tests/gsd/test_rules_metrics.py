@@ -281,6 +281,12 @@ LOOK_ALIKES_V4 = [
     ("we'll take some bloods, and also check your thyroid", "NEITHER"),
     ("i'll write the prescription, and just take one at night", "INSTRUCTION"),
     ("so we'll book the scan, and then come back to see me after it", "INSTRUCTION"),
+    # v21: dev16 (v20's NEITHER answers nearest the directions it still misses)
+    ("so once you pick it up, just one tablet twice a day", "INSTRUCTION"),
+    ("you take it once daily with breakfast", "INSTRUCTION"),
+    ("the nurse will give it twice daily on the ward", "NEITHER"),
+    ("let's try and get yourself moving a bit more", "INSTRUCTION"),
+    ("let's try and get the bloods done", "NEITHER"),
 ]
 
 
