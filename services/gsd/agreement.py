@@ -59,14 +59,16 @@ def _score(name: str, gold: dict[Key, str], other: dict[Key, str]) -> dict:
 def compare(refs: dict[Key, str], labellers: dict[str, dict[Key, str]],
             system: dict[Key, str] | None = None) -> list[dict]:
     """Every labeller against the references and against every other labeller (the first
-    named is gold), and, given the classifier's labels, the classifier against each of them
-    and against the sentences where all labellers and the references agree."""
+    named is gold; each pair on the sentences both labelled), and, given the classifier's
+    labels, the classifier against each of them and against the sentences where the
+    references and every labeller who labelled them agree."""
     out = [_score(f"{who} vs reference", refs, lab) for who, lab in sorted(labellers.items())]
     out += [_score(f"{b} vs {a}", labellers[a], labellers[b]) for a, b in combinations(sorted(labellers), 2)]
     if system is not None:
         out.append(_score("system vs reference", refs, system))
         out += [_score(f"system vs {who}", lab, system) for who, lab in sorted(labellers.items())]
-        unanimous = {k: v for k, v in refs.items() if all(lab.get(k) == v for lab in labellers.values())}
+        # a labeller who only broke ties (labelled where the others split) counts where it labelled
+        unanimous = {k: v for k, v in refs.items() if all(lab[k] == v for lab in labellers.values() if k in lab)}
         if unanimous:
             out.append(_score("system vs unanimous", unanimous, system))
     return out

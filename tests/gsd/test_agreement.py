@@ -66,14 +66,24 @@ def test_compare_without_the_system_scores_labellers_only():
         compare(refs, {"A": {("f", "2"): "NEITHER"}})
 
 
-def test_the_committed_relabellings_cover_whole_held_out_splits_twice():
+def test_a_tie_breaker_counts_only_where_it_labelled():
+    k = [("f", str(i)) for i in range(3)]
+    refs = dict(zip(k, ["NEITHER", "NEITHER", "INSTRUCTION"]))
+    a = {k[0]: "NEITHER", k[1]: "INSTRUCTION", k[2]: "INSTRUCTION"}
+    b = {k[1]: "INSTRUCTION"}                                  # labelled only where A and the reference split
+    rows = {r["pair"]: r for r in compare(refs, {"A": a, "B": b}, dict(refs))}
+    assert rows["B vs A"]["n"] == 1 and rows["B vs A"]["disagree"] == 0
+    assert rows["system vs unanimous"]["n"] == 2                # k[1] is not unanimous, k[0] and k[2] are
+
+
+def test_the_committed_relabellings_cover_the_held_out_splits_twice():
     sets = read_agreement(AGREEMENT)
     refs = {(f, i): split for split in ("test", "test2") for f, i, _ in read_refs(split=split)}
     everything = {(f, i) for f, i, _ in read_refs()}
+    assert {"test", "test2"} <= sets.keys()
     for name, labellers in sets.items():
-        assert len(labellers) >= 2, name
-        keys = [set(lab) for lab in labellers.values()]
-        assert all(k == keys[0] for k in keys), f"{name}: every labeller labels the same sentences"
-        assert keys[0] <= everything, f"{name}: every sentence is an eval reference"
-        if name in ("test", "test2"):
-            assert keys[0] == {k for k, s in refs.items() if s == name}, f"{name}: the whole split"
+        assert all(set(lab) <= everything for lab in labellers.values()), f"{name}: every sentence is an eval reference"
+    for name in ("test", "test2"):
+        assert len(sets[name]) >= 2
+        for lab in sets[name].values():
+            assert set(lab) == {k for k, s in refs.items() if s == name}, f"{name}: the whole split"
