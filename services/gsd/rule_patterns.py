@@ -34,6 +34,9 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
          r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly)[,.!]?\s+)*")
+# a bare "go ahead" / "sorry, go ahead" from a clinician hands the patient the turn; "yes, go ahead" grants
+_BARE_GO = (r"(?!(?:(?:ok(?:ay)?|alright|all right|so|and|sorry|right|now|well|oh|then|please)[,.!]?\s+)*(?:you can )?"
+            r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
 IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -45,7 +48,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?!(?<=rest) of\b)(?!(?<=come) and go\b)(?!(?<=try) not to (worry|panic|stress)\b)(?!(?<=step) in the right direction\b)"
                          r"(?!(?<=look) at (your|his|her|the) (vital|vitals|labs?|results?|x-?rays?|scans?|bloods?|chart|notes|records?|images?|"
                          r"echo|ecg|mri|ct)\b)(?!(?<=ring) finger\b)(?!(?<=keep|bear) in mind\b)(?!(?<=repeat) that\b)"
-                         r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) ahead( go ahead)?\W*$)(?!(?<=go) from there\b)"
+                         r"(?!(?<=change) in\b)(?!(?<=head) and\b)(?!(?<=go) (right )?ahead( go ahead)?(\W+(sorry|then|please))*\W*$)(?!(?<=go) from there\b)"
                          r"(?!(?<=go) ahead and (just )?(do|have|take) (a|an|the|my) (quick |brief |full |physical |little )*(exam|"
                          r"examination|physical|look|listen|feel|assessment|check)\b)"
                          # "massage and scar gel will help": a remedy named, not a direction
@@ -70,12 +73,16 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
                          r"|see if you can (" + ACT + r"|feel|see|hear|reach)\b"
+                         r"|let (me|us) know (if|when|whether|as soon as)\b(?! (i|we) (can|could|should)\b)(?! you('ve| have) (ever|been|had|experienced|noticed|felt)\b)"
+                         r"(?! you (need|want) (a|to take a) (break|rest|moment|minute|second|breather)\b)"
                          r"|(tell me|let me know) (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i)( [\w']+){0,2} (can |start to )?(feel|"
                          r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
                          r"sounds|touch\w*)\b)")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
 ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?:(the|your|on the|with the|same (thing )?(on|with) "
-                       r"(the|this|your)) (other|left|right|opposite) (side|hand|arm|leg|foot|eye|ear|knee|way|one)|"
+                       r"(the|this|your)) (other|opposite) (side|hand|arm|leg|foot|eye|ear|knee|way|one)|"
+                       # "now the right leg" moves the exam on; "the right knee, yeah." alone names where it hurts
+                       r"(?:(?<=now )|(?<=then ))(the|your|on the|with the|on your) (left|right) (side|hand|arm|leg|foot|eye|ear|knee|one)|"
                        r"once more|one more( time)?|(and )?again( with [a-z ]+)?|in through your (nose|mouth)[a-z ]*|"
                        r"(and )?(in|out)(,? and (in|out))*|other side|same (thing|again|movement|exercise|one)( on| with)?"
                        r"( this| that| the other| your (left|right|other))? ?(side|arm|leg|hand|foot|one)?|"
@@ -86,7 +93,7 @@ ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?!\W*((ok|okay|alright)\W*)?$)"  # "never, okay." answers; it directs nothing
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic|(need|have) to worry|recall|remember|know|think|like|believe|care|understand|"
-                   r"be (worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
+                   r"be (too |so |overly |unduly )?(worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
                    r"(?!(?<=never) (had|been|was|were|did|got|noticed|seen|heard|felt|experienced|ever|that's|i|it's|really|before)\b)")
 # "so could you start by telling us about the headaches?" asks for information
 _NOT_INFO = r"(?!(?<=start) (by|with|off by) (telling|explaining|describing|talking|saying|letting|giving|going through)\b)"
@@ -103,6 +110,9 @@ WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |reall
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware|be (honest|truthful|open))\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
                        r"|\bi (don't|do not) want you (to )?(" + ACT[1:-1] + r"|[a-z]+ing)\b"
+                       # "i'd rather you stay off it", "i do want you resting it"
+                       r"|\bi('d| would) rather you( just)? (" + ACT[1:-1] + r"|see|go)\b|\bi( really| do| just)? want you (walking|resting|using|taking|"
+                       r"doing|wearing|keeping|drinking|eating|moving|exercising|stretching|icing|elevating)\b"
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat (i|we)('d| would) (have|get) you (to )?do is\b|\bwhat you"
                        r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
                        r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
@@ -133,13 +143,14 @@ SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!whe
                      + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
-YOU_CAN = re.compile(LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |always |then |go ahead and |keep on |carry on |continue )?"
+YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |then |go ahead and |keep on |carry on |continue )?"
                       r"(?=carry on|up (the|your) dose)|you could,? (also |just |always |either )*(?=(take|try|use|apply|keep (using|taking)|get|put|buy|pick up|leave|book|call|ring|contact|go)\b)|"
-                      r"you can (just |also |always |certainly |definitely |still |actually |then |either |go ahead and |keep on |carry on |continue )?)(carry on|up|"
+                      r"you can (just |also |certainly |definitely |still |actually |then |either |go ahead and |keep on |carry on |continue )?)(carry on|up|"
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
+                       r"(?<!'ll just )(?<!gonna just )(?<!wanna just )(?<!to just )(?<!i just )(?<!we just )(?<!let's just )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
 MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
@@ -151,7 +162,7 @@ DOSE = re.compile(r"^(?:(?:so|and|then|okay|ok|just|yeah)[,.]?\s+)*(one|two|thre
                   r"four times|every|a day|daily|before|after|with food)\b")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
 # test it is the clinician's plan ("let's take a look at your labs")
-LETS = re.compile(LEAD + r"let's (have you|get you\b(?! (checked|set up|seen|booked|sorted|referred|started|on|some|an?|the)\b)|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
+LETS = re.compile(LEAD + r"(?:but,? )?let's (have you|get you\b(?! (checked|set up|seen|booked|sorted|referred|started|on|some|an?|the)\b)|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
                    r"(all |just |now )*(take (a|another|one more) (deep |big |nice |slow )*breath|breathe|sit (up|forward|back)|avoid|"
                    r"cut (down|back) on|stay away from|"
                    r"stand( up)?|lie (down|back|flat)|roll (over|onto)|bend|walk|relax|raise|lift|turn (your|over|onto)|"
@@ -159,7 +170,7 @@ LETS = re.compile(LEAD + r"let's (have you|get you\b(?! (checked|set up|seen|boo
                    # "let's try and keep yourself hydrated": "yourself" makes it the listener's act
                    r"(?=.*\byourself\b))")
 
-MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| please| now| also| then|,)* "
+MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| please| now| also| then| [a-z]+ly(?=,)|,)* "
                     r"(have a (quick |little |closer )?(look|listen|feel|peek)|take a (quick |little |closer )?(look|"
                     r"listen|feel|peek)|examine|feel|listen|look (at|in|inside|into)|press|touch|take (your|some|a) "
                     r"(blood|temperature|pulse|swab|sample|photo|picture)|do (a|an|the|some) (quick |brief )?(exam|"
@@ -188,18 +199,22 @@ PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )
 TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would be) (ok|okay|alright|all right|"
                       r"fine|good)|if you('re| are)? (ok|okay|happy|comfortable|alright|fine) with (that|it|this)|"
                       r"if you don't mind|if that suits you|if you'll let me|with your permission)\W*$")
-GRANT = re.compile(r"^(?!no\b)" + LEAD + r"(go ahead|go right ahead|please do(?=(,? (yeah|yes|thanks|thank you))?\W*$)|by all means|you may(?=\W*$)|yes you can|"
+GRANT = re.compile(r"^(?!no\b)" + _BARE_GO + LEAD + r"(go ahead|go right ahead|by all means|you may(?=\W*$)|yes you can|"
                     r"of course you can|course you can|that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)"
                     r"(?!,? (and )?(just )?" + ACT + r"\b)")
 ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
                          r"fine|good)( with you| for you| by you| to you)?( \w+)?( before (i|we) (begin|start|carry on|go "
                          r"ahead|do (it|this|that)))?\W*$")
-OKAY_END = re.compile(r", (ok|okay|alright|all right)\?$")
+# "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
+OKAY_END = re.compile(r"(,? (ok|okay|alright|all right) ?\?|, (ok|okay|alright|all right)\.?)$")
 EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
                         r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
                         r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
                         r"do a (quick )?"
-                        r"(exam|physical|examination))\b")
+                        r"(exam|physical|examination))\b"
+                        # "i'll just have a look over your blood results, okay?" reviews results: nothing is done to the patient
+                        r"(?! (at|over|through) (some of |all of |a few of )?(your|the|these|those|his|her) (vital|vitals|labs?|results?|"
+                        r"x-?rays?|scans?|bloods?|blood (work|tests?)|chart|notes|records?|images?|echo|ecg|ekg|mri|ct|numbers|readings)\b)")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 # "i would (strongly) recommend", "we do advise", "i would, suggest"
 _ADVISE = r"\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
@@ -260,6 +275,12 @@ ASK_PERM = re.compile(
     r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
     r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
     r"\bwould you agree to\b|\b(am i|are we) (ok|okay|alright|all right|fine) to\b|"
+    # "if you don't mind i'd like to check your reflexes" heading a long turn of findings: its main act is the ask
+    r"\b(if (it's|that's|it is) (ok|okay|alright|all right) with you|if you don't mind),? (i|we)('d| would) like to\b|"
+    # a bare "would you like that?" after an offer
+    r"^(?:(?:okay|ok|so|and|well)[,.]?\s+)*would you like that\W*\?\W*$|"
+    # "should we start?", "shall we get started?": agreement to begin what is done with the patient
+    r"^(?:(?:so|and|right|okay|ok|alright|well)[,]?\s+)*(shall|should) we (just )?(start|begin|get started|make a start)\W*\?$|"
     r"\bwould you (be open to|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
     r"\bis that something you('d| would) (want|like)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
     r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to))|\b(i|we) can (?!(talk|discuss|chat|speak)\b)\w+ "
@@ -299,27 +320,34 @@ TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright
                        r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
                        r"if you agree|if that works for you|if you('re| are) open to (that|it|this|the idea|trying)|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
-                       # said on its own after a proposal: "is that ok with you?", "would that be alright?"
+                       # said on its own after a proposal: "is that ok with you?", "would that be alright?", a bare "is that ok?"
+                       # (two blind labellers read 8 of 10 bare ones on the dev splits as asking agreement)
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
-                       r"( with you| by you| for you)(,? \w+)?\W*$|"
+                       r"(( with you| by you| for you)(,? \w+)?\W*$|\s*\?\W*$)|"
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah|yes)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|"
                        r"good|a good plan)( with you| to you| for you)?(,? [a-z]+)?\W*$|"
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*(that )?sounds?( like)? (ok|okay|alright|all right|fine|good|"
                        r"a good plan|a plan)( with you| to you| for you)?\?\W*$|"
                        r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah)[,.]?\s+)*how does (that|this) sound( to you)?\?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
                        r"alright|all right|fine)(,? \w+)?\W*$")
-SAFETY_NET = re.compile(r"(?<!need to )(?<!have to )(?<!going to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
+SAFETY_NET = re.compile(r"(?<!can always )(?<!need to )(?<!have to )(?<!going to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
-                         r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b")
+                         r"appointment|(give us|give me) a (call|ring|bell)|ring us|call us|bring (her|him|them) (back|in))\b"
+                        # "if it spreads you get in touch with the surgery", "you ring us once the swab is back"
+                        r"|(?<!if you )(?<!when you )(?<!once you )(?<!until you )(?<!can you )(?<!could you )(?<!did you )"
+                        r"(?<!have you )(?<!will you )(?<!would you )(?<!do you )(?<!should you )(?<!before you )(?<!after you )"
+                        r"\byou,? (get|getting) (back )?in (touch|contact)( back)?,? (again |back )?with (us|me|the (surgery|practice|clinic|"
+                        r"office|team|ward))\b|(?<!if )(?<!when )(?<!once )(?<!can )(?<!did )(?<!will )(?<!would )(?<!do )(?<!should )"
+                        r"\byou (contact|ring|call) (us|me)\b(?! (back|later)\b)")
 # a first-person plan of any action, for "<plan>, is that alright?"
 FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
-                      r"we're going to|i want to|i need to|let me|i'd just like to|the plan is|we could|i could|i can|"
+                      r"we're going to|i want to|i need to|let me(?! know\b)|i'd just like to|the plan is|we could|i could|i can|"
                       r"we can|i'd like us to|can i|could i|may i|before (i|we)|(he|she|they|we)('ll| will|'d| would)? (need|needs|usually|"
                       r"normally|have to|has to|should)|we('d| would) (usually|normally|also|just))\b")
-GRANT2 = re.compile(LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
+GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
                      r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can|go ahead|go on|"
-                     r"go for it|do it|please do|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
+                     r"go for it|do it|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
                      r"i don't mind|i give|the \w+ can)|go for it|i give (my |you my )?(permission|consent)|"
                      # "of course, examine whatever you need to", "yep, happy for you to send it", "fine by me"
                      r"(?:(yes|yeah|yep|sure|of course|absolutely|certainly|no problem|fine|no|that's fine|that's okay|"
@@ -339,6 +367,8 @@ I_WOULD = re.compile(
     # "why don't you cut back to one a day" (not "why don't you tell me ...": information), "do give me a call"
     r"^(?:(?:so|and|but|okay|ok|well|maybe)[,.]?\s+)*why don't you (just )?(?!tell|say|describe|explain|talk|think)" + ACT + r"\b|"
     r"^(?:(?:so|and|but|okay|ok|well|yeah)[,.]?\s+)*do (give|call|ring|let|come|take|try|keep|book|contact|get in touch)\b|"
+    # a clinician's "yes, please do (so)" tells the patient to go on with what they offered to do
+    r"^(?:(?:oh|yes|yeah|yep|sure|okay|ok|of course|absolutely)[,.!]?\s+)*please do( so| that| it)?(,? (yeah|yes|thanks|thank you))?\W*$|"
     # "we'd like to see you in six weeks", "feel free to contact us", "i wouldn't take that"
     r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|five|six|\d+)\b|"
     # "we'd like to see you use the spray twice a day": the listener's action, not a visit
@@ -346,6 +376,10 @@ I_WOULD = re.compile(
     r"eat|drink|exercise|walk|book|make)\b|"
     r"\bfeel free to (reach out|call|contact|ring|get in touch|come back|email|message)\b|"
     r"\bi (wouldn't|would not) (take|use|eat|drink|lift|drive|go|stop|start)\b|"
+    # "i would recommend a warm bath at night", "i'd suggest, if you can, you rest it": advice in the clinician's
+    # voice, unless it names the clinician's own plan ("i'd suggest we repeat the bloods", "what i'd recommend is ...")
+    r"(?<!what )\bi('d| would)( always| strongly| probably| definitely| really| also| just)* (recommend|suggest|advise)\b"
+    r"(?!(,? (that|what|is))*,? (we|i|i'd|we'd|us)\b)(?! (against|it|that|this|them|those|him|her)\b)(?![^.!]*\?)|"
     # "i'd advise you taking some time off", "we recommend getting the jab yearly"
     + _ADVISE + r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
     r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|"
@@ -396,6 +430,6 @@ ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can
 # "medications you could take", "you know you can call me": a choice named or recalled)
 SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that )(?<!what )(?<!where )(?<!how )(?<!which )"
                   r"(?<!options )(?<!things )(?<!something )(?<!anything )(?<!medications )(?<!medicines )(?<!know )(?<!like )"
-                  r"\byou (could|can|might|may) (also |just |always |maybe |even |still |probably |definitely |certainly )*"
+                  r"\byou (could|can|might|may) (also |just |maybe |even |still |probably |definitely |certainly )*"
                   r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|"
                   r"contact|elevate|ice|bring)\b(?! (a|an|the) (look|listen)\b)")

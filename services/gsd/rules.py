@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v21"
+MODEL_ID = "gsd-rules-v22"
 
 _FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
@@ -30,6 +30,7 @@ def normalise(text: str) -> str:
         t = pat.sub(rep, t)
     t = _FILLERS.sub("", t)
     t = re.sub(r"\b(gon|wan|got) na\b", r"\1na", t).replace("lem me", "let me")
+    t = re.sub(r"\bgot ta\b", "gotta", t)  # "you got ta keep it dry", as the corpora tokenise it
     t = re.sub(r"\blet us (?!know\b)", "let's ", t)  # "let us discuss" is "let's"; "let us know" directs
     t = re.sub(r"\b([\w']+)(,? \1\b)+", r"\1", t)  # stutters: "i i i", "stand, stand up" -> one
     t = re.sub(r"\b([\w']+ [\w']+),? \1\b", r"\1", t)  # restarts: "can i, can i" -> "can i"
