@@ -4,7 +4,10 @@ reconnection. Bus-free: the node gives it a ``sink`` for what to publish.
 Threads: ``loop`` ticks the engine on an absolute schedule and is the only thread
 that talks to the backend (every backend call that may hang has its own deadline);
 ``watchdog`` notices a loop that stopped ticking during motion and faults the
-engine, so nothing more is queued onto a dead backend. Inputs from the bus go
+engine, so nothing more is queued onto a dead backend; once the loop has ticked on
+time again for ``watchdog_s``, it reads where the robot is and goes to the safe pose
+from there, and gestures are taken again (a stall of the machine, not of the robot,
+must not end gesturing for the rest of the consultation). Inputs from the bus go
 through ``on_label`` / ``on_trajectory`` / ``on_command`` under one lock.
 """
 from __future__ import annotations
@@ -45,6 +48,8 @@ class Controller:
         self._connect_t0 = 0.0
         self._connect_late = False
         self._wake = threading.Event()
+        self._stall: str | None = None  # the watchdog's fault, while the loop is not yet back on time
+        self._on_time = 0               # ticks on time since that fault
 
     # -- inputs (bus threads) -----------------------------------------------------
     def on_utterance(self, msg: Utterance) -> None:
@@ -159,6 +164,8 @@ class Controller:
                 if self._connect_worker is None and self.backend.is_connected:
                     self._apply(out)
                 self.last_tick_done = self.clock()
+                if self._stall is not None:
+                    self._recover_from_stall(now)
                 if out.changed or out.outcomes or out.sent:
                     self.sink(out)
                 next_t += self.dt
@@ -195,7 +202,38 @@ class Controller:
             with self.lock:
                 moving = self.engine.current is not None or self.engine.fading is not None
                 if moving and now - self.last_tick_done > self.watchdog_s and self.engine.fault is None:
-                    self.engine.on_backend_fault(f"control loop silent for {now - self.last_tick_done:.2f} s", now)
+                    reason = f"control loop silent for {now - self.last_tick_done:.2f} s"
+                    self.engine.on_backend_fault(reason, now)
+                    self._stall, self._on_time = reason, 0
+
+    def _recover_from_stall(self, tick_start: float) -> None:
+        """Called after each tick while the watchdog's fault stands: after ``watchdog_s``
+        of ticks on time, read the robot's pose (under a deadline) and let the engine go to
+        the safe pose from it. A failed read is a backend fault like any other: disconnect,
+        and the reconnect clears it."""
+        gap = self.tick_starts[-1] - self.tick_starts[-2] if len(self.tick_starts) > 1 else 0.0
+        on_time = self.last_tick_done - tick_start < self.dt and gap < 2 * self.dt
+        self._on_time = self._on_time + 1 if on_time else 0
+        if self._on_time * self.dt < self.watchdog_s:
+            return
+        reason, self._stall = self._stall, None
+        if self.engine.fault != reason or self._connect_worker is not None or not self.backend.is_connected:
+            return  # another fault, or a reconnect under way, owns the recovery
+        try:
+            measured = call_with_deadline(self.backend.read, timeout=0.2, what="read")
+        except BackendError as exc:
+            with self.lock:
+                self.engine.on_backend_fault(str(exc), self.clock())
+            self._next_connect = self.clock() + self.reconnect_s
+            try:
+                self.backend.disconnect()
+            except BackendError:
+                pass
+            return
+        log.warning("control loop on time again after %s: to the safe pose", reason)
+        with self.lock:
+            if self.engine.fault == reason:
+                self.engine.on_backend_ok(measured, self.clock())
 
     def start(self, stop: threading.Event) -> list[threading.Thread]:
         threads = [threading.Thread(target=self.loop, args=(stop,), name="motion-control", daemon=True),

@@ -177,3 +177,44 @@ def test_backend_that_stops_answering_faults_then_recovers_to_safe_pose():
         stop.set()
         for t in threads:
             t.join(2)
+
+
+class StallingBackend(FlakyBackend):
+    """Answers, but once ``stall`` is set its next send takes 0.5 s: the machine, not the
+    robot, stalled (a loaded 2-core host), so the loop misses its watchdog."""
+
+    name = "stalling"
+
+    def __init__(self):
+        super().__init__()
+        self.stall = threading.Event()
+
+    def send(self, positions):
+        if self.stall.is_set():
+            self.stall.clear()
+            time.sleep(0.5)
+        return super().send(positions)
+
+
+def test_a_stalled_control_loop_faults_then_takes_gestures_again():
+    b = StallingBackend()
+    e, ctl, outs, stop, threads = start_playing(b, "s1")
+    try:
+        assert _wait(lambda: len(b.sent) > 10)
+        b.stall.set()
+        assert _wait(lambda: any(o.outcomes for o in outs), 2.0)
+        (o,) = [o for out in outs for o in out.outcomes]
+        assert o.status == "dropped" and "control loop silent" in o.reason
+        # back on time: the safe pose from where the robot is, and the fault cleared
+        safe = np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper)
+        assert _wait(lambda: e.fault is None and np.allclose(b.sent[-1][1], safe, atol=1e-6), 5.0)
+        ctl.on_label(label("s2"))
+        ctl.on_trajectory(traj("s2"))
+        assert _wait(lambda: any(o.utterance_id == "s2" for out in outs for o in out.outcomes), 5.0)
+        (o2,) = [o for out in outs for o in out.outcomes if o.utterance_id == "s2"]
+        assert o2.status == "executed", o2.reason
+    finally:
+        stop.set()
+        for t in threads:
+            t.join(2)
+
