@@ -31,7 +31,7 @@ def texts_of(keys: set[tuple[str, str]]) -> dict[tuple[str, str], str]:
                 out[(name, sid)] = text
     missing = keys - out.keys()
     if missing:
-        raise EvalSetError(f"{len(missing)} agreement references do not resolve, e.g. {sorted(missing)[0]}")
+        raise EvalSetError(f"{len(missing)} agreement references do not resolve, e.g. {min(missing)}")
     return out
 
 
@@ -46,7 +46,7 @@ def main() -> int:
         if args.sets:
             unknown = set(args.sets.split(",")) - sets.keys()
             if unknown:
-                raise AgreementError(f"no relabelled set {sorted(unknown)[0]!r}; known: {', '.join(sorted(sets))}")
+                raise AgreementError(f"no relabelled set {min(unknown)!r}; known: {', '.join(sorted(sets))}")
             sets = {k: v for k, v in sets.items() if k in args.sets.split(",")}
         refs = {(f, i): label for f, i, label in read_refs()}
         keys = {k for labellers in sets.values() for lab in labellers.values() for k in lab}

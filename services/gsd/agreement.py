@@ -7,12 +7,12 @@ which relabelled set it belongs to, who labelled it (A, B, ...) and the label. N
 committed; every (file, id) is also in eval_refs.tsv. Pure: no model, no transcripts."""
 from __future__ import annotations
 
-import csv
 from itertools import combinations
 from pathlib import Path
 
 from services.gsd.backend import LABELS
 from services.gsd.evaluate import bootstrap_ci, metrics
+from services.gsd.tsv import read_table
 
 AGREEMENT = Path(__file__).parent / "data" / "agreement_refs.tsv"
 HEADER = ["file", "id", "set", "labeller", "label"]
@@ -27,15 +27,8 @@ class AgreementError(ValueError):
 def read_agreement(path: str | Path = AGREEMENT) -> dict[str, dict[str, dict[Key, str]]]:
     """{set: {labeller: {(file, id): label}}}."""
     path = Path(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE))
-    except FileNotFoundError:
-        raise AgreementError(f"{path} does not exist") from None
-    if not rows or rows[0] != HEADER:
-        raise AgreementError(f"{path}: header must be {'<TAB>'.join(HEADER)}")
     out: dict[str, dict[str, dict[Key, str]]] = {}
-    for n, row in enumerate(rows[1:], start=2):
+    for n, row in enumerate(read_table(path, HEADER, AgreementError), start=2):
         if len(row) != len(HEADER) or row[4] not in LABELS:
             raise AgreementError(f"{path}:{n}: expected {len(HEADER)} columns and a label in {', '.join(LABELS)}")
         file, sid, name, who, label = row

@@ -4,12 +4,12 @@ transcripts (annotation-guidelines.md), committed only as references
 transcripts at run time, so no transcript sentence is ever committed."""
 from __future__ import annotations
 
-import csv
 import re
 from pathlib import Path
 
 from common.paths import shared_data
 from services.gsd.backend import LABELS
+from services.gsd.tsv import read_table
 
 REFS = Path(__file__).parent / "data" / "eval_refs.tsv"
 TRANSCRIPTS = shared_data("transcripts")
@@ -50,15 +50,8 @@ def read_refs(path: str | Path = REFS, split: str = "all") -> list[tuple[str, st
     if split not in SPLITS:
         raise EvalSetError(f"split {split!r} is not one of {', '.join(SPLITS)}")
     path = Path(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE))
-    except FileNotFoundError:
-        raise EvalSetError(f"{path} does not exist") from None
-    if not rows or rows[0][:4] != ["file", "id", "label", "split"]:
-        raise EvalSetError(f"{path}: header must be file<TAB>id<TAB>label<TAB>split")
     out = []
-    for i, row in enumerate(rows[1:], start=2):
+    for i, row in enumerate(read_table(path, ["file", "id", "label", "split"], EvalSetError), start=2):
         if len(row) != 4 or row[2] not in LABELS or row[3] not in PARTS:
             raise EvalSetError(f"{path}:{i}: need file<TAB>id<TAB>{'|'.join(LABELS)}<TAB>{'|'.join(PARTS)}")
         if split in ("all", row[3]):

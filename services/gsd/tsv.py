@@ -1,4 +1,5 @@
-"""The labelled-sentence TSV every gsd command reads: header ``text<TAB>label``."""
+"""The labelled-sentence TSV every gsd command reads (header ``text<TAB>label``), and
+the plain reader of the committed reference tables (eval_refs, agreement_refs)."""
 from __future__ import annotations
 
 import csv
@@ -39,6 +40,20 @@ def read_labelled(path: str | Path, allow_unknown: bool = False) -> list[tuple[s
     if not rows:
         raise TsvError(f"{path} has no labelled rows")
     return rows
+
+
+def read_table(path: str | Path, header: list[str], error: type[Exception]) -> list[list[str]]:
+    """The rows after a header that must start with ``header``; ``error`` (one line) when
+    the file is missing or its header is not that."""
+    path = Path(path)
+    try:
+        with path.open(newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE))
+    except FileNotFoundError:
+        raise error(f"{path} does not exist") from None
+    if not rows or rows[0][:len(header)] != header:
+        raise error(f"{path}: header must be {'<TAB>'.join(header)}")
+    return rows[1:]
 
 
 def write_labelled(path: str | Path, rows: list[tuple[str, str]]) -> None:
