@@ -6,7 +6,10 @@
    references into ../shared/data/transcripts, labelled by hand per
    annotation-guidelines.md) into a temporary folder: the ``dev`` half (used for error
    analysis while building the rules and the training phrases), the held-out ``test``
-   half (only ever scored) and ``all``.
+   half (only ever scored) and ``all``. Then the sentences of services/gsd/data/heldout/*.tsv
+   (split ``written-heldout``): our own, written blind to the rules by writers whose sentences
+   no rules revision was built from, and kept out of training: how the classifier does on
+   phrasing that neither the corpora nor our training sets hold.
 2. Runs ``medgest gsd eval`` once per backend and split, each in its own process (so
    ``peak_rss_mb`` is that backend's), one sentence at a time as the service does.
 3. Prints a table (with a 95 % bootstrap interval of weighted and macro F1 over the split's
@@ -29,6 +32,7 @@ from pathlib import Path
 
 from common.paths import shared_data
 
+HELDOUT = Path(__file__).parents[1] / "services" / "gsd" / "data" / "heldout"
 KEYS = ("n", "accuracy", "weighted_precision", "weighted_f1", "macro_f1", "unknown", "latency_ms_p50",
         "latency_ms_p95", "peak_rss_mb")
 
@@ -45,20 +49,30 @@ def main() -> int:
                     help="comma-separated: test, test2, test3, random, dev, dev2 ... dev16, all")
     ap.add_argument("--transcripts", default=str(shared_data("transcripts")))
     ap.add_argument("--plots", default=None, help="folder for confusion-matrix PNGs")
+    ap.add_argument("--heldout", default=str(HELDOUT), help="folder of held-out written TSVs ('' to skip)")
     args = ap.parse_args()
     results: dict = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),
                                  "cores": os.cpu_count(), "loadavg_before": os.getloadavg()},
                      "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
+        inputs = []
         for split in args.splits.split(","):
             tsv = Path(tmp) / f"eval_{split}.tsv"
             gsd("eval-set", "--split", split, "--out", str(tsv), "--transcripts", args.transcripts)
+            inputs.append((split, tsv, f"eval_refs.tsv[{split}]"))
+        held = sorted(Path(args.heldout).glob("*.tsv")) if args.heldout else []
+        if held:
+            tsv = Path(tmp) / "eval_written-heldout.tsv"
+            rows = [line for f in held for line in f.read_text(encoding="utf-8").splitlines()[1:] if line.strip()]
+            tsv.write_text("text\tlabel\n" + "\n".join(rows) + "\n", encoding="utf-8")
+            inputs.append(("written-heldout", tsv, "+".join(f.name for f in held)))
+        for split, tsv, source in inputs:
             for backend in args.backends.split(","):
                 out = Path(tmp) / f"{backend}_{split}.json"
                 extra = ["--plot", str(Path(args.plots) / f"gsd_{backend}_{split}.png")] if args.plots else []
                 gsd("eval", "--input", str(tsv), "--backend", backend, "--json", str(out), "--no-progress", *extra)
                 r = json.loads(out.read_text())
-                r.update(split=split, input=f"eval_refs.tsv[{split}]")
+                r.update(split=split, input=source)
                 results["runs"].append(r)
     results["machine"]["loadavg_after"] = os.getloadavg()
     print(f"load average before/after: {results['machine']['loadavg_before'][0]:.2f} / "

@@ -13,6 +13,7 @@ from services.gsd.trainset import build
 from services.gsd.tsv import read_labelled
 
 TRAIN = Path(__file__).parents[2] / "services" / "gsd" / "data" / "train.tsv"
+HELDOUT = Path(__file__).parents[2] / "services" / "gsd" / "data" / "heldout"
 needs_transcripts = pytest.mark.skipif(not TRANSCRIPTS.is_dir(), reason="shared transcripts not mounted")
 
 
@@ -74,7 +75,17 @@ def test_no_committed_gsd_file_carries_a_transcript_opening():
             if len(w) >= 8:
                 openings.add(tuple(w[:8]))
     gsd = Path(__file__).parents[2] / "services" / "gsd"
-    for f in [TRAIN, *sorted(gsd.glob("*.py")), *sorted((gsd / "data" / "written").glob("*.tsv"))]:
+    for f in [TRAIN, *sorted(gsd.glob("*.py")), *sorted((gsd / "data" / "written").glob("*.tsv")),
+              *sorted(HELDOUT.glob("*.tsv"))]:
         w = letter_words(f.read_text(encoding="utf-8", errors="ignore"))
         hits = {" ".join(w[i:i + 8]) for i in range(len(w) - 7) if tuple(w[i:i + 8]) in openings}
         assert not hits, (f.name, sorted(hits)[:3])
+
+
+def test_heldout_written_sentences_stay_out_of_training():
+    """The held-out written sets measure phrasing no training row and no rules revision saw."""
+    held = [read_labelled(f) for f in sorted(HELDOUT.glob("*.tsv"))]
+    assert len(held) >= 2 and all(len(rows) >= 200 for rows in held)
+    train = {" ".join(t.lower().split()) for t, _ in read_labelled(TRAIN)}
+    seen = [t for rows in held for t, _ in rows if " ".join(t.lower().split()) in train]
+    assert not seen, seen[:3]
