@@ -28,12 +28,13 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
         r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
         r"taper|titrate|alternate|hand (this|that|these|those|it|them|the)|share (your|the) screen|"
-        r"do (your best|what feels (good|right|comfortable|ok|okay)))")
+        r"march|shout|poo|refer yourself|do (your best|what feels (good|right|comfortable|ok|okay)))")
 LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
          r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly)[,.!]?\s+)*")
+         r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly|sure thing|of course|no problem|"
+         r"kiddo|buddy|sweetheart|sweetie|darling|mate|champ|my love)[,.!]?\s+)*")
 # a bare "go ahead" / "sorry, go ahead" from a clinician hands the patient the turn; "yes, go ahead" grants
 _BARE_GO = (r"(?!(?:(?:ok(?:ay)?|alright|all right|so|and|sorry|right|now|well|oh|then|please)[,.!]?\s+)*(?:you can )?"
             r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
@@ -75,7 +76,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"|see if you can (" + ACT + r"|feel|see|hear|reach)\b"
                          r"|let (me|us) know (if|when|whether|as soon as)\b(?! (i|we) (can|could|should)\b)(?! you('ve| have) (ever|been|had|experienced|noticed|felt)\b)"
                          r"(?! you (need|want) (a|to take a) (break|rest|moment|minute|second|breather)\b)"
-                         r"|(tell me|let me know) (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i)( [\w']+){0,2} (can |start to )?(feel|"
+                         r"|(tell me|tell us|let me know)( straight away| right away| immediately)? (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i|anything( i do)?)( [\w']+){0,2} (can |start to )?(feel|"
                          r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
                          r"sounds|touch\w*)\b)")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
@@ -87,14 +88,16 @@ ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?
                        r"(and )?(in|out)(,? and (in|out))*|other side|same (thing|again|movement|exercise|one)( on| with)?"
                        r"( this| that| the other| your (left|right|other))? ?(side|arm|leg|hand|foot|one)?|"
                        r"(one more|another|a|big|deep|nice|last)( big| deep| nice| last| good| small| slow)* (breath|"
-                       r"cough|squeeze|push|one)( in| out)?( and (hold|relax|out|blow)[a-z ]*)?)"
+                       r"cough|squeeze|push|one|breaths)( in| out)?( and (hold|relax|out|in|blow)[a-z ]*)?( through your (mouth|nose))?(,? nice and (deep|slow|easy))?)"
                        r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
                        r"(thing|movement|side|hand|arm|leg|one)\b(?! (is|was|looks|seems|feels)\b)(?![^.!]*\?)")
 DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?!\W*((ok|okay|alright)\W*)?$)"  # "never, okay." answers; it directs nothing
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic|(need|have) to worry|recall|remember|know|think|like|believe|care|understand|"
                    r"be (too |so |overly |unduly )?(worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
-                   r"(?!(?<=never) (had|been|was|were|did|got|noticed|seen|heard|felt|experienced|ever|that's|i|it's|really|before)\b)")
+                   r"(?!(?<=never) (had|been|was|were|did|got|noticed|seen|heard|felt|experienced|ever|that's|i|it's|really|before)\b)"
+                   r"|" + LEAD + r"(no [a-z]+( at all)? until (a|an|one|two|three|\d+|you|after|the)\b|no [a-z]+( [a-z]+)? for (at least |another |the next )?(a|an|one|two|three|four|five|six|\d+|a few|a couple of) "
+                   r"(days?|weeks?|months?|hours?)|nothing (to eat|to drink|by mouth)( or drink)? (after|from|before))\b")
 # "so could you start by telling us about the headaches?" asks for information
 _NOT_INFO = r"(?!(?<=start) (by|with|off by) (telling|explaining|describing|talking|saying|letting|giving|going through)\b)"
 POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
@@ -114,10 +117,11 @@ WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |reall
                        r"|\bi('d| would) rather you( just)? (" + ACT[1:-1] + r"|see|go)\b|\bi( really| do| just)? want you (walking|resting|using|taking|"
                        r"doing|wearing|keeping|drinking|eating|moving|exercising|stretching|icing|elevating)\b"
                        r"|\bwhat (i'd like|i want|i need|we need|i'll get|i'm going to get) you to do\b|\bwhat (i|we)('d| would) (have|get) you (to )?do is\b|\bwhat you"
-                       r"('ll|'re going to|'re gonna| will| need to| want to| should| have to)( want to| need to| have to)?"
+                       r"('ll|'re going to|'re gonna| will| need to| want to| wanna| should| have to)( want to| wanna| need to| have to)?"
                        r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
 IF_YOU_COULD = re.compile(r"\b(are you|would you be) able to (just )?" + ACT + r"\b[^?]*\bfor me\b|"
-                          r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + _NOT_INFO + r"|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
+                          r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + _NOT_INFO + r"|"
+                          r"\bif you (could|can)( just)* tell me (when|if|whether) (you|it)( can)? (feel|see|hear|hurts)|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
                            r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + _NOT_INFO
                            + r"(?!(?:(?<=remember)|(?<=recall))\W*$)|^(?:(?:and|so|right|okay|ok|now|"
                            r"just|mum|dad)[,]?\s+)*if you (just )?(pop|hop|slip|lie|sit|roll|pull|give|stand|turn|lean|"
@@ -133,8 +137,8 @@ STATIVE = (r"(?!(?:just|also|really|definitely|actually|still|be|feel|know|expec
             r"invite|invitation|leaflet|phone call))\b)")
 YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|"
                          # an exam step: "you're going to tap just below your thumb"
-                         r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn) |(take|use|apply|put|start|"
-                         r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some)\b)")
+                         r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn) |(want to |wanna |need to )?(take|use|apply|put|start|"
+                         r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some|that)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| still| do also| do)? (should|need to|must|have to|will need to|"
@@ -147,7 +151,9 @@ YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about i
                       r"(?=carry on|up (the|your) dose)|you could,? (also |just |always |either )*(?=(take|try|use|apply|keep (using|taking)|get|put|buy|pick up|leave|book|call|ring|contact|go)\b)|"
                       r"you can (just |also |certainly |definitely |still |actually |then |either |go ahead and |keep on |carry on |continue )?)(carry on|up|"
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
-                      r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)")
+                      r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)"
+                      r"(?!(?<=get|buy) (that|it|them|this|these|those)( [\w-]+)?,? (over the counter|(at|from) (any|the|a|your|most) (pharmacy|pharmacies|chemist|chemists|drugstore|supermarket)))"
+                      r"(?!(?<=take) (it|them|this|these|that) with or without)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"(?<!'ll just )(?<!gonna just )(?<!wanna just )(?<!to just )(?<!i just )(?<!we just )(?<!let's just )"
@@ -158,8 +164,14 @@ MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spra
                          r"with food|before bed|at night|in the morning|before (meals|intercourse|sex|exercise)|after (meals|eating))\b")
 # a dose said on its own: "two tablets in the morning", "one puff twice a day"
 DOSE = re.compile(r"^(?:(?:so|and|then|okay|ok|just|yeah)[,.]?\s+)*(one|two|three|four|half a|a|\d+) (tablets?|pills?|capsules?|puffs?|"
-                  r"drops?|sprays?|teaspoons?|spoonfuls?|sachets?)( of [a-z]+)? (in the morning|at night|twice|once|three times|"
-                  r"four times|every|a day|daily|before|after|with food)\b")
+                  r"drops?|sprays?|teaspoons?|spoonfuls?|sachets?)( of [a-z]+)?( (in|into|up) (each|both|the|your|one) (eye|eyes|ear|ears|nostril|nostrils),?)? (in the morning|at night|twice|once|three times|"
+                  r"four times|every|a day|daily|before|after|with food)\b|"
+                  r"^(?:(?:so|then|okay|ok|just|yeah|right)[,.]?\s+)*(?!(she|he|they|i|you|we|it|mum|dad|that|this|there|order|ordering|prescribe|prescribing|refill|dispense|sig|rx|and)\b)(?![^?]*\?)([a-z]+ ){0,2}"
+                  r"(one|two|three|four|five|six|seven|eight|nine|ten|twelve|fifteen|twenty|thirty|forty|fifty|eighty|half a|\d+(\.\d+)?)"
+                  r"( point [a-z]+( [a-z]+)?| and a half| hundred| five)? (tablets?|pills?|capsules?|puffs?|drops?|sprays?|"
+                  r"milligrams?|mg|mls?|micrograms?|units?|of them)\b( [\w-]+){0,5} (twice|once|three times|four times|every \w+|a day|daily|"
+                  r"in the morning|at night|at bedtime|up to)\b|"
+                  r"^(?:(?:so|and|then|okay|ok|yeah|right)[,.]?\s+)*(that's|that is) (one|two|half a) (tablet |pill |puff )?(in the morning|at night|twice|once)\b(?![^?]*\?)")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
 # test it is the clinician's plan ("let's take a look at your labs")
 LETS = re.compile(LEAD + r"(?:but,? )?let's (have you|get you\b(?! (checked|set up|seen|booked|sorted|referred|started|on|some|an?|the)\b)|sit you|pop you|see you (stand|walk|move|lift|raise|bend)|"
@@ -183,16 +195,18 @@ _Q_SUBJ = r"(is it|would it be|will it be|is that|would that be|is everything|ar
 _OK_WORD = r"( alright| all right| ok| okay| fine| good| cool)( with you)?"
 # "is it / it's ok if i ..." asks; a bare "to" asks only as a question ("it's fine to take the ibuprofen" advises)
 OK_IF = re.compile(r"\b(" + _Q_SUBJ[:-1] + r"|it's|that's)" + _OK_WORD + r"( if (i|we)| for (me|us|my \w+|the \w+|"
-                   r"our \w+|a \w+|him|her|them|one of (my|our) \w+) to)|" + _Q_SUBJ + _OK_WORD
+                   r"our \w+|a \w+|him|her|them|(dr|doctor|nurse) \w+|one of (my|our) \w+) to)|" + _Q_SUBJ + _OK_WORD
                    + r" to(?! (meet|see|hear|know|be|have you|talk to you)\b))\b")
 MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
-HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all)"
+HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all|your (mum|mom|dad|mother|father|husband|wife|partner))( still| now)?"
                     r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
-                    r"agreeable|willing|content)( for me| for us| with me| with us| if i| if we| with (that|this|"
+                    r"agreeable|willing|content|in agreement)( for me| for us| for (dr|doctor|nurse|my colleague|my student|the students?|a student|him|her|them|(this|that|it) to|[a-z]+ to (sit|join|stay|watch|listen|observe|examine|come))\b| (to|with) (me|us) [a-z]+ing\b| with me| with us| if i| if we| with (that|this|"
                     r"the|an|a|having|being|going)| to (go ahead|proceed|have|let|be examined|try|take|start|see|"
                     r"continue|carry on|be referred|get)| (showing|letting|having|being))|"
                     r"(we're|we are|are we) (ok|okay|alright|all right|good) to|"
-                    r"happy to (go ahead|proceed|continue|carry on)\b)")
+                    r"happy to (go ahead|proceed|continue|carry on)\b|"
+                    # a relative answering for the patient: "she's happy to have the injection", "mum's fine with you having a look"
+                    r"\b(he's|she's|they're|they are|[a-z]+'s) (fine|happy|okay|ok|alright) (with you [a-z]+ing|for you to|to have)\b)")
 PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
                          r"consent (to|for)|permission (to|for)|do i have your|agree to (have|having|be|us|me|"
                          r"the|this))\b")
@@ -203,13 +217,13 @@ GRANT = re.compile(r"^(?!no\b)" + _BARE_GO + LEAD + r"(go ahead|go right ahead|b
                     r"of course you can|course you can|that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)"
                     r"(?!,? (and )?(just )?" + ACT + r"\b)")
 ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
-                         r"fine|good)( with you| for you| by you| to you)?( \w+)?( before (i|we) (begin|start|carry on|go "
-                         r"ahead|do (it|this|that)))?\W*$")
+                         r"fine|good)( with you| for you| by you| to you)?(,? \w+)?( before (i|we) (begin|start|carry on|go "
+                         r"ahead|do (it|this|that)))?(\? (i'll|it'll|it will|i will|this will|this won't|it won't|it shouldn't|it should) [^?]*)?\W*$")
 # "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
-OKAY_END = re.compile(r"(,? (ok|okay|alright|all right) ?\?|, (ok|okay|alright|all right)\.?)$")
+OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah) ?\?|, (ok|okay|alright|all right)\.?)$")
 EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
-                        r"to|i'm just gonna)( just| quickly| now| go ahead and| go ahead,)* (examine|have a (quick )?(look|"
-                        r"feel|listen)|take a (quick )?(look|listen)|feel|listen|press|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
+                        r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* (examine|have a (quick |little )?(look|"
+                        r"feel|listen|peek)|(push|pinch|tap|bend|lift|move|test) (against |on )?(your|his|her|the skin)|give (you )?(the|your|an|a) (injection|jab|vaccine)|take (some |a little )?blood|take a (quick )?(look|listen)|feel|listen|press|(pop|put|place|wrap|slip) (this|these|it|(this|the|a) (little |small )?[\w-]+) (on|onto|around|under|in|over) (your|his|her)|take (the|this|your|his|her) [\w-]+ off|shine a (light|torch)|clean (this|that|the|your|it)|swab (your|the|his|her)|numb (this|that|the|your|it)|check (out )?(his|her)|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
                         r"do a (quick )?"
                         r"(exam|physical|examination))\b"
                         # "i'll just have a look over your blood results, okay?" reviews results: nothing is done to the patient
@@ -240,7 +254,14 @@ COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright)[,]?\s+)*(if|wh
                        r"(?![^.!]*\?)|"
                        r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
                        r"(?<!i'll )(?<!we'll )(?<!he'll )(?<!she'll )(?<!they'll )\b(do )?come (back )?and see (me|us)\b|"
-                       r"\b(and|so) (then )?just (try to|make sure|remember to)\b|\bkeep doing what you're doing\b|"
+                       r"\b(and|so) (then )?just (try to|make sure|remember to)\b|"
+                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once) (?![^.?!]*\b(what|which|where|who|why|did)\b)(it|you|things|this|that|the \w+|your \w+)( [\w']+){1,8} "
+                       r"(go (to|straight)|call (us|me|nine|999|111|an ambulance|the)|ring (us|me|nine|999|111|the)|come (back|in|and see)|"
+                       r"book (an|a|another)|stop (taking|using)|see (your|a|the) (gp|doctor|pharmacist|nurse))\b|"
+                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(in the meantime|meanwhile|for now|until then|from now on|going forward) (just )?(try to )?"
+                       + ACT + r"\b(?! you\b)|"
+                       r"^(?:(?:and|so|okay|ok)[,]?\s+)*(the|your) [a-z]+( [a-z]+)? (you )?(take|use|apply|put|spray|inject|drink|swallow) (it|them|one|two)\b|"
+                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(when|once|after) you (get|go|come) (home|back|in|up)\b,? (then |just |please )?" + ACT + r"\b(?! you\b)|\bkeep doing what you're doing\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever)\b[^,.?!]{3,60}? (just|then) " + ACT
                        + r"\b(?! you\b)")
 PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
@@ -256,16 +277,19 @@ WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
 # "date on birth": what ASR made of "date of birth" in the demo
 INFO = re.compile(r"\b(name|date (of|on|a|and) birth|birth ?date|address|(phone|contact|mobile|telephone) number|postcode|"
                   r"next of kin|your email|email address|contact details|nhs number|occupation|your age|how old)\b")
-DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|"
+DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|dictation|"
                      r"assistant|printer)\b|(pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
                      r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right|mouth|eyes?|hands?|fists?) )|"
                      r"show me (the|his|her|their) ([\w-]+ )?(last|latest|previous|recent|most recent|chart|notes?|results?|scans?|"
                      r"x-rays?|xrays?|labs?|images?|file|records?|letter|reports?|ecg|mri|ct|bloods?|films?|imaging)\b)")
 UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
-                         r"any questions|(?<!how )does that sound(?! (like )?(ok|okay|alright|all right|fine|good|a good plan)\b)|have you got that|you with me|are you following|"
+                         r"any questions(?!,? or (does|would) (that|this) sound)|(?<!how )does that sound(?! (like )?(ok|okay|alright|all right|fine|good|(a|an) (good|ok|okay|reasonable|fair|decent) plan)\b)|have you got that|you with me|are you following|"
                          r"do you follow|that make sense)")
 THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|"
-                    r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b")
+                    r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b|"
+                   r"\b(can|could|would) you (please |just )?(ask|tell) (him|her|them|mum|dad|the patient)( if| whether| how| what| when| where| about)\b|"
+                   r"\b(can|could) you (please |just )?(grab|fetch) me\b|\b(can|could) you (please |just )?draw up\b|"
+                   r"\b(can|could) you (please |just )?pull up (his|her|their|the)\b")
 
 # permission asked in forms the narrow patterns above miss: "ok if i take a look?", "you don't mind me
 # having a look?", "would you like me to call your son?", "would you let me press on it?"
@@ -273,7 +297,7 @@ ASK_PERM = re.compile(
     r"(^(?:(?:so|and|right|just|um|now)[,]?\s+)*(ok|okay|alright|all right)( with you)? (if (i|we|my|the|one)\b|to) |"
     r"\b(you|you're|you are|are you)( be)? (alright|all right|ok|okay) (if|for me to|with me)\b|"
     r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
-    r"joining|watching|staying))\b(?! asking)|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
+    r"joining|watching|staying))\b(?! asking\b(?! (the|a|my|one of|our) \w+ to\b))|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
     r"\bwould you agree to\b|\b(am i|are we) (ok|okay|alright|all right|fine) to\b|"
     # "if you don't mind i'd like to check your reflexes" heading a long turn of findings: its main act is the ask
     r"\b(if (it's|that's|it is) (ok|okay|alright|all right) with you|if you don't mind),? (i|we)('d| would) like to\b|"
@@ -281,29 +305,32 @@ ASK_PERM = re.compile(
     r"^(?:(?:okay|ok|so|and|well)[,.]?\s+)*would you like that\W*\?\W*$|"
     # "should we start?", "shall we get started?": agreement to begin what is done with the patient
     r"^(?:(?:so|and|right|okay|ok|alright|well)[,]?\s+)*(shall|should) we (just )?(start|begin|get started|make a start)\W*\?$|"
-    r"\bwould you (be open to|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
-    r"\bis that something you('d| would) (want|like)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
-    r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to))|\b(i|we) can (?!(talk|discuss|chat|speak)\b)\w+ "
+    r"\bwould you (be open to|be up for|be keen (on|to (try|give|have|start))|be interested in (trying|having|starting|giving|getting|being|seeing|"
+    r"speaking|joining|a|an|the|some)|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
+    r"\bis that something you('d| would) (want|like|be (ok|okay|happy|comfortable|alright|all right) with)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
+    r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to|print|write (it|that|them|this) down|(send|give) you (a|the|some) (link|leaflet|information|info|number)))|"
+    r"\b((i|we) can|i'm happy to|i'd be happy to|we're happy to) (?!(talk|discuss|chat|speak|print)\b)\w+ "
     r".{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
     r"me|us|to have|someone)\b|\bwould you like (someone|anyone|somebody) (else )?(present|here|with you|in the room)\b|"
     r"\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
-    r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us) to\b(?! (go over|explain|repeat|say|run "
+    r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us|them|him|her|someone|somebody|the nurse|the students?) to\b(?! (go over|explain|repeat|say|run "
     r"through|write (it|that|them) down)\b)|"
-    r"\bshall (i|we) (just )?(go ahead|proceed|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
+    r"\bshall (i|we) (just )?(go ahead|proceed|get (the|a|an|your|that|this|those|these|some)|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
     r"get you|put|give|send|arrange|pop|check your|listen|look at|try)\b|"
     r"\bwould you like (a|an|your|someone|anyone|somebody) (\w+ )?(chaperone|nurse|relative|to stay|to be|in the room|with you)|"
-    r"\bchaperone\b|\b(would|will) you (let|allow) (me|us)\b|\bwould you consider\b|how would you feel about\b|"
+    r"(?<!always offer a )(?<!we offer a )(?<!normally offer a )(?<!as a )(?<!as the )\bchaperone\b(?! (present|offered|was|is|will be)\b)|\bwould you like one\b|"
+    r"\b(would|will) you (let|allow) (me|us)\b|\bwould you consider\b|how would you feel about\b|"
     r"\b(are|would|will|do) you (be |feel )?(happy|comfortable|willing|agreeable|content) (for (me|us|him|her|them|the|your|"
     r"one|a|an|my|our)|to,? (actually |just |maybe |really )?,? ?(sign|go|have|be|let|start|try|proceed|continue|carry|take|"
     r"come|do|send|give|get|use|stay|see|speak|talk))\b|"
-    r"\byou('re| are) (happy|comfortable|okay|ok|alright) (for|with) (me|us)\b|"
-    r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you )?if (the|a|an|my|our|he|she|they|one|"
-    r"your|i|we)\b|"
-    r"\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
+    r"(?<!said )(?<!said that )\byou('re| are) (happy|comfortable|okay|ok|alright) (for|with) (me|us)\b|"
+    r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you( both| two| all)? )?if (the|a|an|my|our|he|she|they|one|"
+    r"your|i|we|[a-z]+ (has|does|takes|comes|sits|joins|stays|watches|examines|listens|looks|checks))\b|"
+    r"(?<!(?<!thank) you )\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
     r"have a (gentle |quick |little )?(feel|look|listen|go)|numb|clean|draw|send|ring|contact|involve|bring (in )?(a|the|my|one)|"
     r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
     r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
-    r"\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
+    r"(?<!(?<!thank) you )\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
     r"address|details|number)|check (that|this|it) with you|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
     r"call you|speak to you|start (by|with)|come back|move on|just check (that|what|when|whether|if)|take (your|a) (history|"
     r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double|drive|drink|"
@@ -311,15 +338,20 @@ ASK_PERM = re.compile(
     r"(drink|bath|shower)|travel)\b)[a-z]+|"
     r"^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*(happy|okay|ok|alright|comfortable) for (me|us)\b|"
     r"\b(are|would|will) you (be )?(okay|ok|alright|comfortable) (with|being|doing|switching|having|for (your|the|him|her))\b|"
-    r"\bwould you like (to (have|try|start|go ahead|be referred|see|speak|get)|a (referral|prescription))\b|"
-    r"\bhow do you feel about (that|this|trying|starting|going|having|us|me)\b|would that be something you|"
+    r"\bwould you like (to (have|try|start|go ahead|be (referred|put on|added to|seen|booked|started)|see|speak|get)|a (referral|prescription))\b|"
+    r"\bhow do you feel about (that|this|trying|starting|going|having|being|us|me)\b|would that be something you|"
     r"\bwith your (okay|ok|say-so|blessing)\b|\b(student|trainee|registrar|observer)s?\b.*\b(is that|would that be) "
     r"(ok|okay|alright|all right|fine)|\brecord(ed|ing|s)?\b.*\b(is that|would that be|are you) (ok|okay|alright|all right|"
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
-                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b)|"
-                       r"if you agree|if that works for you|if you('re| are) open to (that|it|this|the idea|trying)|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))|"
+                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b(?!\W*$))(?!,? you (can|could|may|might)\b)|if you're up for (that|it|this)|"
+                       r"if you agree|if that works for you|if you('re| are) open to (that|it|this|the idea|trying)|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))(?!,? (it's|it is|it was|that's|that is|there's|there is|you've|you have|you're|you are|you were)\b)|"
                        r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
+                       # "..., is that alright with you", "..., how does that sound to you?", "..., would you like that?"
+                       r"\bis (that|this) (ok|okay|alright|all right|fine) with you\W*$|,? how does (that|this) sound( to you)?\W*\?\W*$|"
+                       r",? would you like that\W*\?\W*$|,? does (that|this) sound (ok|okay|alright|all right|fine|good|reasonable)( to you| for you| with you)?\W*\?\W*$|"
+                       # "..., or does that sound like an ok plan?" at the end of a proposal
+                       r"\bdoes (that|this) sound like (a|an) (good|ok|okay|reasonable|fair|decent) plan( to you| for you| with you)?\W*\?\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?", a bare "is that ok?"
                        # (two blind labellers read 8 of 10 bare ones on the dev splits as asking agreement)
                        r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
@@ -346,7 +378,7 @@ FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'l
                       r"we can|i'd like us to|can i|could i|may i|before (i|we)|(he|she|they|we)('ll| will|'d| would)? (need|needs|usually|"
                       r"normally|have to|has to|should)|we('d| would) (usually|normally|also|just))\b")
 GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
-                     r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can|go ahead|go on|"
+                     r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can(?! (sit|stand|get|lie|pop|put) (up|down|back|dressed|your)\b)|go ahead|go on|"
                      r"go for it|do it|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
                      r"i don't mind|i give|the \w+ can)|go for it|i give (my |you my )?(permission|consent)|"
                      # "of course, examine whatever you need to", "yep, happy for you to send it", "fine by me"
@@ -356,10 +388,16 @@ GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|n
                      r"her|them|my|it|that|students?)\b|(examine|record|film|share|send|photograph) (it|this|that|whatever|away|"
                      r"them|me)\b)|^(fine|okay|ok) by me\b|"
                      r"i don't mind( at all)?[,.]? (go|you)|i'm (happy|okay|ok|fine) (for you|with you|for him|for her|to have)|"
-                     r"(of course|course|yes|yeah|sure)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can)|"
-                     r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b|"
+                     r"(of course|course|yes|yeah|sure)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can(?! (sit|stand|get|lie|pop|put) (up|down|back|dressed|your)\b))|"
+                     r"(yes|yeah|sure|of course)[,]? (he|she|they) can (have|get|do|go ahead)\b|"
+                     r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(that's|it's) (absolutely|totally|perfectly|completely) (fine|okay|ok|alright)[,.]? "
+                     r"(go ahead|go for it|carry on|feel free)|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b|"
     r"((yes|yeah|sure|ok|okay|mm|no|alright)[,]? )+(that's |it's )?((absolutely|totally|perfectly) )?(fine|okay|ok|alright)?[,]? ?"
     r"you can (examine|have|talk|share|do|go|leave|look|take|call|record|use|press|move|stay|check|speak|tell|send|refer)\b|"
+    r"((yes|yeah|sure|ok|okay|no|of course|no problem|sure thing|absolutely|certainly)[,]? )+((that's|it's) ((absolutely|totally|perfectly|completely) )?(fine|okay|ok|alright)[,]? )?"
+    r"(he|she|they|(your|the|my) (husband|wife|partner|mum|mom|mother|dad|father|son|daughter|friend|carer|sister|brother|"
+    r"nurse|colleague|student)) can (absolutely |certainly |definitely |of course |still )?(stay|come in|come with|be in|be here|"
+    r"be present|sit in|join|watch|remain)\b|"
     r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
@@ -415,10 +453,10 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|
 # "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
 ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can|"
                       r"will) you\b|"
-                      r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you( still| even| actually)?"
+                      r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you(?! show me\b)( still| even| actually)?"
                       r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
-                      r"properly|normally|this morning|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
-                      r" \w+|or (do|does|is|are|did) (you|it))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"
+                      r"properly|normally|this morning|first thing|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
+                      r" \w+|or (do|does|is|are|did) (you|it|they))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"
                       r"normally|properly)\W*$|"
                       r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
                       r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
@@ -432,4 +470,7 @@ SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that 
                   r"(?<!options )(?<!things )(?<!something )(?<!anything )(?<!medications )(?<!medicines )(?<!know )(?<!like )"
                   r"\byou (could|can|might|may) (also |just |maybe |even |still |probably |definitely |certainly )*"
                   r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|"
-                  r"contact|elevate|ice|bring)\b(?! (a|an|the) (look|listen)\b)")
+                  r"contact|elevate|ice|bring)\b(?! (a|an|the) (look|listen)\b)"
+                  # where to buy it, and "with or without food", inform
+                  r"(?!(?<=buy) (that|it|them|this|these|those)( [\w-]+)?,? (over the counter|(at|from) (any|the|a|your) (pharmacy|chemist|drugstore|supermarket)))"
+                  r"(?!(?<=take) (it|them|this|these|that) with or without)")

@@ -16,9 +16,9 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v22"
+MODEL_ID = "gsd-rules-v23"
 
-_FILLERS = re.compile(r"(?<!the )(?<!an )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|ah+|eh)\b[,.]?\s*")
+_FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
 
 
@@ -126,7 +126,7 @@ def decide(m: dict[str, bool]) -> tuple[str, float]:
              or m["safety_net"]) and not m["ability"])
     if consent:
         return "CONSENT", 0.85
-    asks_ok = (m["tail_ok"] or m["tail_ok2"] or (m["ask_ok_end"] and (m["plan"] or m["exam_plan"] or m["fp_plan"]))
+    asks_ok = (m["tail_ok"] or m["tail_ok2"] or (m["ask_ok_end"] and (m["plan"] or m["exam_plan"] or m["fp_plan"]) and not m["ability"])
                or (m["okay_end"] and m["exam_plan"]))
     if asks_ok and not (strong or weak):
         return "CONSENT", 0.7
