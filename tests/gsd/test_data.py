@@ -2,6 +2,7 @@
 the few-shot examples (likewise) and the evaluation references (resolvable)."""
 from __future__ import annotations
 
+import re
 from collections import Counter
 from pathlib import Path
 
@@ -14,6 +15,7 @@ from services.gsd.tsv import read_labelled
 
 TRAIN = Path(__file__).parents[2] / "services" / "gsd" / "data" / "train.tsv"
 HELDOUT = Path(__file__).parents[2] / "services" / "gsd" / "data" / "heldout"
+WRITTEN = HELDOUT.parent / "written"
 needs_transcripts = pytest.mark.skipif(not TRANSCRIPTS.is_dir(), reason="shared transcripts not mounted")
 
 
@@ -86,6 +88,7 @@ def test_heldout_written_sentences_stay_out_of_training():
     """The held-out written sets measure phrasing no training row and no rules revision saw."""
     held = [read_labelled(f) for f in sorted(HELDOUT.glob("*.tsv"))]
     assert len(held) >= 2 and all(len(rows) >= 200 for rows in held)
-    train = {" ".join(t.lower().split()) for t, _ in read_labelled(TRAIN)}
-    seen = [t for rows in held for t, _ in rows if " ".join(t.lower().split()) in train]
+    words = lambda t: " ".join(re.sub(r"[^a-z0-9' ]", " ", t.lower()).split())  # as spoken-ified rows read
+    train = {words(t) for t, _ in read_labelled(TRAIN)} | {words(t) for f in WRITTEN.glob("*.tsv") for t, _ in read_labelled(f)}
+    seen = [t for rows in held for t, _ in rows if words(t) in train]
     assert not seen, seen[:3]
