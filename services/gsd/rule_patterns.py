@@ -28,9 +28,9 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
         r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
         r"taper|titrate|alternate|hand (this|that|these|those|it|them|the)|share (your|the) screen|"
-        r"march|shout|poo|refer yourself|do (your best|what feels (good|right|comfortable|ok|okay)))")
+        r"march|shout|poo|refer yourself|label|do (your best|what feels (good|right|comfortable|ok|okay)))")
 LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
-         r"fine|well|next|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
+         r"fine|well|next|first of all|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
          r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
          r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly|sure thing|of course|no problem|"
@@ -70,13 +70,13 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(a|an|some|sips|another|nothing|plenty|one|two|"
                          r"more|someone)\b|do (the|a|some|this|that|it|your|ten|both|these|those|them|five|three|exactly|another)\b(?![^.!]*\?)"
                          r"(?! (quick |brief |full |physical |proper )*(exam|examination|physical|assessment|check)\b)"
-                         r"|let me (have|see) (your|a|the)\b"
+                         r"|let me (have|see) (your|a|the)\b|let me see you " + ACT + r"\b"
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
                          r"|see if you can (" + ACT + r"|feel|see|hear|reach)\b"
-                         r"|let (me|us) know (if|when|whether|as soon as)\b(?! (i|we) (can|could|should)\b)(?! you('ve| have) (ever|been|had|experienced|noticed|felt)\b)"
+                         r"|let (me|us) know( straight away| right away| immediately)? (if|when|whether|as soon as)\b(?! (i|we) (can|could|should)\b)(?! you('ve| have) (ever|been|had|experienced|noticed|felt)\b)"
                          r"(?! you (need|want) (a|to take a) (break|rest|moment|minute|second|breather)\b)"
-                         r"|(tell me|tell us|let me know)( straight away| right away| immediately)? (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i|anything( i do)?)( [\w']+){0,2} (can |start to )?(feel|"
+                         r"|(tell me|tell us|tell (the|a|your) (nurse|doctor|gp|pharmacist|midwife|team)|let me know)( straight away| right away| immediately)? (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i|anything( i do)?)( [\w']+){0,2} (can |start to )?(feel|"
                          r"feels|see|sees|hear|hears|hurts?|is|are|gets|becomes|goes|changes|disappears|stops|moves|"
                          r"sounds|touch\w*)\b)")
 # what is left of an instruction repeated on the other side, or in a breathing rhythm
@@ -97,13 +97,13 @@ DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|reme
                    r"be (too |so |overly |unduly )?(worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
                    r"(?!(?<=never) (had|been|was|were|did|got|noticed|seen|heard|felt|experienced|ever|that's|i|it's|really|before)\b)"
                    r"|" + LEAD + r"(no [a-z]+( at all)? until (a|an|one|two|three|\d+|you|after|the)\b|no [a-z]+( [a-z]+)? for (at least |another |the next )?(a|an|one|two|three|four|five|six|\d+|a few|a couple of) "
-                   r"(days?|weeks?|months?|hours?)|nothing (to eat|to drink|by mouth)( or drink)? (after|from|before))\b")
+                   r"(days?|weeks?|months?|hours?)|nothing (to eat|to drink|by mouth|but water)( or drink)?( please)? (after|from|before|until|for)?)\b")
 # "so could you start by telling us about the headaches?" asks for information
 _NOT_INFO = r"(?!(?<=start) (by|with|off by) (telling|explaining|describing|talking|saying|letting|giving|going through)\b)"
 POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
-                    r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both)*,? "
+                    r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both| possibly| perhaps| kindly)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
-                     r"(?! (it )?without\b)" + _NOT_INFO)
+                     r"(?! (it )?without\b)" + _NOT_INFO + r"|\bwould you be so kind as to\b|\b(could|can|may) (i|we) (just )?ask you to (?!(tell|describe|explain|talk|say|think|confirm|spell|repeat)\b)")
 WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |really |also )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
                        r"i'm gonna get|i'm gonna just get|i'm going to just get|i'll just get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
@@ -120,7 +120,8 @@ WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |reall
                        r"('ll|'re going to|'re gonna| will| need to| want to| wanna| should| have to)( want to| wanna| need to| have to)?"
                        r" do( now| next| tonight| first| then| at home)? is\b|\bwhat you('ll| will)? need( to do)? is\b|\bwhat we('ll| will|'re going to) do is,? you('ll| will)\b")
 IF_YOU_COULD = re.compile(r"\b(are you|would you be) able to (just )?" + ACT + r"\b[^?]*\bfor me\b|"
-                          r"\bif you('ll| will| wanna| want to)( just| please| now)* " + ACT + _NOT_INFO + r"|"
+                          r"\bif you('ll| will| wanna| want to|'d like to|'d just like to)( just| please| now)* " + ACT + _NOT_INFO + r"|"
+                          r"\b(do you|d'you|you) (want|wanna)( to)? (just )?" + ACT + r"\b[^?]*\bfor me\b|"
                           r"\bif you (could|can)( just)* tell me (when|if|whether) (you|it)( can)? (feel|see|hear|hurts)|\bif you (could|can|would|wouldn't mind|'d like to|would like to|'d just like to|"
                            r"would just like to)( just| please| now| maybe| both| all| like| sort of| kind of|,)* " + ACT + _NOT_INFO
                            + r"(?!(?:(?<=remember)|(?<=recall))\W*$)|^(?:(?:and|so|right|okay|ok|now|"
@@ -135,16 +136,17 @@ STATIVE = (r"(?!(?:just|also|really|definitely|actually|still|be|feel|know|expec
             r"bloods?|letter|report|scan|information|info|details|number)|worry|hear|find|think|understand|remember that|realise|realize|"
             r"tell|talk(?! to (?!me\b))|describe|explain|say|ask|excuse|forgive|bear with|get (a|an|the|your|those|these|some|any) (letter|call|text|message|appointment|results?|email|"
             r"invite|invitation|leaflet|phone call))\b)")
-YOURE_GOING = re.compile(r"\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|"
+YOURE_GOING = re.compile(r"(?<!how )(?<!what )(?<!when )\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|"
                          # an exam step: "you're going to tap just below your thumb"
-                         r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn) |(want to |wanna |need to )?(take|use|apply|put|start|"
+                         r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn|blow) |breathe (in|out)\b|(want to |wanna |need to )?(take|use|apply|put|start|"
                          r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some|that)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| still| do also| do)? (should|need to|must|have to|will need to|"
                      r"ought to|got to|gotta|might want to|may want to|want to|would need to|"
                      r"will have to)( just| also| really| definitely| actually| try to| keep| still)* (?!you\b)" + STATIVE
-                     + r"[a-z]+|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
+                     + r"[a-z]+|\byou (should|need to|must) (really |also |still )?be (wearing|taking|using|doing|keeping|drinking|eating|resting|"
+                     r"walking|moving|exercising|applying|icing|elevating)\b|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
 YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |then |go ahead and |keep on |carry on |continue )?"
@@ -153,6 +155,7 @@ YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about i
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
                       r"(?!(?<=get) (a|an) ([\w-]+ )?(infection|rash|reaction|disease|side effects?)\b)"
                       r"(?!(?<=get|buy) (that|it|them|this|these|those)( [\w-]+)?,? (over the counter|(at|from) (any|the|a|your|most) (pharmacy|pharmacies|chemist|chemists|drugstore|supermarket)))"
+                      r"(?!(?:(?<=get)|(?<=buy)|(?<=drop)) ([\w-]+ ){1,3}(at|from) any\b)"
                       r"(?!(?<=take) (it|them|this|these|that) with or without)")
 # "go ahead and <act>" addressed to the listener (not "let's / i'll go ahead and ...")
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
@@ -170,7 +173,7 @@ DOSE = re.compile(r"^(?:(?:so|and|then|okay|ok|just|yeah)[,.]?\s+)*(one|two|thre
                   r"(one|two|three|four|five|six|seven|eight|nine|ten|twelve|fifteen|twenty|thirty|forty|fifty|eighty|half a|\d+(\.\d+)?)"
                   r"( point [a-z]+( [a-z]+)?| and a half| hundred| five)? (tablets?|pills?|capsules?|puffs?|drops?|sprays?|"
                   r"milligrams?|mg|mls?|micrograms?|units?|of them)\b( [\w-]+){0,5} (twice|once|three times|four times|every \w+|a day|daily|"
-                  r"in the morning|at night|at bedtime|up to)\b|"
+                  r"in the morning|at night|at bedtime|up to|morning and (night|evening))\b|"
                   r"^(?:(?:so|and|then|okay|ok|yeah|right)[,.]?\s+)*(that's|that is) (one|two|half a) (tablet |pill |puff )?(in the morning|at night|twice|once)\b(?![^?]*\?)")
 # "let's" with a body action is the listener's action ("let's take a deep breath"); with a look or a
 # test it is the clinician's plan ("let's take a look at your labs")
@@ -202,12 +205,12 @@ HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you
                     r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
                     r"agreeable|willing|content|in agreement)( for me| for us| for (dr|doctor|nurse|my colleague|my student|the students?|a student|him|her|them|(this|that|it) to|[a-z]+ to (sit|join|stay|watch|listen|observe|examine|come))\b| (to|with) (me|us) [a-z]+ing\b| with me| with us| if i| if we| with (that|this|"
                     r"the|an|a|having|being|going)| to (go ahead|proceed|have|let|be examined|try|take|start|see|"
-                    r"continue|carry on|be referred|get)| (showing|letting|having|being))|"
+                    r"continue|carry on|be referred|get|show)| (showing|letting|having|being))|"
                     r"(we're|we are|are we) (ok|okay|alright|all right|good) to|"
                     r"happy to (go ahead|proceed|continue|carry on)\b|"
                     # a relative answering for the patient: "she's happy to have the injection", "mum's fine with you having a look"
                     r"\b(he's|she's|they're|they are|[a-z]+'s) (fine|happy|okay|ok|alright) (with you [a-z]+ing|for you to|to have)\b)")
-PERMISSION = re.compile(r"\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
+PERMISSION = re.compile(r"(?<!withdraw )(?<!withdrawing )\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
                          r"consent (to|for)|permission (to|for)|do i have your|agree to (have|having|be|us|me|"
                          r"the|this))\b")
 TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would be) (ok|okay|alright|all right|"
@@ -220,7 +223,7 @@ ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does 
                          r"fine|good)( with you| for you| by you| to you)?(,? \w+)?( before (i|we) (begin|start|carry on|go "
                          r"ahead|do (it|this|that)))?(\? (i'll|it'll|it will|i will|this will|this won't|it won't|it shouldn't|it should) [^?]*)?\W*$")
 # "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
-OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah) ?\?|, (ok|okay|alright|all right)\.?)$")
+OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah)(,? (buddy|mate|love|sweetheart|darling|kiddo|champ))? ?\?( (it|this|that) (doesn't|won't|will not|shouldn't) [^?]*)?|, (ok|okay|alright|all right)\.?)$")
 EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
                         r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* (examine|have a (quick |little )?(look|"
                         r"feel|listen|peek)|(push|pinch|tap|bend|lift|move|test) (against |on )?(your|his|her|the skin)|give (you )?(the|your|an|a) (injection|jab|vaccine)|take (some |a little )?blood|take a (quick )?(look|listen)|feel|listen|press|(pop|put|place|wrap|slip) (this|these|it|(this|the|a) (little |small )?[\w-]+) (on|onto|around|under|in|over) (your|his|her)|take (the|this|your|his|her) [\w-]+ off|shine a (light|torch)|clean (this|that|the|your|it)|swab (your|the|his|her)|numb (this|that|the|your|it)|check (out )?(his|her)|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
@@ -255,14 +258,14 @@ COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright)[,]?\s+)*(if|wh
                        r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
                        r"(?<!i'll )(?<!we'll )(?<!he'll )(?<!she'll )(?<!they'll )\b(do )?come (back )?and see (me|us)\b|"
                        r"\b(and|so) (then )?just (try to|make sure|remember to)\b|"
-                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once) (?![^.?!]*\b(what|which|where|who|why|did)\b)(it|you|things|this|that|the \w+|your \w+)( [\w']+){1,8} "
+                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once) (?![^.?!]*\b(what|which|where|who|why|did)\b)(it|you|things|this|that|the \w+|your \w+)( [\w']+){1,12} "
                        r"(go (to|straight)|call (us|me|nine|999|111|an ambulance|the)|ring (us|me|nine|999|111|the)|come (back|in|and see)|"
                        r"book (an|a|another)|stop (taking|using)|see (your|a|the) (gp|doctor|pharmacist|nurse))\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(in the meantime|meanwhile|for now|until then|from now on|going forward) (just )?(try to )?"
                        + ACT + r"\b(?! you\b)|"
                        r"^(?:(?:and|so|okay|ok)[,]?\s+)*(the|your) [a-z]+( [a-z]+)? (you )?(take|use|apply|put|spray|inject|drink|swallow) (it|them|one|two)\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(when|once|after) you (get|go|come) (home|back|in|up)\b,? (then |just |please )?" + ACT + r"\b(?! you\b)|\bkeep doing what you're doing\b|"
-                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever)\b[^,.?!]{3,60}? (just|then) " + ACT
+                       r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever|after|before)\b[^,.?!]{3,60}? (just|then) " + ACT
                        + r"\b(?! you\b)")
 PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
                    r"let's|i want to|i need to|i'm now going to|i'm going to now)( just| now| quickly| also)*"
@@ -275,9 +278,9 @@ AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do
                     r"were|any|how(?! about if you)|what|when|where|why|which|who|whereabouts|anything)\b")
 WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
 # "date on birth": what ASR made of "date of birth" in the demo
-INFO = re.compile(r"\b(name|date (of|on|a|and) birth|birth ?date|address|(phone|contact|mobile|telephone) number|postcode|"
+INFO = re.compile(r"(?<!with your )(?<!with your name and )\b(name|date (of|on|a|and) birth|birth ?date|address|(phone|contact|mobile|telephone) number|postcode|"
                   r"next of kin|your email|email address|contact details|nhs number|occupation|your age|how old)\b")
-DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|dictation|"
+DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|dictation|note,? patient|patient (has )?(consented|agreed|declined)|"
                      r"assistant|printer)\b|(pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
                      r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right|mouth|eyes?|hands?|fists?) )|"
                      r"show me (the|his|her|their) ([\w-]+ )?(last|latest|previous|recent|most recent|chart|notes?|results?|scans?|"
@@ -305,27 +308,27 @@ ASK_PERM = re.compile(
     r"^(?:(?:okay|ok|so|and|well)[,.]?\s+)*would you like that\W*\?\W*$|"
     # "should we start?", "shall we get started?": agreement to begin what is done with the patient
     r"^(?:(?:so|and|right|okay|ok|alright|well)[,]?\s+)*(shall|should) we (just )?(start|begin|get started|make a start)\W*\?$|"
-    r"\bwould you (be open to|be up for|be keen (on|to (try|give|have|start))|be interested in (trying|having|starting|giving|getting|being|seeing|"
+    r"\b(would you|you'd) (be open to|be up for|be keen (on|to (try|give|have|start))|be interested in (trying|having|starting|giving|getting|being|seeing|"
     r"speaking|joining|a|an|the|some)|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
-    r"\bis that something you('d| would) (want|like|be (ok|okay|happy|comfortable|alright|all right) with)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
-    r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to|print|write (it|that|them|this) down|(send|give) you (a|the|some) (link|leaflet|information|info|number)))|"
+    r"\bis that something you('d| would) (want|like|agree to|be (ok|okay|happy|comfortable|alright|all right) with)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
+    r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to|print|grab you|get you (a|some)|make you|write (it|that|them|this) down|(send|give) you (a|the|some) (link|leaflet|information|info|number)))|"
     r"\b((i|we) can|i'm happy to|i'd be happy to|we're happy to) (?!(talk|discuss|chat|speak|print)\b)\w+ "
     r".{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
     r"me|us|to have|someone)\b|\bwould you like (someone|anyone|somebody) (else )?(present|here|with you|in the room)\b|"
     r"\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
-    r"\b(would you like|do you want|would you prefer|shall i|should i) (me|us|them|him|her|someone|somebody|the nurse|the students?) to\b(?! (go over|explain|repeat|say|run "
+    r"(?<!what )\b(would you like|do you want|would you prefer|shall i|should i) (me|us|them|him|her|someone|somebody|the nurse|the students?) to\b(?! (go over|explain|repeat|say|run "
     r"through|write (it|that|them) down)\b)|"
-    r"\bshall (i|we) (just )?(go ahead|proceed|get (the|a|an|your|that|this|those|these|some)|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
+    r"\bshall (i|we) (just )?(go ahead|proceed|ask (the|your|a|one|someone)|get (the|a|an|your|that|this|those|these|some)|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
     r"get you|put|give|send|arrange|pop|check your|listen|look at|try)\b|"
     r"\bwould you like (a|an|your|someone|anyone|somebody) (\w+ )?(chaperone|nurse|relative|to stay|to be|in the room|with you)|"
-    r"(?<!always offer a )(?<!we offer a )(?<!normally offer a )(?<!as a )(?<!as the )\bchaperone\b(?! (present|offered|was|is|will be)\b)|\bwould you like one\b|"
+    r"(?<!always offer a )(?<!we offer a )(?<!normally offer a )(?<!as a )(?<!as the )(?<!you )(?<!to )\bchaperone\b(?! (present|offered|was|is|will be)\b)|\bwould you like one\b|"
     r"\b(would|will) you (let|allow) (me|us)\b|\bwould you consider\b|how would you feel about\b|"
     r"\b(are|would|will|do) you (be |feel )?(happy|comfortable|willing|agreeable|content) (for (me|us|him|her|them|the|your|"
     r"one|a|an|my|our)|to,? (actually |just |maybe |really )?,? ?(sign|go|have|be|let|start|try|proceed|continue|carry|take|"
     r"come|do|send|give|get|use|stay|see|speak|talk))\b|"
     r"(?<!said )(?<!said that )\byou('re| are) (happy|comfortable|okay|ok|alright) (for|with) (me|us)\b|"
     r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you( both| two| all)? )?if (the|a|an|my|our|he|she|they|one|"
-    r"your|i|we|[a-z]+ (has|does|takes|comes|sits|joins|stays|watches|examines|listens|looks|checks))\b|"
+    r"your|i|we|(dr|doctor|nurse) [a-z]+|[a-z]+ (has|does|takes|comes|sits|joins|stays|watches|examines|listens|looks|checks))\b|"
     r"(?<!(?<!thank) you )\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
     r"have a (gentle |quick |little )?(feel|look|listen|go)|numb|clean|draw|send|ring|contact|involve|bring (in )?(a|the|my|one)|"
     r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
@@ -336,7 +339,11 @@ ASK_PERM = re.compile(
     r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double|drive|drink|"
     r"eat|go on|go back|exercise|swim|fly|work|shower|still|come off|stop taking|take (it|them|these|this)|have (a|some) "
     r"(drink|bath|shower)|travel)\b)[a-z]+|"
-    r"^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*(happy|okay|ok|alright|comfortable) for (me|us)\b|"
+    r"^(?:(?:so|and|right|just|um|okay|ok|then)[,]?\s+)*(happy|okay|ok|alright|comfortable) for (me|us)\b|"
+    r"^(?:(?:so|and|right|okay|ok|um|yes|please)[,]?\s+)*(may|can) i,?( please)?\W*\?\W*$|\byou agree( with (this|that|it))?\W*\?\W*$|\bno problem for you\W*\?|"
+    r"\b(would you|will you|if you'd|if you would) (permit|allow|let) (me|us)\b|\b(you|you'd) (might |would )?be (happy|comfortable|okay|ok) (with|for) (me|us)\b|"
+    r"\b(is it|is that) (ok|okay|alright|all right|fine) (i|we) (take|do|have|check|examine|look|pop|put|give|listen)\b|"
+    r"^(?:(?:so|and|right|okay|ok|just|now)[,]?\s+)*(a )?quick (look|listen|feel|check|peek) (in|at|of|to|on)\b.*\b(yeah|okay|ok|alright)\W*\?\W*$|"
     r"\b(are|would|will) you (be )?(okay|ok|alright|comfortable) (with|being|doing|switching|having|for (your|the|him|her))\b|"
     r"\bwould you like (to (have|try|start|go ahead|be (referred|put on|added to|seen|booked|started)|see|speak|get)|a (referral|prescription))\b|"
     r"\bhow do you feel about (that|this|trying|starting|going|having|being|us|me)\b|would that be something you|"
@@ -344,9 +351,10 @@ ASK_PERM = re.compile(
     r"(ok|okay|alright|all right|fine)|\brecord(ed|ing|s)?\b.*\b(is that|would that be|are you) (ok|okay|alright|all right|"
     r"fine|happy|comfortable)\b)")
 TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
-                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b(?!\W*$))(?!,? you (can|could|may|might)\b)|if you're up for (that|it|this)|"
+                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b(?!\W*$))(?!,? you (can|could|may|might)\b)|if you're up for (that|it|this)|if you (don't|do not) object|if you have no objections?|"
                        r"if you agree|if that works for you|if you('re| are) open to (that|it|this|the idea|trying)|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))(?!,? (it's|it is|it was|that's|that is|there's|there is|you've|you have|you're|you are|you were)\b)|"
-                       r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|"
+                       r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|\bif you('d| would) rather\W*$|,? or would you rather (not|i didn't|we didn't)\W*\??\W*$|"
+                       r"^(?:(?:so|and|okay|ok|well)[,]?\s+)*if you('d| would) rather,? (i|we) (can|could)\b|"
                        # "..., is that alright with you", "..., how does that sound to you?", "..., would you like that?"
                        r"\bis (that|this) (ok|okay|alright|all right|fine) with you\W*$|,? how does (that|this) sound( to you)?\W*\?\W*$|"
                        r",? would you like that\W*\?\W*$|,? does (that|this) sound (ok|okay|alright|all right|fine|good|reasonable)( to you| for you| with you)?\W*\?\W*$|"
@@ -386,7 +394,8 @@ GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|n
                      r"that's ok|that's alright)[,.!]?\s+)+(that's (fine|okay|ok)[,.]?\s+)?(feel free to|(i'm )?happy for (you|him|"
                      r"her|them|the \w+) to|you can (send|share|record|film|photograph|have a look|look)|i don't mind (the|a|an|you|him|"
                      r"her|them|my|it|that|students?)\b|(examine|record|film|share|send|photograph) (it|this|that|whatever|away|"
-                     r"them|me)\b)|^(fine|okay|ok) by me\b|"
+                     r"them|me)\b)|^(fine|okay|ok) by me\b|(that's|that is) (fine|ok|okay|alright) (by|with) me\W*$|"
+                     r"you're (more than |very |most )?welcome to (record|video|film|photograph|take a (photo|picture|video)|bring|have (someone|your))\b|"
                      r"i don't mind( at all)?[,.]? (go|you)|i'm (happy|okay|ok|fine) (for you|with you|for him|for her|to have)|"
                      r"(of course|course|yes|yeah|sure)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can(?! (sit|stand|get|lie|pop|put) (up|down|back|dressed|your)\b))|"
                      r"(yes|yeah|sure|of course)[,]? (he|she|they) can (have|get|do|go ahead)\b|"
@@ -454,12 +463,12 @@ DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|
 ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can|"
                       r"will) you\b|"
                       r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you(?! show me\b)( still| even| actually)?"
-                      r"( able to)? \w+\b.*\b(without|at home|at all|on your own|by yourself|in time|anymore|any more|"
+                      r"( able to)? \w+\b.*\b(without(?! (moving|bending|lifting|letting|turning|holding)\b)|at home|at all|on your own|by yourself|in time|anymore|any more|"
                       r"properly|normally|this morning|first thing|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
-                      r" \w+|or (do|does|is|are|did) (you|it|they))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"
+                      r" \w+|or (do|does|is|are|did) (you|it|they|that|this))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"
                       r"normally|properly)\W*$|"
                       r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
-                      r"\b(can|could) you (just )?(remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
+                      r"\b(can|could) you (just )?(tell me (in your own words )?(how|what|when) you('re| are|'ll| will) (going to |gonna )?(take|use|do)|remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
                       r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"
                       r"try to remember|run (me )?through|repeat (that|it)|say (that|it) again|read me (what|the))\b|\bwould you say\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
                       r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
@@ -472,5 +481,5 @@ SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that 
                   r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|"
                   r"contact|elevate|ice|bring)\b(?! (a|an|the) (look|listen)\b)"
                   # where to buy it, and "with or without food", inform
-                  r"(?!(?<=buy) (that|it|them|this|these|those)( [\w-]+)?,? (over the counter|(at|from) (any|the|a|your) (pharmacy|chemist|drugstore|supermarket)))"
+                  r"(?!(?<=buy) (that|it|them|this|these|those)( [\w-]+)?,? (over the counter|(at|from) (any|the|a|your) (pharmacy|chemist|drugstore|supermarket)))(?!(?<=buy) ([\w-]+ ){1,3}(at|from) (any|the) \w+)"
                   r"(?!(?<=take) (it|them|this|these|that) with or without)")

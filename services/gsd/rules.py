@@ -16,9 +16,14 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v23"
+MODEL_ID = "gsd-rules-v24"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
+_CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
+            "youve": "you've", "im": "i'm", "ive": "i've", "isnt": "isn't", "doesnt": "doesn't", "didnt": "didn't",
+            "shouldnt": "shouldn't", "wouldnt": "wouldn't", "couldnt": "couldn't", "havent": "haven't", "hasnt": "hasn't",
+            "wasnt": "wasn't", "arent": "aren't", "whats": "what's", "theres": "there's", "itll": "it'll", "shes": "she's"}
+_BARE_CLITIC = re.compile(r"\b(" + "|".join(_CLITICS) + r")\b")
 _SPACED = [(re.compile(r"\s+([,.?!;:])"), r"\1"), (re.compile(r"\s+(n't|'s|'m|'re|'ll|'d|'ve)\b"), r"\1")]
 
 
@@ -29,6 +34,7 @@ def normalise(text: str) -> str:
     for pat, rep in _SPACED:
         t = pat.sub(rep, t)
     t = _FILLERS.sub("", t)
+    t = _BARE_CLITIC.sub(lambda m: _CLITICS[m.group(1)], t)  # "thats fine", "if youd rather", as typed or transcribed
     t = re.sub(r"\b(gon|wan|got) na\b", r"\1na", t).replace("lem me", "let me")
     t = re.sub(r"\bgot ta\b", "gotta", t)  # "you got ta keep it dry", as the corpora tokenise it
     t = re.sub(r"\blet us (?!know\b)", "let's ", t)  # "let us discuss" is "let's"; "let us know" directs
