@@ -138,6 +138,18 @@ def _wait(cond, timeout=5.0):
     return cond()
 
 
+def _sole_outcome(outs):
+    """The one outcome published so far (a test that expects exactly one)."""
+    (o,) = [o for out in outs for o in out.outcomes]
+    return o
+
+
+def _at_safe_pose(b, e):
+    """The last command sent is the safe pose, clamped to the arbiter's limits."""
+    safe = np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper)
+    return bool(b.sent) and np.allclose(b.sent[-1][1], safe, atol=1e-6)
+
+
 def test_hanging_connect_never_hangs_the_arbiter():
     b = FlakyBackend(hang_connect=True)
     outs = []
@@ -149,7 +161,7 @@ def test_hanging_connect_never_hangs_the_arbiter():
         ctl.on_label(label("c1"))
         ctl.on_trajectory(traj("c1"))
         assert _wait(lambda: any(o.outcomes for o in outs), 3.0)
-        (o,) = [o for out in outs for o in out.outcomes]
+        o = _sole_outcome(outs)
         assert o.status == "dropped" and "backend fault" in o.reason and "connect" in o.reason
         assert _wait(lambda: len(ctl.tick_starts) > 20)  # the loop keeps ticking
     finally:
@@ -168,11 +180,10 @@ def test_backend_that_stops_answering_faults_then_recovers_to_safe_pose():
         t_fail = time.monotonic()
         assert _wait(lambda: any(o.outcomes for o in outs), 1.0)
         assert time.monotonic() - t_fail < 0.5
-        (o,) = [o for out in outs for o in out.outcomes]
+        o = _sole_outcome(outs)
         assert "backend fault" in o.reason
         b.hang.clear()
-        safe = np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper)
-        assert _wait(lambda: b.sent and np.allclose(b.sent[-1][1], safe, atol=1e-6), 5.0)
+        assert _wait(lambda: _at_safe_pose(b, e), 5.0)
     finally:
         stop.set()
         for t in threads:
@@ -203,11 +214,10 @@ def test_a_stalled_control_loop_faults_then_takes_gestures_again():
         assert _wait(lambda: len(b.sent) > 10)
         b.stall.set()
         assert _wait(lambda: any(o.outcomes for o in outs), 2.0)
-        (o,) = [o for out in outs for o in out.outcomes]
+        o = _sole_outcome(outs)
         assert o.status == "dropped" and "control loop silent" in o.reason
         # back on time: the safe pose from where the robot is, and the fault cleared
-        safe = np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper)
-        assert _wait(lambda: e.fault is None and np.allclose(b.sent[-1][1], safe, atol=1e-6), 5.0)
+        assert _wait(lambda: e.fault is None and _at_safe_pose(b, e), 5.0)
         ctl.on_label(label("s2"))
         ctl.on_trajectory(traj("s2"))
         assert _wait(lambda: any(o.utterance_id == "s2" for out in outs for o in out.outcomes), 5.0)
