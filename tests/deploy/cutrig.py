@@ -16,7 +16,7 @@ import json
 import subprocess
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -195,8 +195,26 @@ class CutRig:
             f"{robot} still busy; logs in {self.logs}"
 
     # -- the measurement -------------------------------------------------------------
-    def measure(self, cut_s: float) -> dict[str, Any]:
-        """One cut of the robot host's link mid-gesture; times in seconds (see module doc)."""
+    def outages(self, robot: str, since: float = 0.0) -> list[float]:
+        """Wall times at which ``robot``'s arbiter counted a new upstream outage (its
+        MotionState's ``upstream_lost`` went up), from ``since``."""
+        out, last = [], None
+        for s in self.states(robot):
+            if last is not None and s["upstream_lost"] > last and s["stamp"] >= since:
+                out.append(s["stamp"])
+            last = s["upstream_lost"]
+        return out
+
+    def lost_lines(self) -> str:
+        """The services' log lines that say a link or a service was lost (for a failure message)."""
+        lines = [f"{f.name}: {line}" for f in sorted(self.logs.glob("*.log"))
+                 for line in f.read_text(errors="replace").splitlines() if " lost" in line]
+        return "\n".join(lines[-20:])
+
+    def measure(self, cut_s: float, during_cut: Callable[[], Any] | None = None) -> dict[str, Any]:
+        """One cut of the robot host's link mid-gesture; times in seconds (see module doc).
+        ``during_cut()``, if given, runs once the safe pose is reached, while the link is
+        still down; what it returns is under "during_cut"."""
         w = self.watch["pepper1"]
         self.wait_idle()
         uid = self.say(CUT_SENTENCE, GESTURE_S)
@@ -220,6 +238,7 @@ class CutRig:
                                         if distance(s["pose"]) < SAFE_TOL), None), 10)
         assert safe, f"the safe pose was not reached: {self.states()[-1]['pose']}"
         first_safe_cmd = next(t for t, _ in self.commands() if t > drop["stamp"])
+        during = during_cut() if during_cut is not None else None
         time.sleep(max(0.0, cut_s - (time.time() - t_cut)))  # the fault under test: the link stays down cut_s
         t_restore = time.time()
         self.lan.restore("robot")
@@ -242,6 +261,7 @@ class CutRig:
         assert w.wait(lambda evs: set(said) <= set(self.outcomes()), 60), (said, list(self.outcomes()))
         outs = self.outcomes()
         return {
+            "t_cut": t_cut, "t_restore": t_restore, "during_cut": during,
             "cut_s": round(t_back - t_cut, 2),
             # how long the ip commands took (the kernel's lock on links can make them wait)
             "ip_cut_s": round(cut_call, 3), "ip_restore_s": round(t_back - t_restore, 3),
