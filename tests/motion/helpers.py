@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -32,9 +33,11 @@ def traj(uid: str, source: str = "mimic", duration: float = 1.0, robot: str = "p
     return Trajectory(robot=robot, utterance_id=uid, source=source, times=t, angles=a)
 
 
-def start_playing(backend, uid: str, duration: float = 3.0):
-    """A controller on ``backend`` playing a ``duration`` s gesture for ``uid``:
-    (engine, controller, outputs, stop event, threads). Stop with stop.set() + join."""
+@contextmanager
+def playing(backend, uid: str | None, duration: float = 3.0, **controller: float):
+    """A running controller on ``backend`` (``controller``: its keyword settings, reconnect
+    every 0.1 s unless given), playing a ``duration`` s gesture for ``uid`` unless None:
+    yields (engine, controller, outputs, stop event); stops it and joins its threads on exit."""
     import threading
 
     from services.motion.controller import Controller
@@ -42,9 +45,15 @@ def start_playing(backend, uid: str, duration: float = 3.0):
 
     outs: list = []
     e = Engine(EngineConfig(), active=True)
-    ctl = Controller(e, backend, outs.append, reconnect_s=0.1)
+    ctl = Controller(e, backend, outs.append, **{"reconnect_s": 0.1, **controller})
     stop = threading.Event()
     threads = ctl.start(stop)
-    ctl.on_label(label(uid))
-    ctl.on_trajectory(traj(uid, duration=duration))
-    return e, ctl, outs, stop, threads
+    try:
+        if uid is not None:
+            ctl.on_label(label(uid))
+            ctl.on_trajectory(traj(uid, duration=duration))
+        yield e, ctl, outs, stop
+    finally:
+        stop.set()
+        for t in threads:
+            t.join(2)

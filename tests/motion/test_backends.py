@@ -14,10 +14,8 @@ from services.motion.backends.base import (
 )
 from services.motion.backends.record import read_record
 from services.motion.config import Settings
-from services.motion.controller import Controller
-from services.motion.engine import Engine, EngineConfig
 from services.motion.model import URDF_PATH, urdf_text
-from tests.motion.helpers import label, start_playing, traj
+from tests.motion.helpers import label, playing, traj
 
 
 def test_committed_urdf_is_the_generated_one():
@@ -152,29 +150,22 @@ def _at_safe_pose(b, e):
 
 def test_hanging_connect_never_hangs_the_arbiter():
     b = FlakyBackend(hang_connect=True)
-    outs = []
-    e = Engine(EngineConfig(), active=True)
-    ctl = Controller(e, b, outs.append, connect_timeout_s=0.2, reconnect_s=0.2)
-    stop = threading.Event()
-    threads = ctl.start(stop)
-    try:
-        ctl.on_label(label("c1"))
-        ctl.on_trajectory(traj("c1"))
-        assert _wait(lambda: any(o.outcomes for o in outs), 3.0)
-        o = _sole_outcome(outs)
-        assert o.status == "dropped" and "backend fault" in o.reason and "connect" in o.reason
-        assert _wait(lambda: len(ctl.tick_starts) > 20)  # the loop keeps ticking
-    finally:
-        stop.set()
-        b.unblock.set()
-        for t in threads:
-            t.join(2)
+    with playing(b, None, connect_timeout_s=0.2, reconnect_s=0.2) as (e, ctl, outs, stop):
+        try:
+            ctl.on_label(label("c1"))
+            ctl.on_trajectory(traj("c1"))
+            assert _wait(lambda: any(o.outcomes for o in outs), 3.0)
+            o = _sole_outcome(outs)
+            assert o.status == "dropped" and "backend fault" in o.reason and "connect" in o.reason
+            assert _wait(lambda: len(ctl.tick_starts) > 20)  # the loop keeps ticking
+        finally:
+            stop.set()
+            b.unblock.set()
 
 
 def test_backend_that_stops_answering_faults_then_recovers_to_safe_pose():
     b = FlakyBackend()
-    e, ctl, outs, stop, threads = start_playing(b, "b1")
-    try:
+    with playing(b, "b1") as (e, ctl, outs, stop):
         assert _wait(lambda: len(b.sent) > 10)
         b.hang.set()
         t_fail = time.monotonic()
@@ -184,10 +175,6 @@ def test_backend_that_stops_answering_faults_then_recovers_to_safe_pose():
         assert "backend fault" in o.reason
         b.hang.clear()
         assert _wait(lambda: _at_safe_pose(b, e), 5.0)
-    finally:
-        stop.set()
-        for t in threads:
-            t.join(2)
 
 
 class StallingBackend(FlakyBackend):
@@ -209,8 +196,7 @@ class StallingBackend(FlakyBackend):
 
 def test_a_stalled_control_loop_faults_then_takes_gestures_again():
     b = StallingBackend()
-    e, ctl, outs, stop, threads = start_playing(b, "s1")
-    try:
+    with playing(b, "s1") as (e, ctl, outs, stop):
         assert _wait(lambda: len(b.sent) > 10)
         b.stall.set()
         assert _wait(lambda: any(o.outcomes for o in outs), 2.0)
@@ -223,8 +209,4 @@ def test_a_stalled_control_loop_faults_then_takes_gestures_again():
         assert _wait(lambda: any(o.utterance_id == "s2" for out in outs for o in out.outcomes), 5.0)
         (o2,) = [o for out in outs for o in out.outcomes if o.utterance_id == "s2"]
         assert o2.status == "executed", o2.reason
-    finally:
-        stop.set()
-        for t in threads:
-            t.join(2)
 

@@ -7,7 +7,7 @@ import pytest
 from common.joints import JOINT_NAMES, REST_POSE
 from services.motion.backends.base import BackendError, BackendTimeout
 from services.motion.backends.naoqi import ALMotionLike, NaoqiBackend
-from tests.motion.helpers import start_playing
+from tests.motion.helpers import playing
 
 
 class FakeALMotion:
@@ -90,22 +90,20 @@ def test_real_qi_connection_refused_is_a_backend_error():
 def test_robot_that_stops_answering_faults_the_arbiter():
     fake = FakeALMotion()
     b = NaoqiBackend("tcp://robot:9559", call_timeout_s=0.1, factory=lambda url: (fake, None))
-    e, ctl, outs, stop, threads = start_playing(b, "r1")
-    try:
-        end = time.monotonic() + 5
-        while time.monotonic() < end and sum(c[0] == "setAngles" for c in fake.calls) < 10:
-            stop.wait(0.01)
-        fake.hang.set()
-        t_hang = time.monotonic()
-        while time.monotonic() < end and not any(o.outcomes for o in outs):
-            stop.wait(0.01)
-        (o,) = [o for out in outs for o in out.outcomes]
-        assert "backend fault" in o.reason and time.monotonic() - t_hang < 0.5
-        ticks = len(ctl.tick_starts)
-        stop.wait(0.3)
-        assert len(ctl.tick_starts) > ticks + 5  # the loop goes on while the robot is silent
-    finally:
-        stop.set()
-        fake.unhang.set()
-        for t in threads:
-            t.join(2)
+    with playing(b, "r1") as (e, ctl, outs, stop):
+        try:
+            end = time.monotonic() + 5
+            while time.monotonic() < end and sum(c[0] == "setAngles" for c in fake.calls) < 10:
+                stop.wait(0.01)
+            fake.hang.set()
+            t_hang = time.monotonic()
+            while time.monotonic() < end and not any(o.outcomes for o in outs):
+                stop.wait(0.01)
+            (o,) = [o for out in outs for o in out.outcomes]
+            assert "backend fault" in o.reason and time.monotonic() - t_hang < 0.5
+            ticks = len(ctl.tick_starts)
+            stop.wait(0.3)
+            assert len(ctl.tick_starts) > ticks + 5  # the loop goes on while the robot is silent
+        finally:
+            stop.set()
+            fake.unhang.set()
