@@ -31,6 +31,7 @@ import tempfile
 from pathlib import Path
 
 from common.paths import shared_data
+from services.gsd.tsv import read_labelled, write_labelled
 
 HELDOUT = Path(__file__).parents[1] / "services" / "gsd" / "data" / "heldout"
 KEYS = ("n", "accuracy", "weighted_precision", "weighted_f1", "macro_f1", "unknown", "latency_ms_p50",
@@ -63,8 +64,7 @@ def main() -> int:
         held = sorted(Path(args.heldout).glob("*.tsv")) if args.heldout else []
         if held:
             tsv = Path(tmp) / "eval_written-heldout.tsv"
-            rows = [line for f in held for line in f.read_text(encoding="utf-8").splitlines()[1:] if line.strip()]
-            tsv.write_text("text\tlabel\n" + "\n".join(rows) + "\n", encoding="utf-8")
+            write_labelled(tsv, [row for f in held for row in read_labelled(f)])
             inputs.append(("written-heldout", tsv, "+".join(f.name for f in held)))
         for split, tsv, source in inputs:
             for backend in args.backends.split(","):
