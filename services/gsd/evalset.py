@@ -39,9 +39,11 @@ class EvalSetError(ValueError):
 #: from its NEITHER answers (200 with directive-looking, 100 with permission-looking keywords), labelled blind;
 #: dev15: all 272 sentences that rules v19 called INSTRUCTION and no other split or pair held (it called none CONSENT),
 #: labelled blind: a census of its remaining positive answers, to check their precision; dev16: 250 of v20's NEITHER
-#: answers nearest (MiniLM cosine, at most 3 per seed) to the labelled directions and requests it still misses, labelled blind
+#: answers nearest (MiniLM cosine, at most 3 per seed) to the labelled directions and requests it still misses, labelled blind;
+#: dev17: all 295 sentences no other split or pair held that a MiniLM fine-tuned on our own sentences (benchmarks/gsd_finetune.py)
+#: called CONSENT or INSTRUCTION and rules v24 NEITHER, labelled blind: where the rules miss on unlabelled real speech
 PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11",
-         "dev12", "dev13", "test3", "dev14", "dev15", "dev16")
+         "dev12", "dev13", "test3", "dev14", "dev15", "dev16", "dev17")
 SPLITS = PARTS + ("all",)
 
 
