@@ -104,7 +104,7 @@ POLITE = re.compile(r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which
                     r"\b(can|could|would|will|can't)( you| ya),?( please| just| now| maybe| quickly| also| like| sort of| kind of| both| possibly| perhaps| kindly)*,? "
                      + ACT + r"\b(?! me (through|your|a (bit|little))\b)(?! (at|on) (home|night|all|your own)\b)"
                      r"(?! (it )?without\b)" + _NOT_INFO + r"|\bwould you be so kind as to\b|\b(could|can|may) (i|we) (just )?ask you to (?!(tell|describe|explain|talk|say|think|confirm|spell|repeat)\b)")
-WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |really |also )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do )?want|i need|i'm going to get|i am going to get|i'll get|"
+WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |really |also )?like|i'd rather|i would rather|i (really |just |certainly |definitely |do |also |still |actually )*want|i need|we (really |also |do |definitely )*want|i'm going to need|i'm gonna need|i'm going to want|i'm gonna want|i would want|i'm going to get|i am going to get|i'll get|"
                        r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
                        r"i'm gonna get|i'm gonna just get|i'm going to just get|i'll just get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i really need|i just need|"
@@ -161,13 +161,13 @@ YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about i
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"(?<!'ll just )(?<!gonna just )(?<!wanna just )(?<!to just )(?<!i just )(?<!we just )(?<!let's just )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
-MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
+MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put(?! (?:you|him|her|them) on\b)|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|(once|twice|three times|four times) daily|every \w+ hours|"
                          r"with food|before bed|at night|in the morning|before (meals|intercourse|sex|exercise)|after (meals|eating))\b")
 # a dose said on its own: "two tablets in the morning", "one puff twice a day"
 DOSE = re.compile(r"^(?:(?:so|and|then|okay|ok|just|yeah)[,.]?\s+)*(one|two|three|four|half a|a|\d+) (tablets?|pills?|capsules?|puffs?|"
-                  r"drops?|sprays?|teaspoons?|spoonfuls?|sachets?)( of [a-z]+)?( (in|into|up) (each|both|the|your|one) (eye|eyes|ear|ears|nostril|nostrils),?)? (in the morning|at night|twice|once|three times|"
+                  r"drops?|sprays?|teaspoons?|spoonfuls?|sachets?)( of [a-z]+)?( (in|into|up) (each|both|the|your|one) (eye|eyes|ear|ears|nostril|nostrils))?,? (in the morning|at night|twice|once|three times|"
                   r"four times|every|a day|daily|before|after|with food)\b|"
                   r"^(?:(?:so|then|okay|ok|just|yeah|right)[,.]?\s+)*(?!(she|he|they|i|you|we|it|mum|dad|that|this|there|order|ordering|prescribe|prescribing|refill|dispense|sig|rx|and)\b)(?![^?]*\?)([a-z]+ ){0,2}"
                   r"(one|two|three|four|five|six|seven|eight|nine|ten|twelve|fifteen|twenty|thirty|forty|fifty|eighty|half a|\d+(\.\d+)?)"
@@ -200,7 +200,8 @@ _OK_WORD = r"( alright| all right| ok| okay| fine| good| cool)( with you)?"
 OK_IF = re.compile(r"\b(" + _Q_SUBJ[:-1] + r"|it's|that's)" + _OK_WORD + r"( if (i|we)| for (me|us|my \w+|the \w+|"
                    r"our \w+|a \w+|him|her|them|(dr|doctor|nurse) \w+|one of (my|our) \w+) to)|" + _Q_SUBJ + _OK_WORD
                    + r" to(?! (meet|see|hear|know|be|have you|talk to you)\b))\b")
-MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b")
+MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b|^(?:(?:so|okay|ok|alright|right|well|now)[,.]?\s+)*if you don't mind,? "
+                     r"(i'm|i'll|i'd|i will|i am|we'll|we're)\b")
 HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all|your (mum|mom|dad|mother|father|husband|wife|partner))( still| now)?"
                     r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
                     r"agreeable|willing|content|in agreement)( for me| for us| for (dr|doctor|nurse|my colleague|my student|the students?|a student|him|her|them|(this|that|it) to|[a-z]+ to (sit|join|stay|watch|listen|observe|examine|come))\b| (to|with) (me|us) [a-z]+ing\b| with me| with us| if i| if we| with (that|this|"
@@ -221,20 +222,21 @@ GRANT = re.compile(r"^(?!no\b)" + _BARE_GO + LEAD + r"(go ahead|go right ahead|b
                     r"(?!,? (and )?(just )?" + ACT + r"\b)")
 ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
                          r"fine|good)( with you| for you| by you| to you)?(,? \w+)?( before (i|we) (begin|start|carry on|go "
-                         r"ahead|do (it|this|that)))?(\? (i'll|it'll|it will|i will|this will|this won't|it won't|it shouldn't|it should) [^?]*)?\W*$")
+                         r"ahead|do (it|this|that)))?(\? (i'll|it'll|it will|i will|this will|this won't|it won't|it shouldn't|it should) [^?]*)?\W*$"
+                         r"|\bthat sound (ok|okay|alright|all right|fine|good)( with you| for you| by you| to you)?\?\W*$")
 # "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
 OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah)(,? (buddy|mate|love|sweetheart|darling|kiddo|champ))? ?\?( (it|this|that) (doesn't|won't|will not|shouldn't) [^?]*)?|, (ok|okay|alright|all right)\.?)$")
-EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i want to|i'd like to|i just want to|i wanna|i'm just going "
+EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i (do )?want to|i'd like to|i just want to|i wanna|i'm just going "
                         r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* (examine|have a (quick |little )?(look|"
                         r"feel|listen|peek)|(push|pinch|tap|bend|lift|move|test) (against |on )?(your|his|her|the skin)|give (you )?(the|your|an|a) (injection|jab|vaccine)|take (some |a little )?blood|take a (quick )?(look|listen)|feel|listen|press|(pop|put|place|wrap|slip) (this|these|it|(this|the|a) (little |small )?[\w-]+) (on|onto|around|under|in|over) (your|his|her)|take (the|this|your|his|her) [\w-]+ off|shine a (light|torch)|clean (this|that|the|your|it)|swab (your|the|his|her)|numb (this|that|the|your|it)|check (out )?(his|her)|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
-                        r"do a (quick )?"
+                        r"do (a|my) (quick )?(physical )?"
                         r"(exam|physical|examination))\b"
                         # "i'll just have a look over your blood results, okay?" reviews results: nothing is done to the patient
                         r"(?! (at|over|through) (some of |all of |a few of )?(your|the|these|those|his|her) (vital|vitals|labs?|results?|"
                         r"x-?rays?|scans?|bloods?|blood (work|tests?)|chart|notes|records?|images?|echo|ecg|ekg|mri|ct|numbers|readings)\b)")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 # "i would (strongly) recommend", "we do advise", "i would, suggest"
-_ADVISE = r"\b(we|i)('d| would| do)?,?( always| strongly| probably| definitely| really| also)? (recommend|suggest|advise)"
+_ADVISE = r"\b(we|i|i'll|i will)('d| would| do)?,?( always| strongly| probably| definitely| really| also| just| certainly)* (recommend|suggest|advise|encourage)"
 RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
                         r"|\b(number (one|two|three)|the best (course of action|option|plan)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
@@ -288,6 +290,11 @@ DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|al
 UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
                          r"any questions(?!,? or (does|would) (that|this) sound)|(?<!how )does that sound(?! (like )?(ok|okay|alright|all right|fine|good|(a|an) (good|ok|okay|reasonable|fair|decent) plan)\b)|have you got that|you with me|are you following|"
                          r"do you follow|that make sense)")
+#: "call us if you have any questions": the questions are when to get in touch, not a check of understanding
+CONTACT_QUESTIONS = re.compile(r"\b(call|ring|phone|contact|get in touch( with)?|give (us|me) a (call|ring|bell))( us| me| the (surgery|clinic|office))?"
+                               r"( back)? if you (have|think of|'ve got|'ve) any (other |more |further )?questions|"
+                               r"\bif you (have|think of|'ve got|'ve) any (other |more |further )?questions( or concerns)?,? (just |please |do )?"
+                               r"(call|ring|phone|contact|get in touch|give (us|me) a (call|ring|bell))\b")
 THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|"
                     r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b|"
                    r"\b(can|could|would) you (please |just )?(ask|tell) (him|her|them|mum|dad|the patient)( if| whether| how| what| when| where| about)\b|"
@@ -435,7 +442,7 @@ I_WOULD = re.compile(
     r"try (to|and) (rest|keep|avoid|stay|cut|get|drink|eat|arrange|book|see)|use (a|an|some|the|this|that|[0-9])|"
     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
     r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
-    r"\b(it's|it is|it might be|it may be|it'd be|it would be) (definitely |really |probably |well )?worth (using|taking|keeping|getting|"
+    r"\b(it's|it is|it might be|it may be|it'd be|it would be) (definitely |really |probably |well )?worth (you )?(using|taking|keeping|getting|going|"
     r"booking|calling|ringing|seeing)\b|"
     r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?(you )?(definitely |just |probably |really )?([a-z]+ing|"
     + ACT + r")\b|"

@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v24"
+MODEL_ID = "gsd-rules-v25"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
@@ -93,6 +93,7 @@ def matches(text: str) -> dict[str, bool]:
                                         if not (pat is P.IMPERATIVE and k and own and _AND.match(c)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
+    out["understand"] = bool(P.UNDERSTAND.search(P.CONTACT_QUESTIONS.sub(" ", t)))
     out["question_mark"] = "?" in t
     out["short"] = len(t.split()) <= 3
     for name, pat in _EXTRA:

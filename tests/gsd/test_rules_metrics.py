@@ -432,6 +432,25 @@ LOOK_ALIKES_V4 = [
     ("if youd rather, i can do it next week", "CONSENT"),
     ("label the pot with your name and date of birth", "INSTRUCTION"),
     ("can you confirm your date of birth?", "NEITHER"),
+    # v25: dev17 (the real sentences rules v24 called NEITHER and a fine-tuned MiniLM did not, labelled blind)
+    ("i also want you to keep the leg up tonight", "INSTRUCTION"),
+    ("we really want you to stay off the anti-inflammatories", "INSTRUCTION"),
+    ("i'm going to need you to come back on friday", "INSTRUCTION"),
+    ("i would encourage you take the tablets with food", "INSTRUCTION"),
+    ("i'll recommend that you keep resting it", "INSTRUCTION"),
+    ("we'll just suggest that you see the nurse if it's mild", "NEITHER"),
+    ("it might be worth you going to the walk-in centre", "INSTRUCTION"),
+    ("two tablets, three times a day.", "INSTRUCTION"),
+    ("call us if you have any questions about the dressing", "INSTRUCTION"),
+    ("and if you have any questions, just give us a ring.", "INSTRUCTION"),
+    ("let me know if you have any questions.", "NEITHER"),
+    ("do you have any questions?", "NEITHER"),
+    ("if you don't mind, i'm going to examine your tummy now", "CONSENT"),
+    ("i do want to do my physical exam, is that okay?", "CONSENT"),
+    ("we'll send the referral and talk again next week, that sound good?", "CONSENT"),
+    ("okay, that sounds good.", "NEITHER"),
+    ("we're going to put you on a statin, twenty milligrams at night", "NEITHER"),
+    ("put the cream on twice a day", "INSTRUCTION"),
 ]
 
 
