@@ -365,7 +365,7 @@ TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright
                        # "..., is that alright with you", "..., how does that sound to you?", "..., would you like that?"
                        r"\bis (that|this) (ok|okay|alright|all right|fine) with you\W*$|,? how does (that|this) sound( to you)?\W*\?\W*$|"
                        r",? would you like that\W*\?\W*$|,? does (that|this) sound (ok|okay|alright|all right|fine|good|reasonable)( to you| for you| with you)?\W*\?\W*$|"
-                       # "..., or does that sound like an ok plan?" at the end of a proposal
+                       # "..., or does that sound like a fair plan?" at the end of a proposal
                        r"\bdoes (that|this) sound like (a|an) (good|ok|okay|reasonable|fair|decent) plan( to you| for you| with you)?\W*\?\W*$|"
                        # said on its own after a proposal: "is that ok with you?", "would that be alright?", a bare "is that ok?"
                        # (two blind labellers read 8 of 10 bare ones on the dev splits as asking agreement)
