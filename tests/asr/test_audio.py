@@ -31,9 +31,11 @@ def test_load_file_resamples_and_mixes_to_mono(tmp_path):
 def test_load_file_reads_mp3_and_a_video_audio_track(tmp_path):
     import subprocess
 
+    import imageio_ffmpeg  # a dependency: its bundled ffmpeg, as no system ffmpeg is installed
+
     t = np.arange(R) / R
     sf.write(tmp_path / "a.wav", 0.4 * np.sin(2 * np.pi * 500 * t), R)
-    subprocess.run(["ffmpeg", "-loglevel", "error", "-y", "-i", str(tmp_path / "a.wav"), str(tmp_path / "a.mp3")],
+    subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-loglevel", "error", "-y", "-i", str(tmp_path / "a.wav"), str(tmp_path / "a.mp3")],
                    check=True)
     x = load_file(tmp_path / "a.mp3")
     assert 0.9 * R < len(x) < 1.2 * R and np.abs(x).max() > 0.2
