@@ -17,7 +17,7 @@ ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|
         # care, treatment and appointments
         r"space|swing|build|change|copy|leave|remember|send|fill|twist|ditch|test|count|repeat|tighten|pat|"
         r"kneel|budge|suck|rinse|uncross|circle|draw|write|arrive|wait|spell|sip|shower|bathe|elevate|ice|"
-        r"wrap|soak|dry|clean|massage|pace|jog|swim|cycle|weigh|note|track|log|collect|phone|ring|text|"
+        r"wrap|soak|dry|clean|massage|pace|jog|swim|cycle|weigh|note|track|log|collect|phone|ring|text|restart|seek|isolate|"
         r"email|contact|visit|attend|return|fast|limit|quit|switch|swap|add|mix|dissolve|crush|spray|insert|"
         r"inject|hum|whistle|read|copy(?! forward)|wiggle|refrain|waggle|splay|abduct|grasp|release|uncurl|bounce|hunch|slump|"
         r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
@@ -108,7 +108,8 @@ WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |reall
                        r"(can|could|may) (i|we) (just )?get|if (i|we) (can|could) (just )?get|"
                        r"i'm gonna get|i'm gonna just get|i'm going to just get|i'll just get|let's get|we'll get|i'm just going to get|i'll have|i'd love|"
                        r"i really need|i just need|"
-                       r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|we need|we want|i'd want|"
+                       r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|i ask|we ask|i'd ask|we'd ask|"
+                       r"(i'm|we're|i am|we are) going to have to ask|(i'm|we're) gonna have to ask|we need|we want|i'd want|"
                        r"i wanna get|i want to get|would (really )?like) you( just)? to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware|be (honest|truthful|open))\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
@@ -252,9 +253,9 @@ HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?!
 _NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\b)"
 _ADVERBIAL = (r"|in the interim|for the time being|from now on|going forward|until then|for the moment|on your way out|"
               r"before you (leave|go)|in the (morning|evening|afternoon)|at (night|bedtime)|tonight|tomorrow|(each|every) (morning|night|day)")
-COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
+COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright|yeah|you know|well)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
                        r"otherwise|whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
-                       r"^(?:(?:and|so|but|okay|ok|um)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
+                       r"^(?:(?:and|so|but|okay|ok|um|yeah|you know|well)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
                        r"whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
                        r"(?![^.!]*\?)|"
                        r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
@@ -386,7 +387,10 @@ SAFETY_NET = re.compile(r"(?<!can always )(?<!need to )(?<!have to )(?<!going to
                         r"(?<!have you )(?<!will you )(?<!would you )(?<!do you )(?<!should you )(?<!before you )(?<!after you )"
                         r"\byou,? (get|getting) (back )?in (touch|contact)( back)?,? (again |back )?with (us|me|the (surgery|practice|clinic|"
                         r"office|team|ward))\b|(?<!if )(?<!when )(?<!once )(?<!can )(?<!did )(?<!will )(?<!would )(?<!do )(?<!should )"
-                        r"\byou (contact|ring|call) (us|me)\b(?! (back|later)\b)")
+                        r"\byou (contact|ring|call) (us|me)\b(?! (back|later)\b)"
+                        r"|\b(don't|do not|never) hesitate to (call|ring|phone|contact|come|get in touch|let (us|me) know)\b"
+                        r"|(?<!to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!i can )(?<!we can )(?<!i'd )(?<!we'd )"
+                        r"\blet your (doctor|gp|nurse|pharmacist|midwife|team|consultant|surgeon|dentist|specialist) know\b")
 # a first-person plan of any action, for "<plan>, is that alright?"
 FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
                       r"we're going to|i want to|i need to|let me(?! know\b)|i'd just like to|the plan is|we could|i could|i can|"
@@ -420,7 +424,7 @@ GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|n
 I_WOULD = re.compile(
     # "why don't you cut back to one a day" (not "why don't you tell me ...": information), "do give me a call"
     r"^(?:(?:so|and|but|okay|ok|well|maybe)[,.]?\s+)*why don't you (just )?(?!tell|say|describe|explain|talk|think)" + ACT + r"\b|"
-    r"^(?:(?:so|and|but|okay|ok|well|yeah)[,.]?\s+)*do (give|call|ring|let|come|take|try|keep|book|contact|get in touch)\b|"
+    r"(^(?:(?:so|and|but|okay|ok|well|yeah)[,.]?\s+)*|, )do (give|call|ring|let|come|take|try|keep|book|contact|get in touch)\b(?! care\b)|"
     # a clinician's "yes, please do (so)" tells the patient to go on with what they offered to do
     r"^(?:(?:oh|yes|yeah|yep|sure|okay|ok|of course|absolutely)[,.!]?\s+)*please do( so| that| it)?(,? (yeah|yes|thanks|thank you))?\W*$|"
     # "we'd like to see you in six weeks", "feel free to contact us", "i wouldn't take that"

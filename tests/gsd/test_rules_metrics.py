@@ -451,6 +451,17 @@ LOOK_ALIKES_V4 = [
     ("okay, that sounds good.", "NEITHER"),
     ("we're going to put you on a statin, twenty milligrams at night", "NEITHER"),
     ("put the cream on twice a day", "INSTRUCTION"),
+    # v26: more of dev17's misses
+    ("if the swelling's back, then restart the antibiotics", "INSTRUCTION"),
+    ("yeah, if it keeps you awake, seek advice from the pharmacy", "INSTRUCTION"),
+    ("you know, if the cough lingers, isolate until it settles", "INSTRUCTION"),
+    ("sadly we're gonna have to ask you to rest the ankle", "INSTRUCTION"),
+    ("and i ask you to keep the diary going until then", "INSTRUCTION"),
+    ("if the bleeding returns, do get in touch with the ward", "INSTRUCTION"),
+    ("okay, do take care.", "NEITHER"),
+    ("please don't hesitate to ring the clinic if it flares", "INSTRUCTION"),
+    ("certainly let your gp know if the numbness spreads", "INSTRUCTION"),
+    ("i'll let your gp know about the change", "NEITHER"),
 ]
 
 
