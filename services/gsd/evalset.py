@@ -41,9 +41,10 @@ class EvalSetError(ValueError):
 #: labelled blind: a census of its remaining positive answers, to check their precision; dev16: 250 of v20's NEITHER
 #: answers nearest (MiniLM cosine, at most 3 per seed) to the labelled directions and requests it still misses, labelled blind;
 #: dev17: all 295 sentences no other split or pair held that a MiniLM fine-tuned on our own sentences (benchmarks/gsd_finetune.py)
-#: called CONSENT or INSTRUCTION and rules v24 NEITHER, labelled blind: where the rules miss on unlabelled real speech
+#: called CONSENT or INSTRUCTION and rules v24 NEITHER, labelled blind: where the rules miss on unlabelled real speech;
+#: dev18: the next 247 by the same model, the sentences left that it gave at least 0.3 of CONSENT or INSTRUCTION, labelled blind
 PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11",
-         "dev12", "dev13", "test3", "dev14", "dev15", "dev16", "dev17")
+         "dev12", "dev13", "test3", "dev14", "dev15", "dev16", "dev17", "dev18")
 SPLITS = PARTS + ("all",)
 
 
