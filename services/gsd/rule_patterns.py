@@ -140,7 +140,9 @@ STATIVE = (r"(?!(?:just|also|really|definitely|actually|still|be|feel|know|expec
 YOURE_GOING = re.compile(r"(?<!how )(?<!what )(?<!when )\byou're (just )?(going to|gonna) (" + ACT + r"\b.*\bfor me\b|"
                          # an exam step: "you're going to tap just below your thumb"
                          r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn|blow) |breathe (in|out)\b|(want to |wanna |need to )?(take|use|apply|put|start|"
-                         r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some|that)\b)")
+                         r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some|that)\b|"
+                         r"(keep|continue) (taking|using|on|with|doing)\b|(have|need) to (take|stay|keep|avoid|rest|stop|wear|use|come|"
+                         r"book|call|ring|drink|cut|isolate)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| still| do also| do)? (should|need to|must|have to|will need to|"
@@ -228,7 +230,7 @@ ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does 
 # "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
 OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah)(,? (buddy|mate|love|sweetheart|darling|kiddo|champ))? ?\?( (it|this|that) (doesn't|won't|will not|shouldn't) [^?]*)?|, (ok|okay|alright|all right)\.?)$")
 EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i (do )?want to|i'd like to|i just want to|i wanna|i'm just going "
-                        r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* (examine|have a (quick |little )?(look|"
+                        r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* (tell dax( a little( bit)?)? about you|examine|have a (quick |little )?(look|"
                         r"feel|listen|peek)|(push|pinch|tap|bend|lift|move|test) (against |on )?(your|his|her|the skin)|give (you )?(the|your|an|a) (injection|jab|vaccine)|take (some |a little )?blood|take a (quick )?(look|listen)|feel|listen|press|(pop|put|place|wrap|slip) (this|these|it|(this|the|a) (little |small )?[\w-]+) (on|onto|around|under|in|over) (your|his|her)|take (the|this|your|his|her) [\w-]+ off|shine a (light|torch)|clean (this|that|the|your|it)|swab (your|the|his|her)|numb (this|that|the|your|it)|check (out )?(his|her)|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
                         r"do (a|my) (quick )?(physical )?"
                         r"(exam|physical|examination))\b"
@@ -241,7 +243,7 @@ _ADVISE = r"\b(we|i|i'll|i will)('d| would| do)?,?( always| strongly| probably| 
 RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
                         r"|\b(number (one|two|three)|the best (course of action|option|plan)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
-                        r"( to do| you can do| you should do)?|^(so )?(first|second|next)"
+                        r"( to do| you can do| you should do| (i|we)('d| would) (try|suggest|recommend))?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
                         # "i would advise you to see a gp": seeing someone is the listener's act here
@@ -254,7 +256,7 @@ _NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\
 _ADVERBIAL = (r"|in the interim|for the time being|from now on|going forward|until then|for the moment|on your way out|"
               r"before you (leave|go)|in the (morning|evening|afternoon)|at (night|bedtime)|tonight|tomorrow|(each|every) (morning|night|day)")
 COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright|yeah|you know|well)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|"
-                       r"otherwise|whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^,]*, (then |just |please )?" + ACT + r"\b(?! you\b)|"
+                       r"otherwise|whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^,]*, (then |just |please |definitely |certainly )?" + ACT + r"\b(?! you\b)|"
                        r"^(?:(?:and|so|but|okay|ok|um|yeah|you know|well)[,]?\s+)*(if|when|once|after|until|in the meantime|meanwhile|otherwise|"
                        r"whenever" + _ADVERBIAL + r")\b" + _NO_INV + r"[^.?!]*?, (then |just |please )?(" + ACT + r"\b(?! you\b)(?!,)|don't|do not|have (a|an|some)\b)"
                        r"(?![^.!]*\?)|"
@@ -423,7 +425,7 @@ GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|n
 # advice given as what the clinician would do in the listener's place
 I_WOULD = re.compile(
     # "why don't you cut back to one a day" (not "why don't you tell me ...": information), "do give me a call"
-    r"^(?:(?:so|and|but|okay|ok|well|maybe)[,.]?\s+)*why don't you (just )?(?!tell|say|describe|explain|talk|think)" + ACT + r"\b|"
+    r"^(?:(?:so|and|but|okay|ok|well|maybe|all right|alright|right|yeah|now)[,.]?\s+)*why don't you (just )?(?!tell|say|describe|explain|talk|think)" + ACT + r"\b|"
     r"(^(?:(?:so|and|but|okay|ok|well|yeah)[,.]?\s+)*|, )do (give|call|ring|let|come|take|try|keep|book|contact|get in touch)\b(?! care\b)|"
     # a clinician's "yes, please do (so)" tells the patient to go on with what they offered to do
     r"^(?:(?:oh|yes|yeah|yep|sure|okay|ok|of course|absolutely)[,.!]?\s+)*please do( so| that| it)?(,? (yeah|yes|thanks|thank you))?\W*$|"

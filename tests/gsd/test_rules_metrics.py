@@ -462,6 +462,16 @@ LOOK_ALIKES_V4 = [
     ("please don't hesitate to ring the clinic if it flares", "INSTRUCTION"),
     ("certainly let your gp know if the numbness spreads", "INSTRUCTION"),
     ("i'll let your gp know about the change", "NEITHER"),
+    # v27: dev18 (the next sentences that fine-tuned model flagged)
+    ("so you're gonna keep taking the sertraline every morning", "INSTRUCTION"),
+    ("you're going to have to rest that wrist for a week", "INSTRUCTION"),
+    ("you're going to need surgery on that knee", "NEITHER"),
+    ("all right, why don't you come through to the desk", "INSTRUCTION"),
+    ("if the rash keeps spreading, definitely call the surgery", "INSTRUCTION"),
+    ("okay, the first thing i would try is swapping to decaf", "INSTRUCTION"),
+    ("the first thing we would do is a scan of your tummy", "NEITHER"),
+    ("right, i'll tell dax about you quickly, okay?", "CONSENT"),
+    ("dax, stop recording", "NEITHER"),
 ]
 
 
