@@ -164,7 +164,9 @@ YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about i
 GO_AHEAD = re.compile(r"(?<!let's )(?<!let me )(?<!'ll )(?<!gonna )(?<!wanna )(?<!to )(?<!can )(?<!will )(?<!i )(?<!we )"
                        r"(?<!'ll just )(?<!gonna just )(?<!wanna just )(?<!to just )(?<!i just )(?<!we just )(?<!let's just )"
                        r"\bgo ahead and (just )?" + ACT + r"\b(?! you\b)")
-MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )\b(take|use|apply|put(?! (?:you|him|her|them) on\b)|spray)\b.{0,40}|(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )"
+MEDICATION = re.compile(r"((?<!doesn't )(?<!does not )(?<!as long as you )(?<!if you )(?<!that you )(?<!like you )"
+                         r"\b(take|use(?! of\b)|apply|put(?! (?:you|him|her|them) on\b)|spray)\b.{0,40}|"
+                         r"(?<!you )(?<!i )(?<!we )(?<!they )(?<!he )(?<!she )(?<!to )(?<!just )(?<!would )(?<!could )"
                          r"\bhave\b[^,.?]{0,40})\b(tablets?|pills?|capsules?|cream|"
                          r"drops|spray|inhaler|puffs?|dose|times a day|twice a day|once a day|(once|twice|three times|four times) daily|every \w+ hours|"
                          r"with food|before bed|at night|in the morning|before (meals|intercourse|sex|exercise)|after (meals|eating))\b")

@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v27"
+MODEL_ID = "gsd-rules-v28"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
@@ -63,8 +63,8 @@ _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back and see|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
-#: a turn that opens with the clinician's own plan ("we'll ...", "i'm going to ...")
-_OWN_PLAN = re.compile(r"^(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
+#: the clinician's own plan ("we'll ...", "so i'm going to ..."), at the start of a clause or after "so" / "and" / "but" in it
+_OWN_PLAN = re.compile(r"(?:^|\b(?:so|and|then|but|also)\s+)(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
                        r"i'm gonna|we're going to|we're gonna)\b")
 _AND = re.compile(r"^(and|and then|and also|then)\b(?!,? just\b)(?!.*\bme\b)")  # "..., and then come back to see me": the listener
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "device2", "dose"}
@@ -86,11 +86,11 @@ def matches(text: str) -> dict[str, bool]:
     clauses = _clauses(t) or [t]
     out: dict[str, bool] = {}
     # "we will run the bloods, and also check your iron": a verb after "and" shares the plan's subject
-    own = bool(_OWN_PLAN.match(clauses[0]))
+    own = [bool(_OWN_PLAN.search(c)) for c in clauses]
     for i, pat in enumerate(_PATTERNS):
         if i in _CLAUSE_PATS:
             out[FEATURE_NAMES[i]] = any(pat.search(c) for k, c in enumerate(clauses)
-                                        if not (pat is P.IMPERATIVE and k and own and _AND.match(c)))
+                                        if not (pat is P.IMPERATIVE and k and own[k - 1] and _AND.match(c)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
     out["understand"] = bool(P.UNDERSTAND.search(P.CONTACT_QUESTIONS.sub(" ", t)))

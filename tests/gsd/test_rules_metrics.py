@@ -472,6 +472,14 @@ LOOK_ALIKES_V4 = [
     ("the first thing we would do is a scan of your tummy", "NEITHER"),
     ("right, i'll tell dax about you quickly, okay?", "CONSENT"),
     ("dax, stop recording", "NEITHER"),
+    # v28: false alarms left on the labelled dev side (medication words in conditions and reports; a plan's list)
+    ("as long as you take it at night there's no problem with the dose", "NEITHER"),
+    ("i see that you take the ramipril twice a day", "NEITHER"),
+    ("so basically you just have heartburn most nights", "NEITHER"),
+    ("it's fine for occasional use of the inhaler before exercise", "NEITHER"),
+    ("take the ramipril twice a day", "INSTRUCTION"),
+    ("it's probably viral, so we'll swab your throat, and then phone the lab", "NEITHER"),
+    ("it's probably viral, so we'll swab your throat, and then come back and see me on monday", "INSTRUCTION"),
 ]
 
 
