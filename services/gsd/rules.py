@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v28"
+MODEL_ID = "gsd-rules-v29"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
@@ -39,6 +39,7 @@ def normalise(text: str) -> str:
     t = re.sub(r"\bgot ta\b", "gotta", t)  # "you got ta keep it dry", as the corpora tokenise it
     t = re.sub(r"\blet us (?!know\b)", "let's ", t)  # "let us discuss" is "let's"; "let us know" directs
     t = re.sub(r"\b([\w']+)(,? \1\b)+", r"\1", t)  # stutters: "i i i", "stand, stand up" -> one
+    t = re.sub(r"\b([\w']+ [\w']+ [\w']+),? \1\b", r"\1", t)  # "you can get, you can get" -> one
     t = re.sub(r"\b([\w']+ [\w']+),? \1\b", r"\1", t)  # restarts: "can i, can i" -> "can i"
     return re.sub(r"\s+", " ", t).strip()
 
@@ -63,8 +64,8 @@ _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back and see|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
-#: the clinician's own plan ("we'll ...", "so i'm going to ..."), at the start of a clause or after "so" / "and" / "but" in it
-_OWN_PLAN = re.compile(r"(?:^|\b(?:so|and|then|but|also)\s+)(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
+#: the clinician's own plan ("we'll ...", "so i'm going to ..."), at the start of a clause or after a comma, "so", "and" or "but" in it
+_OWN_PLAN = re.compile(r"(?:^|,\s+|\b(?:so|and|then|but|also)\s+)(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
                        r"i'm gonna|we're going to|we're gonna)\b")
 _AND = re.compile(r"^(and|and then|and also|then)\b(?!,? just\b)(?!.*\bme\b)")  # "..., and then come back to see me": the listener
 _CLAUSE_EXTRA = {"you_can", "ellipsis", "device2", "dose"}

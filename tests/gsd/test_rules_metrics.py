@@ -480,6 +480,9 @@ LOOK_ALIKES_V4 = [
     ("take the ramipril twice a day", "INSTRUCTION"),
     ("it's probably viral, so we'll swab your throat, and then phone the lab", "NEITHER"),
     ("it's probably viral, so we'll swab your throat, and then come back and see me on monday", "INSTRUCTION"),
+    # v29: a three-word restart, and a plan after a comma
+    ("well, you can get, you can get a nasty rash from it", "NEITHER"),
+    ("okay, from what you've said, we'll do your bloods, check your sugar, and get an ecg done", "NEITHER"),
 ]
 
 
