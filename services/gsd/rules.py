@@ -87,11 +87,12 @@ def matches(text: str) -> dict[str, bool]:
     clauses = _clauses(t) or [t]
     out: dict[str, bool] = {}
     # "we will run the bloods, and also check your iron": a verb after "and" shares the plan's subject
-    own = [bool(_OWN_PLAN.search(c)) for c in clauses]
+    plan = [bool(_OWN_PLAN.search(c)) for c in clauses]
+    own = [any(plan[:k]) for k in range(len(clauses))]  # a plan said in an earlier clause
     for i, pat in enumerate(_PATTERNS):
         if i in _CLAUSE_PATS:
             out[FEATURE_NAMES[i]] = any(pat.search(c) for k, c in enumerate(clauses)
-                                        if not (pat is P.IMPERATIVE and k and own[k - 1] and _AND.match(c)))
+                                        if not (pat is P.IMPERATIVE and own[k] and _AND.match(c)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
     out["understand"] = bool(P.UNDERSTAND.search(P.CONTACT_QUESTIONS.sub(" ", t)))

@@ -483,6 +483,7 @@ LOOK_ALIKES_V4 = [
     # v29: a three-word restart, and a plan after a comma
     ("well, you can get, you can get a nasty rash from it", "NEITHER"),
     ("okay, from what you've said, we'll do your bloods, check your sugar, and get an ecg done", "NEITHER"),
+    ("we'll take some bloods, and also check your thyroid, and then look at your iron", "NEITHER"),
 ]
 
 
