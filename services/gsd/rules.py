@@ -93,9 +93,10 @@ def matches(text: str) -> dict[str, bool]:
         if i in _CLAUSE_PATS:
             out[FEATURE_NAMES[i]] = any(pat.search(c) for k, c in enumerate(clauses)
                                         if not (pat is P.IMPERATIVE and own[k] and _AND.match(c)))
+        elif pat is P.UNDERSTAND:  # "call us if you have any questions" checks no understanding
+            out[FEATURE_NAMES[i]] = bool(pat.search(P.CONTACT_QUESTIONS.sub(" ", t)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
-    out["understand"] = bool(P.UNDERSTAND.search(P.CONTACT_QUESTIONS.sub(" ", t)))
     out["question_mark"] = "?" in t
     out["short"] = len(t.split()) <= 3
     for name, pat in _EXTRA:
