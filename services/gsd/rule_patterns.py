@@ -35,11 +35,14 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
          r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
          r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly|sure thing|of course|no problem|"
          r"kiddo|buddy|sweetheart|sweetie|darling|mate|champ|my love)[,.!]?\s+)*")
+# a direction after "but" or "actually" ("but keep working on it", "actually, don't go"); not for grants:
+# "but yeah, you can take them" directs
+LEAD_BUT = LEAD.replace("|no problem|", "|no problem|but|actually|")
 # a bare "go ahead" / "sorry, go ahead" from a clinician hands the patient the turn; "yes, go ahead" grants
 _BARE_GO = (r"(?!(?:(?:ok(?:ay)?|alright|all right|so|and|sorry|right|now|well|oh|then|please)[,.!]?\s+)*(?:you can )?"
             r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
-IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
-                         r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?!,))"
+IMPERATIVE = re.compile(LEAD_BUT + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
+                         r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?<=avoid)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
                          # a verb-looking word heading a noun phrase: "increase stool burden means", "ice and rest makes it",
                          # "dry cough", "lower mood"
@@ -62,7 +65,7 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"(?! me\b(?! (a|an|your|with|where|how|both|one|two|three|first|again|carefully|closely|the (other|good|bad|back|front|palm|top|inside|sole|bit|area|"
                          r"spot|part)|towards|away|down|up|as|when|while)\b)))"
                          r"(?! me (one|a) (quick |little |short )?(moment|minute|second|sec)\b)(?! on\b(?! (your|the|my|his|her|their|it|this|that|both|one|each|all|top|"
-                         r"tiptoes?|heels?|toes|half|one|two|me)\b))"
+                         r"tiptoes?|heels?|toes|half|one|two|me|up|over)\b))"
                          r"(?:(?<=call)|(?<=ring)|(?<=phone)|(?<=text)|(?<=email)|(?<=contact)|(?<=let)|(?<=send)|(?<=show)|"
                          r"(?<=give)|(?! us\b))"
                          r"|have (?!a (quick |little |closer |good )?(listen|look|feel|peek) (to|at|in|inside|into) (your|his|her)\b)"
@@ -74,6 +77,10 @@ IMPERATIVE = re.compile(LEAD + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?!
                          r"|see (the|your|a|our) (nurse|gp|doctor|dentist|optician|pharmacist|physio|practice|team|specialist)\b"
                          r"|(carry on|cock|bear down|let go|pace yourself|unlock)\b(?! you\b)(?!'s)"
                          r"|see if you can (" + ACT + r"|feel|see|hear|reach)\b"
+                         # "shoes and socks off, please", "this way, please": the verb left out
+                         r"|(your )?(shoes|socks|shirt|top|jacket|coat|trousers|jumper|glasses|mask|sleeve)( and (your )?(shoes|socks|"
+                         r"shirt|top|jacket|coat|trousers|jumper|glasses|mask|sleeve))? (off|up)(,? (for me|please))*\W*$"
+                         r"|this way(,? please)?\W*$"
                          r"|let (me|us) know( straight away| right away| immediately)? (if|when|whether|as soon as)\b(?! (i|we) (can|could|should)\b)(?! you('ve| have) (ever|been|had|experienced|noticed|felt)\b)"
                          r"(?! you (need|want) (a|to take a) (break|rest|moment|minute|second|breather)\b)"
                          r"|(tell me|tell us|tell (the|a|your) (nurse|doctor|gp|pharmacist|midwife|team)|let me know)( straight away| right away| immediately)? (when|if|whether|as soon as|the moment) (you|it|this|that|the \w+|they|i|anything( i do)?)( [\w']+){0,2} (can |start to )?(feel|"
@@ -91,7 +98,7 @@ ELLIPSIS = re.compile(r"^(?!.*\bthank)" + LEAD + r"(?:now |and |then |right )*(?
                        r"cough|squeeze|push|one|breaths)( in| out)?( and (hold|relax|out|in|blow)[a-z ]*)?( through your (mouth|nose))?(,? nice and (deep|slow|easy))?)"
                        r"( for me| please| too| as well| now| again)*[.!]?$|^(?:and |now |right )+(the )?(same|other) "
                        r"(thing|movement|side|hand|arm|leg|one)\b(?! (is|was|looks|seems|feels)\b)(?![^.!]*\?)")
-DONT = re.compile(LEAD + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
+DONT = re.compile(LEAD_BUT + r"(don't|do not|never|try not to|make sure|be sure|remember to|try to)\b"
                    r"(?!\W*((ok|okay|alright)\W*)?$)"  # "never, okay." answers; it directs nothing
                    r"(?! (worry|be sorry|apologi[sz]e|mind me|panic|(need|have) to worry|recall|remember|know|think|like|believe|care|understand|"
                    r"be (too |so |overly |unduly )?(worried|scared|afraid|alarmed|nervous|concerned|embarrassed)|feel (bad|guilty|silly|embarrassed))\b)"
@@ -244,7 +251,7 @@ HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+
 _ADVISE = r"\b(we|i|i'll|i will)('d| would| do)?,?( always| strongly| probably| definitely| really| also| just| certainly)* (recommend|suggest|advise|encourage)"
 RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
-                        r"|\b(number (one|two|three)|the best (course of action|option|plan)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
+                        r"|\b(number (one|two|three)|the best (course of action|option|plan|treatment|thing to do|way to (manage|treat|deal with|handle|help) (it|this|that|them)( right now| for now| at home)?)|one (method|option|way|thing you can do)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
                         r"( to do| you can do| you should do| (i|we)('d| would) (try|suggest|recommend))?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
@@ -253,7 +260,13 @@ RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
 HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?![^?]*\?)[^?]*\bfor me\b|"
                       r"\b(i'm( just)? going to|i am( just)? going to|i'll|i will|i'm( just)? gonna|we'll|we will|"
                        r"we're going to|we're gonna|i want to|let's|i'd like to)( just| also| then)? (have|get) you (to )?(?!set up\b)"
-                       r"(see|follow up|return|do|" + ACT[1:] + r"\b")
+                       r"(see|follow up|return|do|" + ACT[1:] + r"\b|"
+                       # "and have you continue to watch your diet, okay?", "let me have you bend it": a base form, so
+                       # no question ("have you tried ...?")
+                       r"(^|, )(?:(?:and|so|then|now|okay|ok|alright|all right)[,]?\s+)*(?:(?:and|so|then|now) |let me )have you "
+                       r"(just )?(continue|keep|start|stop|try|use|take|lie|sit|stand|bend|walk|follow|squeeze|push|lift|raise|"
+                       r"turn|roll|open|swallow|drink|eat|avoid|rest|wear|apply|book|call|see|watch|move|point|touch|relax|lean|"
+                       r"breathe|cut|limit|check)\b")
 _NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\b)"
 _ADVERBIAL = (r"|in the interim|for the time being|from now on|going forward|until then|for the moment|on your way out|"
               r"before you (leave|go)|in the (morning|evening|afternoon)|at (night|bedtime)|tonight|tomorrow|(each|every) (morning|night|day)")
@@ -444,7 +457,8 @@ I_WOULD = re.compile(
     r"(?!(,? (that|what|is))*,? (we|i|i'd|we'd|us)\b)(?! (against|it|that|this|them|those|him|her)\b)(?![^.!]*\?)|"
     # "i'd advise you taking some time off", "we recommend getting the jab yearly"
     + _ADVISE + r"( you)? (taking|using|trying|getting|having|doing|keeping|staying|avoiding|stopping|starting|cutting|drinking|"
-    r"eating|going|seeing|booking|calling|wearing|applying|resting)\b|"
+    r"eating|going|seeing|booking|calling|wearing|applying|resting|isolating|self-isolating|self isolating|quarantining|"
+    r"limiting|reducing|increasing|elevating|icing|exercising|monitoring)\b|"
     # "i would just avoid dairy", "i would take ibuprofen regularly" (not "i would take a look")
     r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
     r"try (to|and) (rest|keep|avoid|stay|cut|get|drink|eat|arrange|book|see)|use (a|an|some|the|this|that|[0-9])|"
@@ -455,8 +469,19 @@ I_WOULD = re.compile(
     r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?(you )?(definitely |just |probably |really )?([a-z]+ing|"
     + ACT + r")\b|"
     r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"
-    r"\b(it's|it is|it would be|it'd be) (a good idea|best|worth|sensible|wise)( for you)? (to|that you|if you)( just)? "
-    r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b")
+    r"\b(it's|it is|it would be|it'd be|it might be|it may be|it could be)( also| really| probably| definitely| very)* "
+    r"(a good idea|best|worth|sensible|wise|useful|helpful|beneficial|advisable)( for you)? (to|that you|if you)( just| maybe| also)* "
+    r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b|"
+    # "so keep an eye on your symptoms", "let's just keep an eye on your symptoms": the listener watches (not "we'll keep ...")
+    r"(^|, |\bso |\band |\blet's |\bjust )(just )?keep an eye on (your|his|her|their) (symptoms|temperature|breathing|"
+    r"blood pressure|sugars|blood sugars|weight)\b|"
+    # "taking regular paracetamol would be beneficial", "reducing your salt intake could help": the listener's act as
+    # the subject of the advice (not "giving you ...", the clinician's act, nor "the inhaler will help")
+    r"(^|, )(?:(?:so|and|but|okay|ok|um|well|yeah|maybe|even|just|also|definitely|things like)[,]?\s+)*(taking|reducing|"
+    r"cutting (down|back)|keeping|seeing|eating|drinking|using|avoiding|stopping|getting|having|resting|wearing|setting|"
+    r"losing|limiting|staying|trying|elevating|icing|applying) (?!you\b)[^.?!]{0,80}?\b(would|could|will|might|may|should)"
+    r"( really| definitely| also| probably| certainly| actually)* (help|be( really| very| quite)? (beneficial|a good idea|helpful|"
+    r"useful|advisable|sensible|best))\b")
 # someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
 REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
                        r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
@@ -492,9 +517,10 @@ ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can
 # "medications you could take", "you know you can call me": a choice named or recalled)
 SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that )(?<!what )(?<!where )(?<!how )(?<!which )"
                   r"(?<!options )(?<!things )(?<!something )(?<!anything )(?<!medications )(?<!medicines )(?<!know )(?<!like )"
-                  r"\byou (could|can|might|may) (also |just |maybe |even |still |probably |definitely |certainly )*"
+                  r"\byou (could|can|might|may) (also |just |maybe |even |still |probably |definitely |certainly |actually )*"
                   r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|"
-                  r"contact|elevate|ice|bring)\b(?! (a|an|the) (look|listen)\b)"
+                  r"contact|elevate|ice|bring|attend (a|an|the|your)|visit (a|an|the|your) (gp|doctor|pharmacy|pharmacist|walk-in|urgent|a and e|er)|"
+                  r"go to (a|an|the|your) (gp|doctor|pharmacy|pharmacist|walk-in|urgent care|a and e|er|emergency))\b(?! (a|an|the) (look|listen)\b)"
                   # where to buy it, and "with or without food", inform
                   r"(?!(?<=buy) (that|it|them|this|these|those)( [\w-]+)?,? (over the counter|(at|from) (any|the|a|your) (pharmacy|chemist|drugstore|supermarket)))(?!(?<=buy) ([\w-]+ ){1,3}(at|from) (any|the) \w+)"
                   r"(?!(?<=take) (it|them|this|these|that) with or without)")

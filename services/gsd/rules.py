@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v29"
+MODEL_ID = "gsd-rules-v30"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
@@ -62,7 +62,7 @@ _EXTRA = (("ask_ok_end", P.ASK_OK_END), ("okay_end", P.OKAY_END), ("exam_plan", 
           ("dose", P.DOSE), ("soft", P.SOFT))
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can|breathe|"
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
-                           r"try (?:to|not to)|come back and see|make sure (?:you|to)\b(?!'re| are))\b)")
+                           r"try (?:to|not to)|come back (?:and see|to (?:us|me|see))|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
 #: the clinician's own plan ("we'll ...", "so i'm going to ..."), at the start of a clause or after a comma, "so", "and" or "but" in it
 _OWN_PLAN = re.compile(r"(?:^|,\s+|\b(?:so|and|then|but|also)\s+)(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
