@@ -472,7 +472,7 @@ I_WOULD = re.compile(
     r"\b(it's|it is|it would be|it'd be|it might be|it may be|it could be)( also| really| probably| definitely| very)* "
     r"(a good idea|best|worth|sensible|wise|useful|helpful|beneficial|advisable)( for you)? (to|that you|if you)( just| maybe| also)* "
     r"(see|contact|call|ring|keep|avoid|drink|rest|take|use|stay|stop|book|try|do (that|this|it))\b|"
-    # "so keep an eye on your symptoms", "let's just keep an eye on your symptoms": the listener watches (not "we'll keep ...")
+    # "so keep an eye on your symptoms", "let's keep an eye on his temperature": the listener watches (not "we'll keep ...")
     r"(^|, |\bso |\band |\blet's |\bjust )(just )?keep an eye on (your|his|her|their) (symptoms|temperature|breathing|"
     r"blood pressure|sugars|blood sugars|weight)\b|"
     # "taking regular paracetamol would be beneficial", "reducing your salt intake could help": the listener's act as

@@ -490,7 +490,7 @@ LOOK_ALIKES_V4 = [
     ("i wonder whether giving you a stronger cream may be beneficial", "NEITHER"),
     ("the new inhaler will help with the wheeze", "NEITHER"),
     ("it might be useful to keep a food diary for a fortnight", "INSTRUCTION"),
-    ("it would be very helpful to be able to examine your ankle", "NEITHER"),
+    ("it would be really helpful to be able to examine your ankle", "NEITHER"),
     ("we do suggest isolating until the swab comes back", "INSTRUCTION"),
     ("so we'll put the cast on, and have you continue the exercises at home, okay?", "INSTRUCTION"),
     ("have you tried the exercises at home?", "NEITHER"),
