@@ -117,7 +117,7 @@ WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |reall
                        r"i really need|i just need|"
                        r"i'm going to ask|i'm just going to ask|i'll ask|we'll ask|we will ask|we're going to ask|i ask|we ask|i'd ask|we'd ask|"
                        r"(i'm|we're|i am|we are) going to have to ask|(i'm|we're) gonna have to ask|we need|we want|i'd want|"
-                       r"i wanna get|i want to get|would (really )?like) you( just)? to\b"
+                       r"i wanna get|i want to get|would (really )?like|(i|we)('ll| will| would| do)? (require|request)) you( just)? to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware|be (honest|truthful|open))\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
                        r"|\bi (don't|do not) want you (to )?(" + ACT[1:-1] + r"|[a-z]+ing)\b"
@@ -238,17 +238,18 @@ ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does 
                          r"|\bthat sound (ok|okay|alright|all right|fine|good)( with you| for you| by you| to you)?\?\W*$")
 # "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
 OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah)(,? (buddy|mate|love|sweetheart|darling|kiddo|champ))? ?\?( (it|this|that) (doesn't|won't|will not|shouldn't) [^?]*)?|, (ok|okay|alright|all right)\.?)$")
-EXAM_PLAN = re.compile(r"\b(let me|i'm going to|i'm gonna|i'll|i (do )?want to|i'd like to|i just want to|i wanna|i'm just going "
-                        r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* (tell dax( a little( bit)?)? about you|examine|have a (quick |little )?(look|"
+EXAM_PLAN = re.compile(r"\b(let me|let's|i'm going to|i'm gonna|i'll|i (do )?want to|i'd like to|i just want to|i wanna|i'm just going "
+                        r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* ((tell )?dax( a little( bit)?)? about you|examine|have a (quick |little )?(look|"
                         r"feel|listen|peek)|(push|pinch|tap|bend|lift|move|test) (against |on )?(your|his|her|the skin)|give (you )?(the|your|an|a) (injection|jab|vaccine)|take (some |a little )?blood|take a (quick )?(look|listen)|feel|listen|press|(pop|put|place|wrap|slip) (this|these|it|(this|the|a) (little |small )?[\w-]+) (on|onto|around|under|in|over) (your|his|her)|take (the|this|your|his|her) [\w-]+ off|shine a (light|torch)|clean (this|that|the|your|it)|swab (your|the|his|her)|numb (this|that|the|your|it)|check (out )?(his|her)|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
-                        r"do (a|my) (quick )?(physical )?"
+                        r"do (a|my|your) (quick )?(physical )?"
                         r"(exam|physical|examination))\b"
                         # "i'll just have a look over your blood results, okay?" reviews results: nothing is done to the patient
                         r"(?! (at|over|through) (some of |all of |a few of )?(your|the|these|those|his|her) (vital|vitals|labs?|results?|"
                         r"x-?rays?|scans?|bloods?|blood (work|tests?)|chart|notes|records?|images?|echo|ecg|ekg|mri|ct|numbers|readings)\b)")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 # "i would (strongly) recommend", "we do advise", "i would, suggest"
-_ADVISE = r"\b(we|i|i'll|i will)('d| would| do)?,?( always| strongly| probably| definitely| really| also| just| certainly)* (recommend|suggest|advise|encourage)"
+_ADVISE = (r"(?:\b(we|i|i'll|i will)('d| would| do)?,?( always| strongly| probably| definitely| really| also| just| certainly)* (recommend|suggest|advise|encourage)"
+           r"|\bi'm (recommend|recommending|suggesting|advising))")  # "i'm recommend you get the jab": a recogniser's "i'd"
 RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
                         r"|\b(number (one|two|three)|the best (course of action|option|plan|treatment|thing to do|way to (manage|treat|deal with|handle|help) (it|this|that|them)( right now| for now| at home)?)|one (method|option|way|thing you can do)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
@@ -277,6 +278,8 @@ COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright|yeah|you know|w
                        r"(?![^.!]*\?)|"
                        r"\b(now|then) (just )?" + ACT + r"\b(?! you\b)[^.?!]{0,40}\bfor me\b|"
                        r"(?<!i'll )(?<!we'll )(?<!he'll )(?<!she'll )(?<!they'll )\b(do )?come (back )?and see (me|us)\b|"
+                       # "if it's no better, please see someone again"
+                       r"\bplease (do )?(go and )?see (someone|somebody|a|an|the|your|us|me)\b|"
                        r"\b(and|so) (then )?just (try to|make sure|remember to)\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once) (?![^.?!]*\b(what|which|where|who|why|did)\b)(it|you|things|this|that|the \w+|your \w+)( [\w']+){1,12} "
                        r"(go (to|straight)|call (us|me|nine|999|111|an ambulance|the)|ring (us|me|nine|999|111|the)|come (back|in|and see)|"

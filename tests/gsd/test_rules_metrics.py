@@ -508,6 +508,14 @@ LOOK_ALIKES_V4 = [
     ("coat and jumper off please", "INSTRUCTION"),
     ("okay, this way please.", "INSTRUCTION"),
     ("how about this way?", "NEITHER"),
+    # v31: dev20 (a second fine-tuned model's flags)
+    ("right, let's do your exam now, okay?", "CONSENT"),
+    ("let's take a look at your scan results, okay?", "NEITHER"),
+    ("i'd like to dax about you before we start, okay?", "CONSENT"),
+    ("i'm recommend you get the flu jab this autumn", "INSTRUCTION"),
+    ("if the swab is positive we will require you to stay home for ten days", "INSTRUCTION"),
+    ("we do require a referral letter from your gp", "NEITHER"),
+    ("so if the cough hangs on past a month, please see someone", "INSTRUCTION"),
 ]
 
 
