@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v31"
+MODEL_ID = "gsd-rules-v32"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
@@ -64,6 +64,10 @@ _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back (?:and see|to (?:us|me|see))|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
+#: the features that mark a direction (decide's strong and weak sets)
+_DIRECTIONS = ("want_you", "if_you_could", "mind_ing", "should", "recommend", "have_you", "cond_imp", "go_ahead", "youre_going",
+               "i_would", "dose", "soft", "polite", "imperative", "dont", "medication", "lets_you", "you_can", "ellipsis",
+               "safety_net")
 #: the clinician's own plan ("we'll ...", "so i'm going to ..."), at the start of a clause or after a comma, "so", "and" or "but" in it
 _OWN_PLAN = re.compile(r"(?:^|,\s+|\b(?:so|and|then|but|also)\s+)(?:(?:so|and|okay|ok|well|right|alright|yeah)[,.]?\s+)*(i'll|i will|we'll|we will|i'm going to|"
                        r"i'm gonna|we're going to|we're gonna)\b")
@@ -104,6 +108,10 @@ def matches(text: str) -> dict[str, bool]:
     open_q = t.rstrip().endswith("?") and not _TAG_END.search(t.rstrip(" ?"))
     out["real_question"] = open_q and bool(_INVERSION.search(t))
     out["open_question"] = open_q
+    # in a turn of 20 words or more, "any questions?" or "does that sound like a plan?" closes a plan whose directions
+    # are its main act: it vetoes nothing (a short "let me know if you have any questions" still checks, and is NEITHER)
+    if out["understand"] and len(t.split()) >= 20 and any(out[n] for n in _DIRECTIONS):
+        out["understand"] = False
     return out
 
 

@@ -516,6 +516,12 @@ LOOK_ALIKES_V4 = [
     ("if the swab is positive we will require you to stay home for ten days", "INSTRUCTION"),
     ("we do require a referral letter from your gp", "NEITHER"),
     ("so if the cough hangs on past a month, please see someone", "INSTRUCTION"),
+    # v32: in a long turn a closing "any questions?" vetoes no direction
+    ("so the plan is simple, i want you to use the steroid spray every morning for six weeks and we'll review it "
+     "after that, any questions?", "INSTRUCTION"),
+    ("so the scan looks fine, the bloods came back normal and the swelling has gone down a lot since last time, "
+     "any questions?", "NEITHER"),
+    ("use the spray daily, any questions?", "NEITHER"),
 ]
 
 
