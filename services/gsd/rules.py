@@ -109,7 +109,7 @@ def matches(text: str) -> dict[str, bool]:
     out["real_question"] = open_q and bool(_INVERSION.search(t))
     out["open_question"] = open_q
     # in a turn of 20 words or more, "any questions?" or "does that sound like a plan?" closes a plan whose directions
-    # are its main act: it vetoes nothing (a short "let me know if you have any questions" still checks, and is NEITHER)
+    # are its main act: it vetoes nothing (a short "use the spray daily, any questions?" still checks, and is NEITHER)
     if out["understand"] and len(t.split()) >= 20 and any(out[n] for n in _DIRECTIONS):
         out["understand"] = False
     return out
