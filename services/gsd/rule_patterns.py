@@ -254,8 +254,11 @@ RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
                         r"|\b(number (one|two|three)|the best (course of action|option|plan|treatment|thing to do|way to (manage|treat|deal with|handle|help) (it|this|that|them)( right now| for now| at home)?)|one (method|option|way|thing you can do)|the (first|main|best|most important|important|key|other|next) thing( which is important| that is important)?"
                         r"( to do| you can do| you should do| (i|we)('d| would) (try|suggest|recommend))?|^(so )?(first|second|next)"
-                        r"|(the )?things you can do( [a-z]+){0,4}),? (is|would be|are)( to| just|,)* "
+                        r"|(the )?things you can do( [a-z]+){0,6}),? (is|would be|are)( to| just|,| you know,?)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
+                        # "it will be important to still stay off work": said of the listener's next days
+                        r"|\b(it will be|it'll be) (very |really |especially )?(important|essential|vital) (for you )?to( still| also| really)? "
+                        r"(?=(stay|self[- ]isolate|isolate|rest|keep|avoid|drink|take|use|wear|stop|come back|call|ring|contact)\b)"
                         # "i would advise you to see a gp": seeing someone is the listener's act here
                         r")(\w+ )?(?:" + ACT + r"|see (a|an|the|your|someone|somebody|them|him|her|us|me)\b)")
 HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?![^?]*\?)[^?]*\bfor me\b|"
@@ -267,7 +270,9 @@ HAVE_YOU = re.compile(LEAD + r"(i'll |we'll )?have you (just )?" + ACT + r"\b(?!
                        r"(^|, )(?:(?:and|so|then|now|okay|ok|alright|all right)[,]?\s+)*(?:(?:and|so|then|now) |let me )have you "
                        r"(just )?(continue|keep|start|stop|try|use|take|lie|sit|stand|bend|walk|follow|squeeze|push|lift|raise|"
                        r"turn|roll|open|swallow|drink|eat|avoid|rest|wear|apply|book|call|see|watch|move|point|touch|relax|lean|"
-                       r"breathe|cut|limit|check)\b")
+                       r"breathe|cut|limit|check)\b|"
+                       # "have you return in a year", "have you follow up with us in a month": no question
+                       + LEAD + r"have you (just )?(return|continue|schedule|book|follow up|come back)\b(?![^?]*\?)")
 _NO_INV = r"(?! (does|do|did|is|are|was|were|has|have|had|can|could|will|would)\b)"
 _ADVERBIAL = (r"|in the interim|for the time being|from now on|going forward|until then|for the moment|on your way out|"
               r"before you (leave|go)|in the (morning|evening|afternoon)|at (night|bedtime)|tonight|tomorrow|(each|every) (morning|night|day)")
@@ -449,6 +454,8 @@ I_WOULD = re.compile(
     r"^(?:(?:oh|yes|yeah|yep|sure|okay|ok|of course|absolutely)[,.!]?\s+)*please do( so| that| it)?(,? (yeah|yes|thanks|thank you))?\W*$|"
     # "we'd like to see you in six weeks", "feel free to contact us", "i wouldn't take that"
     r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|five|six|\d+)\b|"
+    # "if it's no better in a fortnight i want to see you again, okay?"
+    r"^(?:(?:and|so|but|okay|ok|um|well|yeah)[,]?\s+)*(if|when)\b[^?]{0,80}\b(i|we) (want to|wanna|would like to|'d like to|'ll want to) see you (again|back)\b|"
     # "we'd like to see you use the spray twice a day": the listener's action, not a visit
     r"\b(i'd like|i would like|i want|we'd like|we want) to see you (take|taking|try|use|do|get|keep|start|stop|cut|lose|"
     r"eat|drink|exercise|walk|book|make)\b|"
@@ -463,11 +470,11 @@ I_WOULD = re.compile(
     r"eating|going|seeing|booking|calling|wearing|applying|resting|isolating|self-isolating|self isolating|quarantining|"
     r"limiting|reducing|increasing|elevating|icing|exercising|monitoring)\b|"
     # "i would just avoid dairy", "i would take ibuprofen regularly" (not "i would take a look")
-    r"\bi('d| would)( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
-    r"try (to|and) (rest|keep|avoid|stay|cut|get|drink|eat|arrange|book|see)|use (a|an|some|the|this|that|[0-9])|"
+    r"\bi('d| would),?( just| probably| definitely| really| still| strongly| also)* (avoid|continue(?! (you|him|her|them) on\b)|"
+    r"try (to|and) (rest|keep|avoid|stay|cut|get|drink|eat|arrange|book|see|ease)|use (a|an|some|the|this|that|[0-9])|"
     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
     r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
-    r"\b(it's|it is|it might be|it may be|it'd be|it would be) (definitely |really |probably |well )?worth (you )?(using|taking|keeping|getting|going|"
+    r"\b(it's|it is|it might be|it may be|it'd be|it would be) (definitely |really |probably |well |also |still )*worth (you )?(using|taking|keeping|getting|going|coming|"
     r"booking|calling|ringing|seeing)\b|"
     r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?(you )?(definitely |just |probably |really )?([a-z]+ing|"
     + ACT + r")\b|"
@@ -521,7 +528,7 @@ ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can
 SOFT = re.compile(r"(?<!if )(?<!when )(?<!whether )(?<!unless )(?<!so )(?<!that )(?<!what )(?<!where )(?<!how )(?<!which )"
                   r"(?<!options )(?<!things )(?<!something )(?<!anything )(?<!medications )(?<!medicines )(?<!know )(?<!like )"
                   r"\byou (could|can|might|may) (also |just |maybe |even |still |probably |definitely |certainly |actually )*"
-                  r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|"
+                  r"(want to |wanna |try (to |and )?)?(take|use|try|apply|put|buy|keep|drink|avoid|stop|cut|rest|book|call|ring|add|"
                   r"contact|elevate|ice|bring|attend (a|an|the|your)|visit (a|an|the|your) (gp|doctor|pharmacy|pharmacist|walk-in|urgent|a and e|er)|"
                   r"go to (a|an|the|your) (gp|doctor|pharmacy|pharmacist|walk-in|urgent care|a and e|er|emergency))\b(?! (a|an|the) (look|listen)\b)"
                   # where to buy it, and "with or without food", inform

@@ -522,6 +522,18 @@ LOOK_ALIKES_V4 = [
     ("so the scan looks fine, the bloods came back normal and the swelling has gone down a lot since last time, "
      "any questions?", "NEITHER"),
     ("use the spray daily, any questions?", "NEITHER"),
+    # v33: a comma after "i would", "it will be important to stay ...", a longer "things you can do ... is"
+    ("um, i would, try and cut down on the coffee", "INSTRUCTION"),
+    ("even if the test is clear, it will be important to stay off work until friday", "INSTRUCTION"),
+    ("it'll be important to get a scan of the ankle first", "NEITHER"),
+    ("so the things you can do for yourself over the next week is to, you know, rest up", "INSTRUCTION"),
+    # ... and from dev21 (a third fine-tuned model's flags)
+    ("have you return in six months for a repeat scan.", "INSTRUCTION"),
+    ("have you returned to work yet?", "NEITHER"),
+    ("if the rash is still there after the cream, i want to see you again", "INSTRUCTION"),
+    ("it's also worth keeping the foot raised in the evenings", "INSTRUCTION"),
+    ("it's definitely worth trying, it can't do any harm", "NEITHER"),
+    ("and you could just add a drop of oil to the bath", "INSTRUCTION"),
 ]
 
 
