@@ -119,6 +119,8 @@ WANT_YOU = re.compile(r"\b(i'd (still |really |also )?like|i would (still |reall
                        r"(i'm|we're|i am|we are) going to have to ask|(i'm|we're) gonna have to ask|we need|we want|i'd want|"
                        r"i wanna get|i want to get|would (really )?like|(i|we)('ll| will| would| do)? (require|request)) you( just)? to\b"
                        r"(?! (just )?(tell|describe|explain|talk|say|think|know|understand|be aware|be (honest|truthful|open))\b)"
+                       # "we ask that you and everyone at home isolate"
+                       r"|\b(i|we)('d| would| do)? (ask|request) that you\b(?! (just )?(tell|describe|explain|talk|say|think|know|understand)\b)"
                        # "what you'll want to do is ...", "what we'll do is, you'll go ..."
                        r"|\bi (don't|do not) want you (to )?(" + ACT[1:-1] + r"|[a-z]+ing)\b"
                        # "i'd rather you stay off it", "i do want you resting it"
@@ -149,7 +151,7 @@ YOURE_GOING = re.compile(r"(?<!how )(?<!what )(?<!when )\byou're (just )?(going 
                          r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn|blow) |breathe (in|out)\b|(want to |wanna |need to )?(take|use|apply|put|start|"
                          r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some|that)\b|"
                          r"(keep|continue) (taking|using|on|with|doing)\b|(have|need) to (take|stay|keep|avoid|rest|stop|wear|use|come|"
-                         r"book|call|ring|drink|cut|isolate)\b)")
+                         r"book|call|ring|drink|cut|isolate|start)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
                      r"\byou(?:'ll|'d|'ve)?( really| also| just| definitely| probably| still| do also| do)? (should|need to|must|have to|will need to|"
@@ -248,7 +250,7 @@ EXAM_PLAN = re.compile(r"\b(let me|let's|i'm going to|i'm gonna|i'll|i (do )?wan
                         r"x-?rays?|scans?|bloods?|blood (work|tests?)|chart|notes|records?|images?|echo|ecg|ekg|mri|ct|numbers|readings)\b)")
 HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 # "i would (strongly) recommend", "we do advise", "i would, suggest"
-_ADVISE = (r"(?:\b(we|i|i'll|i will)('d| would| do)?,?( always| strongly| probably| definitely| really| also| just| certainly)* (recommend|suggest|advise|encourage)"
+_ADVISE = (r"(?:\b(we|i|i'll|i will)('d| would| do)?(,? (?:always|strongly|probably|definitely|really|also|just|certainly))*,? (recommend|suggest|advise|encourage)"
            r"|\bi'm (recommend|recommending|suggesting|advising))")  # "i'm recommend you get the jab": a recogniser's "i'd"
 RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"|\bwhat (i|we)('d| would)? (suggest|recommend|advise) is( that)? you( just)? "
@@ -256,6 +258,8 @@ RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"( to do| you can do| you should do| (i|we)('d| would) (try|suggest|recommend))?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,6}),? (is|would be|are)( to| just|,| you know,?)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
+                        # "it's really gonna be important for you to follow up with your kidney doctor"
+                        r"|\b(it is|it's)( really)? (going to|gonna) be (really |very )?(important|essential|vital) (that you|for you to) "
                         # "it will be important to still stay off work": said of the listener's next days
                         r"|\b(it will be|it'll be) (very |really |especially )?(important|essential|vital) (for you )?to( still| also| really)? "
                         r"(?=(stay|self[- ]isolate|isolate|rest|keep|avoid|drink|take|use|wear|stop|come back|call|ring|contact)\b)"
@@ -475,7 +479,7 @@ I_WOULD = re.compile(
     r"stay away|keep (taking|using|doing|going|on)|stop (taking|using|smoking|drinking|eating)|cut (down|back|out)|limit|"
     r"take(?! (a|an|the) (quick |closer |little |brief |good )?(look|listen|peek|history|moment|step|sample|swab|photo|picture)\b))\b|"
     r"\b(it's|it is|it might be|it may be|it'd be|it would be) (definitely |really |probably |well |also |still )*worth (you )?(using|taking|keeping|getting|going|coming|"
-    r"booking|calling|ringing|seeing)\b|"
+    r"booking|calling|ringing|seeing|giving (us|me) (a|the|your))\b|"
     r"\bwhat (i|we)('d| would)?,? (suggest|recommend|advise) is,? (that )?(you )?(definitely |just |probably |really )?([a-z]+ing|"
     + ACT + r")\b|"
     r"\bwhat (i|we)('d| would) do is,? (just )?(use|take|try|keep|stop|avoid|put|apply)\b|"

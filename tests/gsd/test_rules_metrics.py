@@ -534,6 +534,14 @@ LOOK_ALIKES_V4 = [
     ("it's also worth keeping the foot raised in the evenings", "INSTRUCTION"),
     ("it's definitely worth trying, it can't do any harm", "NEITHER"),
     ("and you could just add a drop of oil to the bath", "INSTRUCTION"),
+    # v34: dev22 (a fourth fine-tuned model's flags)
+    ("so it's really gonna be important for you to keep the leg raised", "INSTRUCTION"),
+    ("it's going to be important for us to get the scan done first", "NEITHER"),
+    ("and i'd always, advise stopping the pill a month before", "INSTRUCTION"),
+    ("it's probably worth giving us a stool sample as well", "INSTRUCTION"),
+    ("until the result is back we ask that you stay home from school", "INSTRUCTION"),
+    ("we ask that you tell us about any allergies", "NEITHER"),
+    ("so you're going to have to start doing the stretches every day", "INSTRUCTION"),
 ]
 
 
