@@ -258,7 +258,7 @@ RECOMMEND = re.compile(r"(" + _ADVISE + r"( that)? you( just)?( to)? "
                         r"( to do| you can do| you should do| (i|we)('d| would) (try|suggest|recommend))?|^(so )?(first|second|next)"
                         r"|(the )?things you can do( [a-z]+){0,6}),? (is|would be|are)( to| just|,| you know,?)* "
                         r"|\b(it is|it's) (recommended|advised|(very |really )?(important|essential|vital)) (that you|for you to) "
-                        # "it's really gonna be important for you to follow up with your kidney doctor"
+                        # "it's really gonna be important for you to keep the leg raised"
                         r"|\b(it is|it's)( really)? (going to|gonna) be (really |very )?(important|essential|vital) (that you|for you to) "
                         # "it will be important to still stay off work": said of the listener's next days
                         r"|\b(it will be|it'll be) (very |really |especially )?(important|essential|vital) (for you )?to( still| also| really)? "
