@@ -38,6 +38,7 @@ LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lo
 # a direction after "but" or "actually" ("but keep working on it", "actually, don't go"); not for grants:
 # "but yeah, you can take them" directs
 LEAD_BUT = LEAD.replace("|no problem|", "|no problem|but|actually|")
+assert LEAD_BUT != LEAD, "LEAD_BUT: the anchor word left LEAD"
 # a bare "go ahead" / "sorry, go ahead" from a clinician hands the patient the turn; "yes, go ahead" grants
 _BARE_GO = (r"(?!(?:(?:ok(?:ay)?|alright|all right|so|and|sorry|right|now|well|oh|then|please)[,.!]?\s+)*(?:you can )?"
             r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
