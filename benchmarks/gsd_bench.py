@@ -31,6 +31,7 @@ import tempfile
 from pathlib import Path
 
 from common.paths import shared_data
+from services.gsd.evalset import PARTS
 from services.gsd.tsv import read_labelled, write_labelled
 
 HELDOUT = Path(__file__).parents[1] / "services" / "gsd" / "data" / "heldout"
@@ -46,8 +47,10 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="gsd_bench.json")
     ap.add_argument("--backends", default="embedded,rules", help="comma-separated (embedded, rules, ollama, cascade)")
-    ap.add_argument("--splits", default="test,test2,test3,random,dev,dev2,dev3,dev4,dev5,dev6,dev7,dev8,dev9,dev10,dev11,dev12,dev13,dev14,dev15,dev16,dev17,dev18,dev19,dev20,dev21,dev22,all",
-                    help="comma-separated: test, test2, test3, random, dev, dev2 ... dev22, all")
+    held = [p for p in PARTS if p.startswith("test")]
+    default_splits = ",".join(held + [p for p in PARTS if p not in held] + ["all"])  # held-out first, then every other part
+    ap.add_argument("--splits", default=default_splits,
+                    help="comma-separated: any of services.gsd.evalset.SPLITS (default: all of them, held-out first)")
     ap.add_argument("--transcripts", default=str(shared_data("transcripts")))
     ap.add_argument("--plots", default=None, help="folder for confusion-matrix PNGs")
     ap.add_argument("--heldout", default=str(HELDOUT), help="folder of held-out written TSVs ('' to skip)")
