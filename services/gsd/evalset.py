@@ -48,9 +48,10 @@ class EvalSetError(ValueError):
 #: dev20: the 150 sentences no other split or pair held that a second fine-tuned MiniLM (two epochs, another seed) gave
 #: the most CONSENT + INSTRUCTION, rules v30 all NEITHER, labelled blind; dev21: the next 150 by a third such model (one
 #: epoch, a third seed), rules v32 all NEITHER, labelled blind; dev22: the next 150 by a fourth (one epoch, a fourth seed),
-#: rules v33 all NEITHER, labelled blind
+#: rules v33 all NEITHER, labelled blind; dev23: the next 150 by a fifth (one epoch, a fifth seed), rules v34 all
+#: NEITHER, labelled blind (5 INSTRUCTION: the finders have found what they can)
 PARTS = ("dev", "test", "random", "dev2", "dev3", "dev4", "dev5", "test2", "dev6", "dev7", "dev8", "dev9", "dev10", "dev11",
-         "dev12", "dev13", "test3", "dev14", "dev15", "dev16", "dev17", "dev18", "dev19", "dev20", "dev21", "dev22")
+         "dev12", "dev13", "test3", "dev14", "dev15", "dev16", "dev17", "dev18", "dev19", "dev20", "dev21", "dev22", "dev23")
 SPLITS = PARTS + ("all",)
 
 
