@@ -151,7 +151,7 @@ YOURE_GOING = re.compile(r"(?<!how )(?<!what )(?<!when )\byou're (just )?(going 
                          # an exam step: "you're going to tap just below your thumb"
                          r"(tap|press|push|lift|raise|bend|squeeze|hold|touch|point|follow|turn|blow) |breathe (in|out)\b|(want to |wanna |need to )?(take|use|apply|put|start|"
                          r"inject|spray|stop|do) (one|two|a|an|the|it|this|these|them|some|that)\b|"
-                         r"(keep|continue) (taking|using|on|with|doing)\b|(have|need) to (take|stay|keep|avoid|rest|stop|wear|use|come|"
+                         r"(keep|continue) (taking|using|on|with|doing)\b|start (taking|using|on|with) (the|your|a|an|one|two|\d+)|(have|need) to (take|stay|keep|avoid|rest|stop|wear|use|come|"
                          r"book|call|ring|drink|cut|isolate|start)\b)")
 SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!when )(?<!if )(?<!whenever )(?<!unless )"
                      r"(?<!don't think )(?<!not sure )(?<!what )(?<!whether )(?<!everything )(?<!anything )"
@@ -451,14 +451,17 @@ GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|n
     r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
     r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
+# "we'd like to see you in six weeks", "i wanna see you again next week": a visit asked for (rules.matches takes it in
+# turns of under 20 words only; in a long plan it is incidental to the main act)
+SEE_AGAIN = re.compile(r"\b((i'd like|i want|i would like|we'd like|we want) to|(i|we) wanna) see you (again |back )?"
+                       r"(in (a|an|about|one|two|three|four|five|six|\d+)|next (week|month|year|monday|tuesday|wednesday|thursday|friday))\b")
 I_WOULD = re.compile(
     # "why don't you cut back to one a day" (not "why don't you tell me ...": information), "do give me a call"
     r"^(?:(?:so|and|but|okay|ok|well|maybe|all right|alright|right|yeah|now)[,.]?\s+)*why don't you (just )?(?!tell|say|describe|explain|talk|think)" + ACT + r"\b|"
     r"(^(?:(?:so|and|but|okay|ok|well|yeah)[,.]?\s+)*|, )do (give|call|ring|let|come|take|try|keep|book|contact|get in touch)\b(?! care\b)|"
     # a clinician's "yes, please do (so)" tells the patient to go on with what they offered to do
     r"^(?:(?:oh|yes|yeah|yep|sure|okay|ok|of course|absolutely)[,.!]?\s+)*please do( so| that| it)?(,? (yeah|yes|thanks|thank you))?\W*$|"
-    # "we'd like to see you in six weeks", "feel free to contact us", "i wouldn't take that"
-    r"\b(i'd like|i want|i would like|we'd like|we want) to see you (again |back )?in (a|an|about|one|two|three|four|five|six|\d+)\b|"
+    # "feel free to contact us", "i wouldn't take that"
     # "if it's no better in a fortnight i want to see you again, okay?"
     r"^(?:(?:and|so|but|okay|ok|um|well|yeah)[,]?\s+)*(if|when)\b[^?]{0,80}\b(i|we) (want to|wanna|would like to|'d like to|'ll want to) see you (again|back)\b|"
     # "we'd like to see you use the spray twice a day": the listener's action, not a visit

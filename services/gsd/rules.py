@@ -16,7 +16,7 @@ import numpy as np
 from services.gsd import rule_patterns as P
 from services.gsd.backend import Prediction
 
-MODEL_ID = "gsd-rules-v34"
+MODEL_ID = "gsd-rules-v35"
 
 _FILLERS = re.compile(r"(?<!\bthe )(?<!\ban )\b(um+|uh+|erm+|er|uhm+|hmm+|mm+|mhm|ah+|eh)\b[,.]?\s*")
 _CLITICS = {"thats": "that's", "dont": "don't", "cant": "can't", "youre": "you're", "youd": "you'd", "youll": "you'll",
@@ -105,6 +105,8 @@ def matches(text: str) -> dict[str, bool]:
     out["short"] = len(t.split()) <= 3
     for name, pat in _EXTRA:
         out[name] = any(pat.search(c) for c in clauses) if name in _CLAUSE_EXTRA else bool(pat.search(t))
+    if len(t.split()) < 20 and P.SEE_AGAIN.search(t):
+        out["i_would"] = True
     open_q = t.rstrip().endswith("?") and not _TAG_END.search(t.rstrip(" ?"))
     out["real_question"] = open_q and bool(_INVERSION.search(t))
     out["open_question"] = open_q

@@ -542,6 +542,15 @@ LOOK_ALIKES_V4 = [
     ("until the result is back we ask that you stay home from school", "INSTRUCTION"),
     ("we ask that you tell us about any allergies", "NEITHER"),
     ("so you're going to have to start doing the stretches every day", "INSTRUCTION"),
+    # v35: dev23 (a fifth fine-tuned model's flags)
+    ("and we wanna see you back next month to check the wound, alright?", "INSTRUCTION"),
+    ("i wanna see you in a fortnight once the bloods are in", "INSTRUCTION"),
+    ("i wanna see the scan next week", "NEITHER"),
+    ("then you're gonna start on the lower dose each morning", "INSTRUCTION"),
+    ("you're gonna start feeling better soon", "NEITHER"),
+    # a visit asked for in a long turn of findings is incidental to its main act
+    ("so the scan came back clear and the bloods were all normal which is good news and i'd like to see you again in six "
+     "weeks to recheck things", "NEITHER"),
 ]
 
 
