@@ -4,7 +4,9 @@
 
 ``features(text)`` gives the rule vector the embedded head is trained on; the
 ``rules`` backend decides from the same matches alone (a baseline to compare with).
-Pure: no model, no I/O.
+The regular expressions live by what they mark: ``rule_directions`` (INSTRUCTION forms),
+``rule_asks`` (CONSENT forms) and ``rule_lookalikes`` (forms that are neither), built on the
+shared words of ``rule_words``. Pure: no model, no I/O.
 """
 from __future__ import annotations
 
@@ -13,7 +15,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from services.gsd import rule_patterns as P
+from services.gsd import rule_asks as A
+from services.gsd import rule_directions as D
+from services.gsd import rule_lookalikes as L
 from services.gsd.backend import Prediction
 
 MODEL_ID = "gsd-rules-v35"
@@ -51,15 +55,15 @@ FEATURE_NAMES = ("imperative", "dont", "polite", "want_you", "if_you_could", "mi
                  "you_can", "go_ahead", "ellipsis", "ask_perm", "tail_ok2", "fp_plan", "grant2", "reported",
                  "device2", "ability", "youre_going", "safety_net", "i_would", "real_question",
                  "open_question", "dose", "soft")
-_PATTERNS = (P.IMPERATIVE, P.DONT, P.POLITE, P.WANT_YOU, P.IF_YOU_COULD, P.MIND_ING, P.SHOULD, P.MEDICATION, P.LETS,
-             P.MAY_I, P.OK_IF, P.MIND_IF, P.HAPPY, P.PERMISSION, P.TAIL_OK, P.GRANT, P.PLAN, P.AUX_Q, P.WHEN_YOU, P.INFO,
-             P.DEVICE, P.UNDERSTAND, P.THIRD)
-_EXTRA = (("ask_ok_end", P.ASK_OK_END), ("okay_end", P.OKAY_END), ("exam_plan", P.EXAM_PLAN), ("how_can", P.HOW_CAN),
-          ("recommend", P.RECOMMEND), ("have_you", P.HAVE_YOU), ("cond_imp", P.COND_IMP), ("you_can", P.YOU_CAN),
-          ("go_ahead", P.GO_AHEAD), ("ellipsis", P.ELLIPSIS), ("ask_perm", P.ASK_PERM), ("tail_ok2", P.TAIL_OK2),
-          ("fp_plan", P.FP_PLAN), ("grant2", P.GRANT2), ("reported", P.REPORTED), ("device2", P.DEVICE2),
-          ("ability", P.ABILITY), ("youre_going", P.YOURE_GOING), ("safety_net", P.SAFETY_NET), ("i_would", P.I_WOULD),
-          ("dose", P.DOSE), ("soft", P.SOFT))
+_PATTERNS = (D.IMPERATIVE, D.DONT, D.POLITE, D.WANT_YOU, D.IF_YOU_COULD, D.MIND_ING, D.SHOULD, D.MEDICATION, D.LETS,
+             A.MAY_I, A.OK_IF, A.MIND_IF, A.HAPPY, A.PERMISSION, A.TAIL_OK, A.GRANT, L.PLAN, L.AUX_Q, L.WHEN_YOU, L.INFO,
+             L.DEVICE, L.UNDERSTAND, L.THIRD)
+_EXTRA = (("ask_ok_end", A.ASK_OK_END), ("okay_end", A.OKAY_END), ("exam_plan", A.EXAM_PLAN), ("how_can", L.HOW_CAN),
+          ("recommend", D.RECOMMEND), ("have_you", D.HAVE_YOU), ("cond_imp", D.COND_IMP), ("you_can", D.YOU_CAN),
+          ("go_ahead", D.GO_AHEAD), ("ellipsis", D.ELLIPSIS), ("ask_perm", A.ASK_PERM), ("tail_ok2", A.TAIL_OK2),
+          ("fp_plan", L.FP_PLAN), ("grant2", A.GRANT2), ("reported", L.REPORTED), ("device2", L.DEVICE2),
+          ("ability", L.ABILITY), ("youre_going", D.YOURE_GOING), ("safety_net", D.SAFETY_NET), ("i_would", D.I_WOULD),
+          ("dose", D.DOSE), ("soft", D.SOFT))
 _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|just|please|right|you can|breathe|"
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back (?:and see|to (?:us|me|see))|make sure (?:you|to)\b(?!'re| are))\b)")
@@ -96,16 +100,16 @@ def matches(text: str) -> dict[str, bool]:
     for i, pat in enumerate(_PATTERNS):
         if i in _CLAUSE_PATS:
             out[FEATURE_NAMES[i]] = any(pat.search(c) for k, c in enumerate(clauses)
-                                        if not (pat is P.IMPERATIVE and own[k] and _AND.match(c)))
-        elif pat is P.UNDERSTAND:  # "call us if you have any questions" checks no understanding
-            out[FEATURE_NAMES[i]] = bool(pat.search(P.CONTACT_QUESTIONS.sub(" ", t)))
+                                        if not (pat is D.IMPERATIVE and own[k] and _AND.match(c)))
+        elif pat is L.UNDERSTAND:  # "call us if you have any questions" checks no understanding
+            out[FEATURE_NAMES[i]] = bool(pat.search(L.CONTACT_QUESTIONS.sub(" ", t)))
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
     out["question_mark"] = "?" in t
     out["short"] = len(t.split()) <= 3
     for name, pat in _EXTRA:
         out[name] = any(pat.search(c) for c in clauses) if name in _CLAUSE_EXTRA else bool(pat.search(t))
-    if len(t.split()) < 20 and P.SEE_AGAIN.search(t):
+    if len(t.split()) < 20 and D.SEE_AGAIN.search(t):
         out["i_would"] = True
     open_q = t.rstrip().endswith("?") and not _TAG_END.search(t.rstrip(" ?"))
     out["real_question"] = open_q and bool(_INVERSION.search(t))

@@ -1,47 +1,12 @@
-"""The regular expressions behind services.gsd.rules, one per form that marks (or only
-looks like) a speech act. Text reaching them is already normalised (rules.normalise):
-lower case, fillers and restarts dropped. Pure: no I/O."""
+"""The forms that direct the listener (INSTRUCTION): imperatives, "i want you to", "you should",
+advice in the clinician's voice, doses, conditions then a direction, safety-netting. One regular
+expression per form, over text already normalised by rules.normalise. Pure: no I/O."""
 from __future__ import annotations
 
 import re
 
-# physical / procedural / treatment actions a listener can be told to do
-ACT = (r"(breathe|take|lie|lay|sit|stand|raise|lift|push|pull|squeeze|grip|grab|follow|look|point|open|"
-        r"close|shut|bend|straighten|turn|roll|relax|cough|swallow|stick|put|hold|keep|walk|touch|show|"
-        r"move|rest|lean|pop|slip|hop|jump|step|cross|spread|make|wiggle|curl|tilt|blow|sniff|press|"
-        r"kick|come|drink|eat|avoid|stop|use|apply|rub|wash|remove|undo|pull|lower|extend|flex|rotate|"
-        r"tuck|shrug|smile|puff|clench|stretch|squat|tap|cover|stay|drop|let|pinch|pick|place|get|"
-        r"try|give|bring|say|stretch|shake|wriggle|spit|inhale|exhale|hop|reach|resist|pee|wee|"
-        r"undress|unbutton|book|call|continue|start|increase|reduce|cut|check|measure|wear|sleep|"
-        r"chew|gargle|flip|scoot|shuffle|tense|clench|arch|rock|nod|blink|stick|go|"
-        # care, treatment and appointments
-        r"space|swing|build|change|copy|leave|remember|send|fill|twist|ditch|test|count|repeat|tighten|pat|"
-        r"kneel|budge|suck|rinse|uncross|circle|draw|write|arrive|wait|spell|sip|shower|bathe|elevate|ice|"
-        r"wrap|soak|dry|clean|massage|pace|jog|swim|cycle|weigh|note|track|log|collect|phone|ring|text|restart|seek|isolate|"
-        r"email|contact|visit|attend|return|fast|limit|quit|switch|swap|add|mix|dissolve|crush|spray|insert|"
-        r"inject|hum|whistle|read|copy(?! forward)|wiggle|refrain|waggle|splay|abduct|grasp|release|uncurl|bounce|hunch|slump|"
-        r"straighten|tip|rise|climb|squeeze|drink|empty|skip|finish|complete|stop|sign|breath|exercise|"
-        r"practise|practice|aim|monitor|record|bring|dab|cleanse|moisturise|moisturize|keep|stay|ask|"
-        r"show|throw|catch|kneel|roll|keep|treat|set|register|lose|head|seal|whisper|run|screw|slide|fold|stare|"
-        r"ease|lock|cup|hug|watch|hang|offer|dress|self-refer|palpate|self-isolate|self isolate|quarantine|dial|seek|grab|perch|resist|bite|upload|isolate|prop|"
-        r"face (the|your|me|away|towards|forwards?|down|up|this|that|left|right)|download|squirt|hook|click|unmute|mute|"
-        r"pass (the|your|it|this|that)|steer clear|plug|unplug|scroll|zoom|angle|tilt|"
-        r"hover|dip|bathe|dab|pump|prime|shake|unscrew|peel|stick|clip|strap|fasten|loosen|reapply|top up|wean|"
-        r"taper|titrate|alternate|hand (this|that|these|those|it|them|the)|share (your|the) screen|"
-        r"march|shout|poo|refer yourself|label|do (your best|what feels (good|right|comfortable|ok|okay)))")
-LEAD = (r"^(?:(?:ok(?:ay)?|alright|all right|right|so|now|and|then|good|great|lovely|perfect|brilliant|"
-         r"fine|well|next|first of all|first|firstly|secondly|finally|also|again|just|please|gently|slowly|yeah|yes|"
-         r"no|oh|excellent|thank you|thanks|sir|madam|for me|maybe|i would say|i'd say|sort of|kind of|so like|sure|"
-         r"for (this|the) (next |last |first )?(bit|part|one|test|movement)|this time|for now|please do|definitely|"
-         r"absolutely|straight away|right away|you know|as well|otherwise|basically|additionally|certainly|sure thing|of course|no problem|"
-         r"kiddo|buddy|sweetheart|sweetie|darling|mate|champ|my love)[,.!]?\s+)*")
-# a direction after "but" or "actually" ("but keep working on it", "actually, don't go"); not for grants:
-# "but yeah, you can take them" directs
-LEAD_BUT = LEAD.replace("|no problem|", "|no problem|but|actually|")
-assert LEAD_BUT != LEAD, "LEAD_BUT: the anchor word left LEAD"
-# a bare "go ahead" / "sorry, go ahead" from a clinician hands the patient the turn; "yes, go ahead" grants
-_BARE_GO = (r"(?!(?:(?:ok(?:ay)?|alright|all right|so|and|sorry|right|now|well|oh|then|please)[,.!]?\s+)*(?:you can )?"
-            r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
+from services.gsd.rule_words import ACT, BARE_GO, LEAD, LEAD_BUT
+
 IMPERATIVE = re.compile(LEAD_BUT + r"(?:" + ACT + r"\b(?! you\b)(?!'s)(?! care\b)(?! your time\b)(?! it from there\b)(?:(?<=relax)|(?<=breathe)|(?<=swallow)|(?<=squeeze)|"
                          r"(?<=push)|(?<=pull)|(?<=stand)|(?<=sit)|(?<=lie)|(?<=bend)|(?<=avoid)|(?!,))"
                          r"(?! (is|are|was|can|will|might|should|helps|has|makes|gets|causes|seems|does|did|sounds|feels|started)\b)(?!-)"
@@ -162,7 +127,7 @@ SHOULD = re.compile(r"(?<!do )(?<!did )(?<!would )(?<!before )(?<!until )(?<!whe
                      r"walking|moving|exercising|applying|icing|elevating)\b|\byou (shouldn't|should not|mustn't|must not)( really| just)? " + ACT + r"\b")
 # a permissive directive at a clause start: "you can close your gown now", "you can call us"
 # "how about if you stand up" in an exam directs (a weak form: "how about if you press, does it hurt?" asks)
-YOU_CAN = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |then |go ahead and |keep on |carry on |continue )?"
+YOU_CAN = re.compile(r"^" + BARE_GO + LEAD + r"(?:(?:but|or)\s+)?(?:how about if you (just )?|you can (just |also |then |go ahead and |keep on |carry on |continue )?"
                       r"(?=carry on|up (the|your) dose)|you could,? (also |just |always |either )*(?=(take|try|use|apply|keep (using|taking)|get|put|buy|pick up|leave|book|call|ring|contact|go)\b)|"
                       r"you can (just |also |certainly |definitely |still |actually |then |either |go ahead and |keep on |carry on |continue )?)(carry on|up|"
                       + ACT[1:] + r"\b(?! you\b)(?! (dehydrated|worse|sick|ill|infected|tired|better)\b)"
@@ -199,57 +164,6 @@ LETS = re.compile(LEAD + r"(?:but,? )?let's (have you|get you\b(?! (checked|set 
                    r"move your|try (that|it) again|do (that|it) again|have a (go|try) (at|with))|"
                    # "let's try and keep yourself hydrated": "yourself" makes it the listener's act
                    r"(?=.*\byourself\b))")
-
-MAY_I = re.compile(r"\b(may|can|could|might|shall) (i|we)(?: just| quickly| please| now| also| then| [a-z]+ly(?=,)|,)* "
-                    r"(have a (quick |little |closer )?(look|listen|feel|peek)|take a (quick |little |closer )?(look|"
-                    r"listen|feel|peek)|examine|feel|listen|look (at|in|inside|into)|press|touch|take (your|some|a) "
-                    r"(blood|temperature|pulse|swab|sample|photo|picture)|do (a|an|the|some) (quick |brief )?(exam|"
-                    r"physical|examination|test|swab|check)|record|refer|share|speak to (your|the)|talk to (your|the)|"
-                    r"put (a|the|this|some)|give you|start you|move your|lift your|bend your|use (the|this|a)|pop|weigh|"
-                    r"measure|shine|tap|test your|check your (chest|tummy|blood pressure|pulse|ears|throat|reflexes|"
-                    r"eyes|feet|skin|knee|back|heart|breathing)|go ahead|proceed|carry on|continue|start the|"
-                    r"come in|sit in|inject|vaccinate|operate|scan)\b")
-_Q_SUBJ = r"(is it|would it be|will it be|is that|would that be|is everything|are we)"
-_OK_WORD = r"( alright| all right| ok| okay| fine| good| cool)( with you)?"
-# "is it / it's ok if i ..." asks; a bare "to" asks only as a question ("it's fine to take the ibuprofen" advises)
-OK_IF = re.compile(r"\b(" + _Q_SUBJ[:-1] + r"|it's|that's)" + _OK_WORD + r"( if (i|we)| for (me|us|my \w+|the \w+|"
-                   r"our \w+|a \w+|him|her|them|(dr|doctor|nurse) \w+|one of (my|our) \w+) to)|" + _Q_SUBJ + _OK_WORD
-                   + r" to(?! (meet|see|hear|know|be|have you|talk to you)\b))\b")
-MIND_IF = re.compile(r"\b(do|would|will) you mind if (i|we)\b|^(?:(?:so|okay|ok|alright|right|well|now)[,.]?\s+)*if you don't mind,? "
-                     r"(i'm|i'll|i'd|i will|i am|we'll|we're)\b")
-HAPPY = re.compile(r"\b((are|would|will|do|is) (you|you both|you two|both of you|everyone|everybody|we all|your (mum|mom|dad|mother|father|husband|wife|partner))( still| now)?"
-                    r" (be |feel )?(happy|ok|okay|alright|all right|comfortable|fine|"
-                    r"agreeable|willing|content|in agreement)( for me| for us| for (dr|doctor|nurse|my colleague|my student|the students?|a student|him|her|them|(this|that|it) to|[a-z]+ to (sit|join|stay|watch|listen|observe|examine|come))\b| (to|with) (me|us) [a-z]+ing\b| with me| with us| if i| if we| with (that|this|"
-                    r"the|an|a|having|being|going)| to (go ahead|proceed|have|let|be examined|try|take|start|see|"
-                    r"continue|carry on|be referred|get|show)| (showing|letting|having|being))|"
-                    r"(we're|we are|are we) (ok|okay|alright|all right|good) to|"
-                    r"happy to (go ahead|proceed|continue|carry on)\b|"
-                    # a relative answering for the patient: "she's happy to have the injection", "mum's fine with you having a look"
-                    r"\b(he's|she's|they're|they are|[a-z]+'s) (fine|happy|okay|ok|alright) (with you [a-z]+ing|for you to|to have)\b)")
-PERMISSION = re.compile(r"(?<!withdraw )(?<!withdrawing )\b(your (permission|consent|verbal consent)|give (me )?(your )?(permission|consent)|"
-                         r"consent (to|for)|permission (to|for)|do i have your|agree to (have|having|be|us|me|"
-                         r"the|this))\b")
-TAIL_OK = re.compile(r"(if (that's|that is|it's|it is|thats|that'd be|that would be) (ok|okay|alright|all right|"
-                      r"fine|good)|if you('re| are)? (ok|okay|happy|comfortable|alright|fine) with (that|it|this)|"
-                      r"if you don't mind|if that suits you|if you'll let me|with your permission)\W*$")
-GRANT = re.compile(r"^(?!no\b)" + _BARE_GO + LEAD + r"(go ahead|go right ahead|by all means|you may(?=\W*$)|yes you can|"
-                    r"of course you can|course you can|that's fine,? go ahead|sure,? go ahead)\b(?! and)(?! with)"
-                    r"(?!,? (and )?(just )?" + ACT + r"\b)")
-ASK_OK_END = re.compile(r"(is that|would that be|is this|that|will that be|does that sound) (ok|okay|alright|all right|"
-                         r"fine|good)( with you| for you| by you| to you)?(,? \w+)?( before (i|we) (begin|start|carry on|go "
-                         r"ahead|do (it|this|that)))?(\? (i'll|it'll|it will|i will|this will|this won't|it won't|it shouldn't|it should) [^?]*)?\W*$"
-                         r"|\bthat sound (ok|okay|alright|all right|fine|good)( with you| for you| by you| to you)?\?\W*$")
-# "i'd like to have a look in your ears, okay?" (also "..., ok." and "... ears okay?" as transcribed)
-OKAY_END = re.compile(r"(,? (ok|okay|alright|all right|yeah)(,? (buddy|mate|love|sweetheart|darling|kiddo|champ))? ?\?( (it|this|that) (doesn't|won't|will not|shouldn't) [^?]*)?|, (ok|okay|alright|all right)\.?)$")
-EXAM_PLAN = re.compile(r"\b(let me|let's|i'm going to|i'm gonna|i'll|i (do )?want to|i'd like to|i just want to|i wanna|i'm just going "
-                        r"to|i'm just gonna)( just| quickly| now| gently| carefully| go ahead and| go ahead,)* ((tell )?dax( a little( bit)?)? about you|examine|have a (quick |little )?(look|"
-                        r"feel|listen|peek)|(push|pinch|tap|bend|lift|move|test) (against |on )?(your|his|her|the skin)|give (you )?(the|your|an|a) (injection|jab|vaccine)|take (some |a little )?blood|take a (quick )?(look|listen)|feel|listen|press|(pop|put|place|wrap|slip) (this|these|it|(this|the|a) (little |small )?[\w-]+) (on|onto|around|under|in|over) (your|his|her)|take (the|this|your|his|her) [\w-]+ off|shine a (light|torch)|clean (this|that|the|your|it)|swab (your|the|his|her)|numb (this|that|the|your|it)|check (out )?(his|her)|check (out )?your|be (listening|checking|examining|feeling|pressing)|"
-                        r"do (a|my|your) (quick )?(physical )?"
-                        r"(exam|physical|examination))\b"
-                        # "i'll just have a look over your blood results, okay?" reviews results: nothing is done to the patient
-                        r"(?! (at|over|through) (some of |all of |a few of )?(your|the|these|those|his|her) (vital|vitals|labs?|results?|"
-                        r"x-?rays?|scans?|bloods?|blood (work|tests?)|chart|notes|records?|images?|echo|ecg|ekg|mri|ct|numbers|readings)\b)")
-HOW_CAN = re.compile(r"\bhow (far|long|much|many|often|well|easily|quickly)( \w+){0,4} (can|could|do|would|did) you\b")
 # "i would (strongly) recommend", "we do advise", "i would, suggest"
 _ADVISE = (r"(?:\b(we|i|i'll|i will)('d| would| do)?(,? (?:always|strongly|probably|definitely|really|also|just|certainly))*,? (recommend|suggest|advise|encourage)"
            r"|\bi'm (recommend|recommending|suggesting|advising))")  # "i'm recommend you get the jab": a recogniser's "i'd"
@@ -300,114 +214,6 @@ COND_IMP = re.compile(r"^(?:(?:and|so|but|okay|ok|um|now|alright|yeah|you know|w
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(when|once|after) you (get|go|come) (home|back|in|up)\b,? (then |just |please )?" + ACT + r"\b(?! you\b)|\bkeep doing what you're doing\b|"
                        r"^(?:(?:and|so|but|okay|ok)[,]?\s+)*(if|when|once|whenever|after|before)\b[^,.?!]{3,60}? (just|then) " + ACT
                        + r"\b(?! you\b)")
-PLAN = re.compile(r"\b(i'm|i am|i'll|i will|we're|we are|we'll|we will|i'm just|i'm gonna|i'd like to|let me|"
-                   r"let's|i want to|i need to|i'm now going to|i'm going to now)( just| now| quickly| also)*"
-                   r"( going to| gonna)?( just| now| quickly| also)* (listen|examine|check|have|take|feel|look|"
-                   r"do|refer|send|prescribe|order|arrange|write|book|start|test|press|measure|ask|see|give|"
-                   r"put|pop|shine|tap|run|get a|get some|get the|organise|organize|pass)\b")
-AUX_Q = re.compile(r"^(?:(?:ok(?:ay)?|and|so|right|now|alright)[,]?\s+)*(does|do(?! (the|a|some|this|that|it|your|ten|"
-                    r"both|these|those|them|five|three|exactly)\b)|did|has|have(?! (a|an|some|sips|another|nothing|plenty|"
-                    r"one|two|more|someone)\b)|had|is|are|was|"
-                    r"were|any|how(?! about if you)|what|when|where|why|which|who|whereabouts|anything)\b")
-WHEN_YOU = re.compile(r"\b(when|if|whenever|after|while) you (\w+ )?" + ACT)
-# "date on birth": what ASR made of "date of birth" in the demo
-INFO = re.compile(r"(?<!with your )(?<!with your name and )\b(name|date (of|on|a|and) birth|birth ?date|address|(phone|contact|mobile|telephone) number|postcode|"
-                  r"next of kin|your email|email address|contact details|nhs number|occupation|your age|how old)\b")
-DEVICE = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey)[,]?\s+)*(?:(computer|alexa|siri|dax|dragon|system|google|dictation|note,? patient|patient (has )?(consented|agreed|declined)|"
-                     r"assistant|printer)\b|(pull up|bring up|open up|open) (the|his|her|their) (?!(sore|"
-                     r"painful|bit|area|spot|place|part|rash|wound|lump|other|good|bad|left|right|mouth|eyes?|hands?|fists?) )|"
-                     r"show me (the|his|her|their) ([\w-]+ )?(last|latest|previous|recent|most recent|chart|notes?|results?|scans?|"
-                     r"x-rays?|xrays?|labs?|images?|file|records?|letter|reports?|ecg|mri|ct|bloods?|films?|imaging)\b)")
-UNDERSTAND = re.compile(r"(does (that|this|it|everything) (all )?make sense|do you understand|is (that|this) clear|"
-                         r"any questions(?!,? or (does|would) (that|this) sound)|(?<!how )does that sound(?! (like )?(ok|okay|alright|all right|fine|good|(a|an) (good|ok|okay|reasonable|fair|decent) plan)\b)|have you got that|you with me|are you following|"
-                         r"do you follow|that make sense)")
-#: "call us if you have any questions": the questions are when to get in touch, not a check of understanding
-CONTACT_QUESTIONS = re.compile(r"\b(call|ring|phone|contact|get in touch( with)?|give (us|me) a (call|ring|bell))( us| me| the (surgery|clinic|office))?"
-                               r"( back)? if you (have|think of|'ve got|'ve) any (other |more |further )?questions|"
-                               r"\bif you (have|think of|'ve got|'ve) any (other |more |further )?questions( or concerns)?,? (just |please |do )?"
-                               r"(call|ring|phone|contact|get in touch|give (us|me) a (call|ring|bell))\b")
-THIRD = re.compile(r"^(?:(?:ok(?:ay)?|so|and|right)[,]?\s+)*(nurse|sister|doctor|dr|"
-                    r"your (mum|mom|dad|wife|husband|partner)|can someone|could someone)\b|"
-                   r"\b(can|could|would) you (please |just )?(ask|tell) (him|her|them|mum|dad|the patient)( if| whether| how| what| when| where| about)\b|"
-                   r"\b(can|could) you (please |just )?(grab|fetch) me\b|\b(can|could) you (please |just )?draw up\b|"
-                   r"\b(can|could) you (please |just )?pull up (his|her|their|the)\b")
-
-# permission asked in forms the narrow patterns above miss: "ok if i take a look?", "you don't mind me
-# having a look?", "would you like me to call your son?", "would you let me press on it?"
-ASK_PERM = re.compile(
-    r"(^(?:(?:so|and|right|just|um|now)[,]?\s+)*(ok|okay|alright|all right)( with you)? (if (i|we|my|the|one)\b|to) |"
-    r"\b(you|you're|you are|are you)( be)? (alright|all right|ok|okay) (if|for me to|with me)\b|"
-    r"\b((do|would|will) )?you (don't )?mind (me|my|us|him|her|them|if|one of|the \w+ (examining|doing|taking|sitting|"
-    r"joining|watching|staying))\b(?! asking\b(?! (the|a|my|one of|our) \w+ to\b))|^(?:(?:so|and|right|just|um|okay|ok)[,]?\s+)*mind if (i|we)\b|"
-    r"\bwould you agree to\b|\b(am i|are we) (ok|okay|alright|all right|fine) to\b|"
-    # "if you don't mind i'd like to check your reflexes" heading a long turn of findings: its main act is the ask
-    r"\b(if (it's|that's|it is) (ok|okay|alright|all right) with you|if you don't mind),? (i|we)('d| would) like to\b|"
-    # a bare "would you like that?" after an offer
-    r"^(?:(?:okay|ok|so|and|well)[,.]?\s+)*would you like that\W*\?\W*$|"
-    # "should we start?", "shall we get started?": agreement to begin what is done with the patient
-    r"^(?:(?:so|and|right|okay|ok|alright|well)[,]?\s+)*(shall|should) we (just )?(start|begin|get started|make a start)\W*\?$|"
-    r"\b(would you|you'd) (be open to|be up for|be keen (on|to (try|give|have|start))|be interested in (trying|having|starting|giving|getting|being|seeing|"
-    r"speaking|joining|a|an|the|some)|want to (try|go ahead|do|have|get|start))\b|\bdo you want to (go ahead|try|get|have|start)\b|"
-    r"\bis that something you('d| would) (want|like|agree to|be (ok|okay|happy|comfortable|alright|all right) with)\b|\bwould that work for you\b|\bif you('d)? (want|like)( it| to)?[,]? "
-    r"(i|we) (can|could)\b(?! (talk|discuss|chat|go over|speak|come back to|print|grab you|get you (a|some)|make you|write (it|that|them|this) down|(send|give) you (a|the|some) (link|leaflet|information|info|number)))|"
-    r"\b((i|we) can|i'm happy to|i'd be happy to|we're happy to) (?!(talk|discuss|chat|speak|print)\b)\w+ "
-    r".{0,50}\bif you('d)? (want|like)( it| that)?\b|\bwould you prefer (a|an|that|"
-    r"me|us|to have|someone)\b|\bwould you like (someone|anyone|somebody) (else )?(present|here|with you|in the room)\b|"
-    r"\b(are|would) you (be )?(still )?(good|okay|ok|alright) (with|for) (me|us|a|an|the|my|our)\b|"
-    r"(?<!what )\b(would you like|do you want|would you prefer|shall i|should i) (me|us|them|him|her|someone|somebody|the nurse|the students?) to\b(?! (go over|explain|repeat|say|run "
-    r"through|write (it|that|them) down)\b)|"
-    r"\bshall (i|we) (just )?(go ahead|proceed|ask (the|your|a|one|someone)|get (the|a|an|your|that|this|those|these|some)|ring|call|contact|book|refer|examine|have a|take|do (the|a|an|it)|start you|"
-    r"get you|put|give|send|arrange|pop|check your|listen|look at|try)\b|"
-    r"\bwould you like (a|an|your|someone|anyone|somebody) (\w+ )?(chaperone|nurse|relative|to stay|to be|in the room|with you)|"
-    r"(?<!always offer a )(?<!we offer a )(?<!normally offer a )(?<!as a )(?<!as the )(?<!you )(?<!to )\bchaperone\b(?! (present|offered|was|is|will be)\b)|\bwould you like one\b|"
-    r"\b(would|will) you (let|allow) (me|us)\b|\bwould you consider\b|how would you feel about\b|"
-    r"\b(are|would|will|do) you (be |feel )?(happy|comfortable|willing|agreeable|content) (for (me|us|him|her|them|the|your|"
-    r"one|a|an|my|our)|to,? (actually |just |maybe |really )?,? ?(sign|go|have|be|let|start|try|proceed|continue|carry|take|"
-    r"come|do|send|give|get|use|stay|see|speak|talk))\b|"
-    r"(?<!said )(?<!said that )\byou('re| are) (happy|comfortable|okay|ok|alright) (for|with) (me|us)\b|"
-    r"\b(is it|is that|would it be|it's) (ok|okay|alright|all right|fine) (with you( both| two| all)? )?if (the|a|an|my|our|he|she|they|one|"
-    r"your|i|we|(dr|doctor|nurse) [a-z]+|[a-z]+ (has|does|takes|comes|sits|joins|stays|watches|examines|listens|looks|checks))\b|"
-    r"(?<!(?<!thank) you )\b(can|could|may) (i|we)( just| quickly| also| please)* (turn on|switch on|use|give (it|you)|do (a|an|the|some)|"
-    r"have a (gentle |quick |little )?(feel|look|listen|go)|numb|clean|draw|send|ring|contact|involve|bring (in )?(a|the|my|one)|"
-    r"photograph|let (a|the|my|one)|have (a|the) (student|trainee|nurse|colleague))\b|"
-    r"(?<!what )(?<!how )(?<!where )(?<!when )(?<!who )(?<!which )(?<!why )"
-    r"(?<!(?<!thank) you )\b(can|could|may) (i|we)( just| possibly| quickly| also| please)* (?!(just|possibly|quickly|also|please|double|ask|get|have your|confirm|check your (name|date|"
-    r"address|details|number)|check (that|this|it) with you|help|say|talk|go back|clarify|tell|explain|see (what|if|how)|make sure|recap|summari[sz]e|"
-    r"call you|speak to you|start (by|with)|come back|move on|just check (that|what|when|whether|if)|take (your|a) (history|"
-    r"name|details)|be|do anything|offer|go through|run through|begin|start off|double check|just double|drive|drink|"
-    r"eat|go on|go back|exercise|swim|fly|work|shower|still|come off|stop taking|take (it|them|these|this)|have (a|some) "
-    r"(drink|bath|shower)|travel)\b)[a-z]+|"
-    r"^(?:(?:so|and|right|just|um|okay|ok|then)[,]?\s+)*(happy|okay|ok|alright|comfortable) for (me|us)\b|"
-    r"^(?:(?:so|and|right|okay|ok|um|yes|please)[,]?\s+)*(may|can) i,?( please)?\W*\?\W*$|\byou agree( with (this|that|it))?\W*\?\W*$|\bno problem for you\W*\?|"
-    r"\b(would you|will you|if you'd|if you would) (permit|allow|let) (me|us)\b|\b(you|you'd) (might |would )?be (happy|comfortable|okay|ok) (with|for) (me|us)\b|"
-    r"\b(is it|is that) (ok|okay|alright|all right|fine) (i|we) (take|do|have|check|examine|look|pop|put|give|listen)\b|"
-    r"^(?:(?:so|and|right|okay|ok|just|now)[,]?\s+)*(a )?quick (look|listen|feel|check|peek) (in|at|of|to|on)\b.*\b(yeah|okay|ok|alright)\W*\?\W*$|"
-    r"\b(are|would|will) you (be )?(okay|ok|alright|comfortable) (with|being|doing|switching|having|for (your|the|him|her))\b|"
-    r"\bwould you like (to (have|try|start|go ahead|be (referred|put on|added to|seen|booked|started)|see|speak|get)|a (referral|prescription))\b|"
-    r"\bhow do you feel about (that|this|trying|starting|going|having|being|us|me)\b|would that be something you|"
-    r"\bwith your (okay|ok|say-so|blessing)\b|\b(student|trainee|registrar|observer)s?\b.*\b(is that|would that be) "
-    r"(ok|okay|alright|all right|fine)|\brecord(ed|ing|s)?\b.*\b(is that|would that be|are you) (ok|okay|alright|all right|"
-    r"fine|happy|comfortable)\b)")
-TAIL_OK2 = re.compile(r"\b(if (that's|that is|it's|it is|thats) (ok|okay|alright|all right|fine)( with you| by you| for you)?|"
-                       r"if you('re| are)? (ok|okay|happy|comfortable|alright|fine|agreeable)( with (that|it|this))?(?! to\b(?!\W*$))(?!,? you (can|could|may|might)\b)|if you're up for (that|it|this)|if you (don't|do not) object|if you have no objections?|"
-                       r"if you agree|if that works for you|if you('re| are) open to (that|it|this|the idea|trying)|if (this|that|it) sounds (good|ok|okay|alright|all right)( to you)?|if you're in agreement|if you are in agreement|if you don't mind(?! (me )?(asking|saying|telling|sharing))(?!,? (it's|it is|it was|that's|that is|there's|there is|you've|you have|you're|you are|you were)\b)|"
-                       r"with your (permission|consent|agreement))\b|,? (would|do) you mind\W*$|\bif you('d| would) rather\W*$|,? or would you rather (not|i didn't|we didn't)\W*\??\W*$|"
-                       r"^(?:(?:so|and|okay|ok|well)[,]?\s+)*if you('d| would) rather,? (i|we) (can|could)\b|"
-                       # "..., is that alright with you", "..., how does that sound to you?", "..., would you like that?"
-                       r"\bis (that|this) (ok|okay|alright|all right|fine) with you\W*$|,? how does (that|this) sound( to you)?\W*\?\W*$|"
-                       r",? would you like that\W*\?\W*$|,? does (that|this) sound (ok|okay|alright|all right|fine|good|reasonable)( to you| for you| with you)?\W*\?\W*$|"
-                       # "..., or does that sound like a fair plan?" at the end of a proposal
-                       r"\bdoes (that|this) sound like (a|an) (good|ok|okay|reasonable|fair|decent) plan( to you| for you| with you)?\W*\?\W*$|"
-                       # said on its own after a proposal: "is that ok with you?", "would that be alright?", a bare "is that ok?"
-                       # (two blind labellers read 8 of 10 bare ones on the dev splits as asking agreement)
-                       r"^(?:(?:okay|ok|so|and|right|um|alright)[,.]?\s+)*((is|would) that be|is that) (ok|okay|alright|all right|fine)"
-                       r"(( with you| by you| for you)(,? \w+)?\W*$|\s*\?\W*$)|"
-                       r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah|yes)[,.]?\s+)*does that sound( like)? (ok|okay|alright|all right|fine|"
-                       r"good|a good plan)( with you| to you| for you)?(,? [a-z]+)?\W*$|"
-                       r"^(?:(?:okay|ok|so|and|right|alright|now|well)[,.]?\s+)*(that )?sounds?( like)? (ok|okay|alright|all right|fine|good|"
-                       r"a good plan|a plan)( with you| to you| for you)?\?\W*$|"
-                       r"^(?:(?:okay|ok|so|and|right|alright|now|well|yeah)[,.]?\s+)*how does (that|this) sound( to you)?\?\W*$|^(?:(?:okay|ok|so|and|right|um)[,.]?\s+)*would that be (ok|okay|"
-                       r"alright|all right|fine)(,? \w+)?\W*$")
 SAFETY_NET = re.compile(r"(?<!can always )(?<!need to )(?<!have to )(?<!going to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!gonna )(?<!i can )(?<!we can )(?<!i could )\b((call|ring|dial|phone) (999|911|111|one one one|nine nine nine|an ambulance|the (crisis|out of "
                          r"hours|surgery|practice|clinic|office|ward|helpline|number|team))|(go|head|come) (straight )?(to|into) "
                          r"(a and e|a&e|the er|the emergency|casualty|the hospital|urgent care)|make (another|an|a follow-up) "
@@ -421,35 +227,6 @@ SAFETY_NET = re.compile(r"(?<!can always )(?<!need to )(?<!have to )(?<!going to
                         r"|\b(don't|do not|never) hesitate to (call|ring|phone|contact|come|get in touch|let (us|me) know)\b"
                         r"|(?<!to )(?<!i'll )(?<!we'll )(?<!i will )(?<!we will )(?<!i can )(?<!we can )(?<!i'd )(?<!we'd )"
                         r"\blet your (doctor|gp|nurse|pharmacist|midwife|team|consultant|surgeon|dentist|specialist) know\b")
-# a first-person plan of any action, for "<plan>, is that alright?"
-FP_PLAN = re.compile(r"\b(i'd like to|i would like to|i'm going to|i'm gonna|i'll|i will|we'd like to|we'll|we will|"
-                      r"we're going to|i want to|i need to|let me(?! know\b)|i'd just like to|the plan is|we could|i could|i can|"
-                      r"we can|i'd like us to|can i|could i|may i|before (i|we)|(he|she|they|we)('ll| will|'d| would)? (need|needs|usually|"
-                      r"normally|have to|has to|should)|we('d| would) (usually|normally|also|just))\b")
-GRANT2 = re.compile(r"^" + _BARE_GO + LEAD + r"(?:(yes|yeah|yep|sure|of course|no problem|absolutely|certainly|fine|go on)[,.!]?\s+"
-                     r"(that's (absolutely |totally |perfectly )?(fine|ok|okay|alright)[,.]?\s*)?(you can(?! (sit|stand|get|lie|pop|put) (up|down|back|dressed|your)\b)|go ahead|go on|"
-                     r"go for it|do it|carry on|press away|i'm (happy|ok|okay|fine|alright) (for|with|to)|"
-                     r"i don't mind|i give|the \w+ can)|go for it|i give (my |you my )?(permission|consent)|"
-                     # "of course, examine whatever you need to", "yep, happy for you to send it", "fine by me"
-                     r"(?:(yes|yeah|yep|sure|of course|absolutely|certainly|no problem|fine|no|that's fine|that's okay|"
-                     r"that's ok|that's alright)[,.!]?\s+)+(that's (fine|okay|ok)[,.]?\s+)?(feel free to|(i'm )?happy for (you|him|"
-                     r"her|them|the \w+) to|you can (send|share|record|film|photograph|have a look|look)|i don't mind (the|a|an|you|him|"
-                     r"her|them|my|it|that|students?)\b|(examine|record|film|share|send|photograph) (it|this|that|whatever|away|"
-                     r"them|me)\b)|^(fine|okay|ok) by me\b|(that's|that is) (fine|ok|okay|alright) (by|with) me\W*$|"
-                     r"you're (more than |very |most )?welcome to (record|video|film|photograph|take a (photo|picture|video)|bring|have (someone|your))\b|"
-                     r"i don't mind( at all)?[,.]? (go|you)|i'm (happy|okay|ok|fine) (for you|with you|for him|for her|to have)|"
-                     r"(of course|course|yes|yeah|sure)[,]? (doctor|doc|nurse)?[,]? ?(go ahead|you can(?! (sit|stand|get|lie|pop|put) (up|down|back|dressed|your)\b))|"
-                     r"(yes|yeah|sure|of course)[,]? (he|she|they) can (have|get|do|go ahead)\b|"
-                     r"(that's|it's) (fine|okay|ok|alright)[,]? (the|my) \w+ can|(that's|it's) (absolutely|totally|perfectly|completely) (fine|okay|ok|alright)[,.]? "
-                     r"(go ahead|go for it|carry on|feel free)|(yes|yeah|sure)[,]? you can \w+ (me|my|it|her|him|them)\b|"
-    r"((yes|yeah|sure|ok|okay|mm|no|alright)[,]? )+(that's |it's )?((absolutely|totally|perfectly) )?(fine|okay|ok|alright)?[,]? ?"
-    r"you can (examine|have|talk|share|do|go|leave|look|take|call|record|use|press|move|stay|check|speak|tell|send|refer)\b|"
-    r"((yes|yeah|sure|ok|okay|no|of course|no problem|sure thing|absolutely|certainly)[,]? )+((that's|it's) ((absolutely|totally|perfectly|completely) )?(fine|okay|ok|alright)[,]? )?"
-    r"(he|she|they|(your|the|my) (husband|wife|partner|mum|mom|mother|dad|father|son|daughter|friend|carer|sister|brother|"
-    r"nurse|colleague|student)) can (absolutely |certainly |definitely |of course |still )?(stay|come in|come with|be in|be here|"
-    r"be present|sit in|join|watch|remain)\b|"
-    r"((yes|yeah|sure|ok|okay|no)[,]? )+(that's|it's) ((absolutely|totally|perfectly) )?(fine|okay|ok|alright)"
-    r" with me( \w+)?[.!]?$)")
 # advice given as what the clinician would do in the listener's place
 # "we'd like to see you in six weeks", "i wanna see you again next week": a visit asked for (rules.matches takes it in
 # turns of under 20 words only; in a long plan it is incidental to the main act)
@@ -500,36 +277,6 @@ I_WOULD = re.compile(
     r"losing|limiting|staying|trying|elevating|icing|applying) (?!you\b)[^.?!]{0,80}?\b(would|could|will|might|may|should)"
     r"( really| definitely| also| probably| certainly| actually)* (help|be( really| very| quite)? (beneficial|a good idea|helpful|"
     r"useful|advisable|sensible|best))\b")
-# someone else's direction reported, or what people usually do: "they said to take two", "most people take it at night"
-REPORTED = re.compile(r"\b((they|he|she|the leaflet|the label|the packet|the box|the doctor|the nurse|the pharmacist|"
-                       r"the physio|the consultant|your gp|the gp|most people|some people|a lot of people|people|someone)"
-                       r"( \w+)? (said|says|told|tell|usually|often|normally|prefer|take|use|find|put|recommended)|"
-                       r"(she|he|they) (was|were) (instructed|told|advised|asked) to|"
-                       r"(did|have|has) (they|he|she|anyone|someone|the \w+) (tell|told|ask|asked|say|said|advise|advised|"
-                       r"recommend|recommended))\b")
-DEVICE2 = re.compile(r"^(?:(?:ok(?:ay)?|um|uh|so|and|hey|please)[,]?\s+)*((stop|start|pause|end|resume|finali[sz]e|save|sign|"
-                      r"begin|open|close)( the| a| a new| this)? (dictation|recording|note|encounter|scribe|transcription|"
-                      r"template|order|prescription|visit)|(add|change|insert|delete|update|amend|remove)( \w+){0,3} "
-                      r"(plan|diagnosis|template|note|problem list|medication list|allerg\w+|record|chief complaint|history|hpi|"
-                      r"assessment|exam|impression)|note to self|(insert|paste|use) (the )?(smart ?|dot ?)?(phrase|template)|"
-                      r"(insert|paste) (the|a|his|her|their) ([\w-]+ ){0,2}(paragraph|section|text|instructions)|.*\bcopy and paste\b|"
-                      r"(put|mark|enter|record|document|chart|code) (that|it|this) (in |down )?as|correct (that|it) to|"
-                      r"use ((my|the|our) )?([\w-]+ ){0,4}template|use (the |my )?(last|previous) (visit|note|exam)|(please |also )*(note|add) (that|the following)|.*\bthe following changes|"
-                      r"(just )?put (down )?that (he|she|they|the patient|patient)|use (the )?review of (systems|symptoms)|(please )?(put|add|document|note)( that| this| it)? (under|in) (the )?"
-                      r"(interval history|history|hpi|assessment|plan|ros|review of systems|physical exam|impression|note))\b")
-# "can you walk without pain?", "could you get out of bed this morning?": an ability, not a direction
-ABILITY = re.compile(r"\b(what|which|how|where|when)( \w+){0,2} (would|could|can|"
-                      r"will) you\b|"
-                      r"^(?:(?:ok(?:ay)?|and|so|right|now|alright|um)[,]?\s+)*(can|could|are) you(?! show me\b)( still| even| actually)?"
-                      r"( able to)? \w+\b.*\b(without(?! (moving|bending|lifting|letting|turning|holding)\b)|at home|at all|on your own|by yourself|in time|anymore|any more|"
-                      r"properly|normally|this morning|first thing|yesterday|after the|since|these days|recently|when (you're|you are|it's|it is|it gets)"
-                      r" \w+|or (do|does|is|are|did) (you|it|they|that|this))\b|\b(can|could) you \w+ (your|the|it|them|that)( \w+)? (okay|ok|alright|all right|fine|"
-                      r"normally|properly)\W*$|"
-                      r"\b(would you be|are you|were you) able to\b(?!.*\bfor me\b)|"
-                      r"\b(can|could) you (just )?(tell me (in your own words )?(how|what|when) you('re| are|'ll| will) (going to |gonna )?(take|use|do)|remember|recall|spell|let me know|give me (a|an|your) (contact|number|idea|"
-                      r"rough|sense|score)|say (a bit|roughly|more|how|what|when)|keep (fluids|food|anything|it) down|go over|"
-                      r"try to remember|run (me )?through|repeat (that|it)|say (that|it) again|read me (what|the))\b|\bwould you say\b|^(?:(?:and|so|okay|ok)[,]?\s+)*do (the|your) \w+ (make|go|feel|"
-                      r"get|hurt|cause|seem|look|work|help|stop|keep|ache|swell|tingle|burn|itch|change|turn)\b")
 # soft advice in the middle of a turn: "and then for the pain you could also take ibuprofen", "then you can maybe
 # try to cut back" (not "if you can take it", "what you can use", "so you can see", "options you can try",
 # "medications you could take", "you know you can call me": a choice named or recalled)
