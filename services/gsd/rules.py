@@ -68,6 +68,9 @@ _CLAUSE_SPLIT = re.compile(r"(?<=[.!?;])\s+|,\s+(?=(?:ok(?:ay)?|so|now|and|then|
                            r"take a (?:deep |big )?breath|relax|(?:hold|keep|stay) still|look (?:up|down|straight|ahead|at me)|avoid|"
                            r"try (?:to|not to)|come back (?:and see|to (?:us|me|see))|make sure (?:you|to)\b(?!'re| are))\b)")
 _CLAUSE_PATS = {0, 1, 8, 15, 17}  # anchored at a clause start
+#: a turn of this many words or more is labelled by its main act: an incidental follow-up visit does not direct, and
+#: a closing "any questions?" does not veto its directions
+LONG_TURN = 20
 #: the features that mark a direction (decide's strong and weak sets)
 _DIRECTIONS = ("want_you", "if_you_could", "mind_ing", "should", "recommend", "have_you", "cond_imp", "go_ahead", "youre_going",
                "i_would", "dose", "soft", "polite", "imperative", "dont", "medication", "lets_you", "you_can", "ellipsis",
@@ -109,14 +112,15 @@ def matches(text: str) -> dict[str, bool]:
     out["short"] = len(t.split()) <= 3
     for name, pat in _EXTRA:
         out[name] = any(pat.search(c) for c in clauses) if name in _CLAUSE_EXTRA else bool(pat.search(t))
-    if len(t.split()) < 20 and D.SEE_AGAIN.search(t):
+    long_turn = len(t.split()) >= LONG_TURN
+    if not long_turn and D.SEE_AGAIN.search(t):  # in a long plan a follow-up visit is incidental to the main act
         out["i_would"] = True
     open_q = t.rstrip().endswith("?") and not _TAG_END.search(t.rstrip(" ?"))
     out["real_question"] = open_q and bool(_INVERSION.search(t))
     out["open_question"] = open_q
-    # in a turn of 20 words or more, "any questions?" or "does that sound like a plan?" closes a plan whose directions
+    # in a long turn, "any questions?" or "does that sound like a plan?" closes a plan whose directions
     # are its main act: it vetoes nothing (a short "use the spray daily, any questions?" still checks, and is NEITHER)
-    if out["understand"] and len(t.split()) >= 20 and any(out[n] for n in _DIRECTIONS):
+    if out["understand"] and long_turn and any(out[n] for n in _DIRECTIONS):
         out["understand"] = False
     return out
 
