@@ -549,7 +549,7 @@ LOOK_ALIKES_V4 = [
     ("then you're gonna start on the lower dose each morning", "INSTRUCTION"),
     ("you're gonna start feeling better soon", "NEITHER"),
     # a visit asked for in a long turn of findings is incidental to its main act
-    ("so the scan came back clear and the bloods were all normal which is good news and i'd like to see you again in six "
+    ("so the scan came back clear and the bloods were all normal which is good news and we'd like to see you back in six "
      "weeks to recheck things", "NEITHER"),
 ]
 
