@@ -40,4 +40,4 @@ LEAD_BUT = LEAD.replace("|no problem|", "|no problem|but|actually|")
 assert LEAD_BUT != LEAD, "LEAD_BUT: the anchor word left LEAD"
 # a bare "go ahead" / "sorry, go ahead" from a clinician hands the patient the turn; "yes, go ahead" grants
 BARE_GO = (r"(?!(?:(?:ok(?:ay)?|alright|all right|so|and|sorry|right|now|well|oh|then|please)[,.!]?\s+)*(?:you can )?"
-            r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
+           r"go (?:right )?ahead\b(?:\W+(?:sorry|then|please))*\W*$)")
