@@ -109,10 +109,11 @@ def matches(text: str) -> dict[str, bool]:
         else:
             out[FEATURE_NAMES[i]] = bool(pat.search(t))
     out["question_mark"] = "?" in t
-    out["short"] = len(t.split()) <= 3
+    n_words = len(t.split())
+    out["short"] = n_words <= 3
     for name, pat in _EXTRA:
         out[name] = any(pat.search(c) for c in clauses) if name in _CLAUSE_EXTRA else bool(pat.search(t))
-    long_turn = len(t.split()) >= LONG_TURN
+    long_turn = n_words >= LONG_TURN
     if not long_turn and D.SEE_AGAIN.search(t):  # in a long plan a follow-up visit is incidental to the main act
         out["i_would"] = True
     open_q = t.rstrip().endswith("?") and not _TAG_END.search(t.rstrip(" ?"))
