@@ -7,6 +7,8 @@ Some eval sets were labelled again, blind, by independent labellers
 the references, the labellers against each other, and the classifier against each of them,
 with a 95 % bootstrap interval: if two labellers agreed less with each other than the
 classifier does with the references, the targets would be above what the labels can tell.
+The classifier is scored only on sentences of the frozen test conversations (it trained
+on the rest).
 """
 from __future__ import annotations
 
@@ -15,11 +17,8 @@ import json
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from services.gsd.agreement import AgreementError, compare, read_agreement  # noqa: E402
-from services.gsd.evalset import TRANSCRIPTS, EvalSetError, read_refs  # noqa: E402
+from services.gsd.agreement import AgreementError, compare, read_agreement
+from services.gsd.corpus import TRANSCRIPTS, CorpusError, conversation, is_frozen, read_refs
 
 
 def texts_of(keys: set[tuple[str, str]]) -> dict[tuple[str, str], str]:
@@ -31,13 +30,13 @@ def texts_of(keys: set[tuple[str, str]]) -> dict[tuple[str, str], str]:
                 out[(name, sid)] = text
     missing = keys - out.keys()
     if missing:
-        raise EvalSetError(f"{len(missing)} agreement references do not resolve, e.g. {min(missing)}")
+        raise CorpusError(f"{len(missing)} agreement references do not resolve, e.g. {min(missing)}")
     return out
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--backend", default="embedded", help="classifier to score (embedded, rules; none: labels only)")
+    ap.add_argument("--backend", default="embedded", help="classifier to score (embedded, ollama; none: labels only)")
     ap.add_argument("--sets", default="", help="comma-separated relabelled sets to report (default: all)")
     ap.add_argument("--out", type=Path)
     args = ap.parse_args()
@@ -53,7 +52,7 @@ def main() -> int:
         texts = texts_of(keys)
         if keys - refs.keys():
             raise AgreementError(f"{len(keys - refs.keys())} agreement references are not in eval_refs.tsv")
-    except (AgreementError, EvalSetError, OSError) as exc:
+    except (AgreementError, CorpusError, OSError) as exc:
         print(f"gsd_agreement: {exc}", file=sys.stderr)
         return 2
     system = None
@@ -62,11 +61,11 @@ def main() -> int:
         from services.gsd.config import Settings
 
         backend = make_backend(args.backend, Settings(backend=args.backend))
-        system = {k: backend.classify(t).label for k, t in texts.items()}
+        system = {k: backend.classify(t).label for k, t in texts.items() if is_frozen(conversation(k[1]))}
     result = {"backend": args.backend, "sets": {}}
     for name, labellers in sorted(sets.items()):
         own = set().union(*labellers.values())
-        rows = compare({k: refs[k] for k in own}, labellers, system)
+        rows = compare({k: refs[k] for k in own}, labellers, system if system and own & system.keys() else None)
         result["sets"][name] = rows
         print(f"\n{name} ({len(own)} sentences)")
         print(f"  {'pair':<24} {'n':>4} {'acc':>6} {'wF1':>6} {'macroF1':>8}  disagree  95% interval (wF1 / macro F1)")

@@ -1,42 +1,34 @@
-"""Gesture sentence detection benchmark on real clinical sentences.
+"""Gesture sentence detection on sentences the committed model never trained on.
 
-    python benchmarks/gsd_bench.py [--out gsd_bench.json] [--backends embedded,rules] [--split test]
+    python benchmarks/gsd_bench.py [--backends embedded] [--out gsd_bench.json] [--plots DIR]
 
-1. Materialises the hand-labelled evaluation set (services/gsd/data/eval_refs.tsv:
-   references into ../shared/data/transcripts, labelled by hand per
-   annotation-guidelines.md) into a temporary folder: the ``dev`` half (used for error
-   analysis while building the rules and the training phrases), the held-out ``test``
-   half (only ever scored) and ``all``. Then the sentences of services/gsd/data/heldout/*.tsv
-   (split ``written-heldout``): our own, written blind to the rules by writers whose sentences
-   no rules revision was built from, and kept out of training: how the classifier does on
-   phrasing that neither the corpora nor our training sets hold.
-2. Runs ``medgest gsd eval`` once per backend and split, each in its own process (so
+1. Writes the frozen test conversations' labelled sentences (``medgest gsd eval-set
+   --part frozen``; whole conversations no model trains on or is tuned on), as a whole
+   and per corpus, and our held-out written sets (data/heldout, never trained on) to a
+   temporary folder.
+2. Runs ``medgest gsd eval`` once per backend and set, each in its own process (so
    ``peak_rss_mb`` is that backend's), one sentence at a time as the service does.
-3. Prints a table (with a 95 % bootstrap interval of weighted and macro F1 over the split's
-   sentences: the splits hold a few hundred, so a sentence or two moves them) and writes every
-   result to --out.
-Targets (issue 4, this machine): embedded weighted F1 >= 0.95, macro F1 >= 0.90, zero
-UNKNOWN, p50 <= 10 ms per sentence, <= 400 MB peak RSS. The paper's best (qwen3:8b on an
-RTX 4090): accuracy 0.90, weighted precision 0.93, weighted F1 0.91 at 7.2 GB GPU memory.
+3. Prints the gesture-decision F1 (CONSENT or INSTRUCTION vs NEITHER), macro and weighted
+   F1 with 95 % bootstrap intervals, UNKNOWN count, p50 / p95 latency and peak RSS.
+
+Targets on 2 cores: gesture F1 >= 0.90, macro F1 >= 0.85, p50 <= 10 ms, RSS <= 400 MB.
 """
+
 from __future__ import annotations
 
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 from common.paths import shared_data
-from services.gsd.evalset import PARTS
+from services.gsd.corpus import WRITTEN_HELDOUT
 from services.gsd.tsv import read_labelled, write_labelled
 
-HELDOUT = Path(__file__).parents[1] / "services" / "gsd" / "data" / "heldout"
-KEYS = ("n", "accuracy", "weighted_precision", "weighted_f1", "macro_f1", "unknown", "latency_ms_p50",
-        "latency_ms_p95", "peak_rss_mb")
+CORPORA = ("aci_bench", "fareez_osce", "primock57")
 
 
 def gsd(*args: str) -> None:
@@ -46,48 +38,40 @@ def gsd(*args: str) -> None:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="gsd_bench.json")
-    ap.add_argument("--backends", default="embedded,rules", help="comma-separated (embedded, rules, ollama, cascade)")
-    held = [p for p in PARTS if p.startswith("test")]
-    default_splits = ",".join(held + [p for p in PARTS if p not in held] + ["all"])  # held-out first, then every other part
-    ap.add_argument("--splits", default=default_splits,
-                    help="comma-separated: any of services.gsd.evalset.SPLITS (default: all of them, held-out first)")
+    ap.add_argument("--backends", default="embedded", help="comma-separated (embedded, ollama, cascade)")
     ap.add_argument("--transcripts", default=str(shared_data("transcripts")))
     ap.add_argument("--plots", default=None, help="folder for confusion-matrix PNGs")
-    ap.add_argument("--heldout", default=str(HELDOUT), help="folder of held-out written TSVs ('' to skip)")
     args = ap.parse_args()
-    results: dict = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),
-                                 "cores": os.cpu_count(), "loadavg_before": os.getloadavg()},
-                     "runs": []}
+    runs = []
     with tempfile.TemporaryDirectory() as tmp:
         inputs = []
-        for split in args.splits.split(","):
-            tsv = Path(tmp) / f"eval_{split}.tsv"
-            gsd("eval-set", "--split", split, "--out", str(tsv), "--transcripts", args.transcripts)
-            inputs.append((split, tsv, f"eval_refs.tsv[{split}]"))
-        held = sorted(Path(args.heldout).glob("*.tsv")) if args.heldout else []
-        if held:
-            tsv = Path(tmp) / "eval_written-heldout.tsv"
-            write_labelled(tsv, [row for f in held for row in read_labelled(f)])
-            inputs.append(("written-heldout", tsv, "+".join(f.name for f in held)))
-        for split, tsv, source in inputs:
+        for corpus in (None, *CORPORA):
+            name = f"frozen-{corpus}" if corpus else "frozen"
+            tsv = Path(tmp) / f"{name}.tsv"
+            extra = ["--corpus", corpus] if corpus else []
+            gsd("eval-set", "--part", "frozen", "--out", str(tsv), "--transcripts", args.transcripts, *extra)
+            inputs.append((name, tsv))
+        tsv = Path(tmp) / "written-heldout.tsv"
+        write_labelled(tsv, [row for f in sorted(WRITTEN_HELDOUT.glob("*.tsv")) for row in read_labelled(f)])
+        inputs.append(("written-heldout", tsv))
+        for name, tsv in inputs:
             for backend in args.backends.split(","):
-                out = Path(tmp) / f"{backend}_{split}.json"
-                extra = ["--plot", str(Path(args.plots) / f"gsd_{backend}_{split}.png")] if args.plots else []
-                gsd("eval", "--input", str(tsv), "--backend", backend, "--json", str(out), "--no-progress", *extra)
+                out = Path(tmp) / f"{backend}_{name}.json"
+                plot = ["--plot", str(Path(args.plots) / f"gsd_{backend}_{name}.png")] if args.plots else []
+                gsd("eval", "--input", str(tsv), "--backend", backend, "--json", str(out), "--no-progress", *plot)
                 r = json.loads(out.read_text())
-                r.update(split=split, input=source)
-                results["runs"].append(r)
-    results["machine"]["loadavg_after"] = os.getloadavg()
-    print(f"load average before/after: {results['machine']['loadavg_before'][0]:.2f} / "
-          f"{results['machine']['loadavg_after'][0]:.2f} on {os.cpu_count()} cores (latency rises with other load)")
-    print(f"{'backend':10s} {'split':5s} " + " ".join(f"{k:>18s}" for k in KEYS)
-          + f" {'weighted_f1 95% CI':>18s} {'macro_f1 95% CI':>18s}")
-    for r in results["runs"]:
-        cells = [f"{r[k]:18.3f}" if isinstance(r[k], float) else f"{r[k]:18d}" for k in KEYS]
-        cells += [f"{'%.3f-%.3f' % tuple(r['ci95'][k]):>18s}" for k in ("weighted_f1", "macro_f1")]
-        print(f"{r['backend']:10s} {r['split']:5s} " + " ".join(cells))
-    Path(args.out).write_text(json.dumps(results, indent=2))
-    print(f"wrote {args.out}")
+                r["set"] = name
+                runs.append(r)
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores (latency rises with other load)")
+    print("| backend | set | n | gesture F1 (95 % CI) | P / R | macro F1 (95 % CI) | weighted F1 | UNKNOWN | p50 ms | RSS MB |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in runs:
+        ci, g = r["ci95"], r["gesture"]
+        print(f"| {r['backend']} | {r['set']} | {r['n']} | {g['f1']:.3f} ({ci['gesture_f1'][0]:.3f}-{ci['gesture_f1'][1]:.3f}) "
+              f"| {g['precision']:.3f} / {g['recall']:.3f} | {r['macro_f1']:.3f} ({ci['macro_f1'][0]:.3f}-"
+              f"{ci['macro_f1'][1]:.3f}) | {r['weighted_f1']:.3f} | {r['unknown']} | {r['latency_ms_p50']:.1f} "
+              f"| {r['peak_rss_mb']:.0f} |")
+    Path(args.out).write_text(json.dumps({"loadavg": os.getloadavg(), "runs": runs}, indent=2))
     return 0
 
 

@@ -171,6 +171,7 @@ class Label(Message):
     t1: float
     text: str = ""
     utterance_stamp: float = 0.0  #: when ASR published the utterance
+    reason: str = Field("", max_length=200)  #: why UNKNOWN, or a note on the input (a truncation)
 
 
 class Trajectory(Message):

@@ -1,5 +1,5 @@
 """How far the references can be trusted: second and third labellings of some eval sets,
-made blind (without the references, the rules or each other), compared with the
+made blind (without the references, a classifier or each other), compared with the
 references and with each other, and the classifier scored against each labeller.
 
 data/agreement_refs.tsv holds ``file, id, set, labeller, label``: the transcript sentence,

@@ -1,6 +1,6 @@
 """The one small interface every classifier implements, and the factory that picks
-one by name from Settings (style.md #1). Backends are imported late, so the rules
-backend never loads onnxruntime and the embedded one never imports ollama."""
+one by name from Settings (style.md #1). Backends are imported late, so the embedded
+one never imports ollama and the ollama one never loads onnxruntime."""
 from __future__ import annotations
 
 import importlib
@@ -16,17 +16,21 @@ UNKNOWN = "UNKNOWN"
 
 @dataclass(frozen=True)
 class Prediction:
-    label: str  #: one of LABELS, or UNKNOWN (only the LLM can answer off-label)
+    label: str  #: one of LABELS, or UNKNOWN (with a reason)
     confidence: float  #: in [0, 1]
     backend: str  #: which backend decided (cascade reports embedded or ollama)
     model: str  #: the model behind it, with its version / weights id
+    reason: str = ""  #: why UNKNOWN, or a note on the input (a truncation)
 
 
 @runtime_checkable
 class Backend(Protocol):
     name: str
 
-    def classify(self, text: str) -> Prediction: ...
+    def classify(self, text: str, context: str = "") -> Prediction:
+        """Label ``text``; ``context`` is the same speaker's sentence before it ("" if none),
+        which a backend may read or ignore."""
+        ...
 
 
 class BackendError(RuntimeError):
@@ -36,7 +40,6 @@ class BackendError(RuntimeError):
 #: name -> "module:factory"; each factory takes Settings and returns a Backend
 _FACTORIES = {
     "embedded": "services.gsd.embedded:from_settings",
-    "rules": "services.gsd.rules:from_settings",
     "ollama": "services.gsd.llm:from_settings",
     "cascade": "services.gsd.cascade:from_settings",
 }

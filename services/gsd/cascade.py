@@ -24,8 +24,8 @@ class CascadeBackend:
         check = getattr(self.llm, "available", None)
         return bool(check()) if check else True
 
-    def classify(self, text: str) -> Prediction:
-        p = self.first.classify(text)
+    def classify(self, text: str, context: str = "") -> Prediction:
+        p = self.first.classify(text, context)
         if p.confidence >= self.threshold or self._clock() < self._llm_down_until:
             return p
         try:

@@ -1,6 +1,7 @@
-"""``medgest gsd ...``: run the service, train the head, evaluate a backend,
-materialise the evaluation set, build the training set, run the dataset pipeline.
+"""``medgest gsd ...``: run the service, train the embedded classifier, evaluate a
+backend, materialise the labelled transcript sentences, run the dataset pipeline.
 Only stdlib + common at the top; models load inside the handlers."""
+
 from __future__ import annotations
 
 import argparse
@@ -12,24 +13,33 @@ from common.cli import UsageError
 from common.paths import shared_data
 from common.service import add_service_parser
 
-BACKEND_NAMES = ("embedded", "rules", "ollama", "cascade")
+BACKEND_NAMES = ("embedded", "ollama", "cascade")  # services.gsd.config.BACKENDS, without importing it
+PARTS = ("frozen", "open", "all")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from services.gsd.evalset import SPLITS  # light: csv and paths only
-    acts = add_service_parser(sub, "gsd", help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER",
-                              run_help="run the gsd service on the bus")
+    acts = add_service_parser(
+        sub, "gsd", help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER", run_help="run the gsd service on the bus"
+    )
+    transcripts = str(shared_data("transcripts"))
 
-
-    t = acts.add_parser("train", help="train the embedded backend's head on a text<TAB>label TSV")
-    t.add_argument("--input", required=True, help="TSV with header text<TAB>label")
-    t.add_argument("--out", default=None, help="weights file (default: the committed services/gsd/data/head.npz)")
-    t.add_argument("--l2", type=float, default=3e-3, help="L2 penalty (default 3e-3)")
-    t.add_argument("--epochs", type=int, default=600, help="full-batch Adam steps (default 600)")
+    t = acts.add_parser("train", help="fine-tune the embedded classifier; write its bundle and model card")
+    t.add_argument("--out", default=None, help="bundle folder (default: the committed services/gsd/data/model)")
+    t.add_argument("--epochs", type=int, default=2, help="passes over the training sentences (default 2)")
+    t.add_argument("--lr", type=float, default=5e-5, help="peak learning rate (default 5e-5)")
+    t.add_argument("--seed", type=int, default=0, help="seed of the shuffles, dropout and validation split")
+    t.add_argument("--context", action="store_true", help="let the model read the previous sentence")
+    t.add_argument("--real-weight", type=float, default=1.0,
+                   help="loss weight of a transcript sentence against one of our written ones (default 1)")
+    t.add_argument("--add", action="append", default=[], metavar="TSV",
+                   help="more labelled sentences to train on (text<TAB>label[<TAB>context]; repeatable)")
+    t.add_argument("--threads", type=int, default=2, help="torch and onnxruntime threads (default 2)")
+    t.add_argument("--transcripts", default=transcripts, help="shared transcripts folder")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.set_defaults(func=_train)
 
     e = acts.add_parser("eval", help="score a backend on a labelled TSV")
-    e.add_argument("--input", required=True, help="TSV with header text<TAB>label")
+    e.add_argument("--input", required=True, help="TSV with header text<TAB>label[<TAB>context]")
     e.add_argument("--backend", default="embedded", choices=BACKEND_NAMES)
     e.add_argument("--json", required=True, dest="json_out", help="where to write the metrics JSON")
     e.add_argument("--plot", default=None, help="confusion-matrix PNG")
@@ -40,17 +50,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--no-progress", action="store_true", help="no progress bar")
     e.set_defaults(func=_eval)
 
-    s = acts.add_parser("eval-set", help="materialise the hand-labelled evaluation set from the transcripts")
-    s.add_argument("--out", required=True, help="TSV to write (text<TAB>label); keep it out of git")
-    s.add_argument("--transcripts", default=str(shared_data("transcripts")), help="shared transcripts folder")
-    s.add_argument("--split", default="all", choices=SPLITS,
-                   help="dev (error analysis), test (held out), random (real class balance), all (default)")
+    s = acts.add_parser("eval-set", help="write the hand-labelled transcript sentences (with context) as a TSV")
+    s.add_argument("--out", required=True, help="TSV to write (text<TAB>label<TAB>context); keep it out of git")
+    s.add_argument("--transcripts", default=transcripts, help="shared transcripts folder")
+    s.add_argument("--part", default="frozen", choices=PARTS,
+                   help="frozen (the conversations no model trains on; default), open (the rest), all")
+    s.add_argument("--corpus", default=None, help="only this corpus (aci_bench, fareez_osce, primock57)")
     s.set_defaults(func=_eval_set)
-
-    m = acts.add_parser("make-trainset", help="write the synthetic training set built from services/gsd/phrases.py")
-    m.add_argument("--out", required=True, help="TSV to write")
-    m.add_argument("--seed", type=int, default=7)
-    m.set_defaults(func=_make_trainset)
 
     from services.gsd.dataset_cli import register_dataset
 
@@ -58,26 +64,31 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _train(args: argparse.Namespace) -> int:
-    from services.gsd.config import DEFAULT_HEAD
-    from services.gsd.embedded import train
-    from services.gsd.tsv import TsvError, read_labelled
+    try:
+        from services.gsd.finetune import TrainConfig
+        from services.gsd.train import train_default
+    except ImportError as exc:
+        raise UsageError(f"training needs torch, transformers and onnx (pip install -e '.[train]'): {exc}") from None
+    from services.gsd.corpus import CorpusError
+    from services.gsd.model import DEFAULT_BUNDLE
+    from services.gsd.tsv import TsvError
 
+    if args.epochs < 1 or not 0 < args.lr < 1 or args.threads < 1 or args.real_weight <= 0:
+        raise UsageError("--epochs and --threads must be >= 1, --lr in (0, 1) and --real-weight > 0")
+    cfg = TrainConfig(epochs=args.epochs, lr=args.lr, seed=args.seed, use_context=args.context, threads=args.threads,
+                      real_weight=args.real_weight)
+    out = Path(args.out) if args.out else DEFAULT_BUNDLE
     try:
-        rows = read_labelled(args.input)
-    except TsvError as exc:
+        bundle = train_default(out, cfg, args.transcripts, extra=[Path(p) for p in args.add],
+                               progress=not args.no_progress)
+    except (CorpusError, TsvError, OSError) as exc:
         raise UsageError(str(exc)) from None
-    labels = {lab for _, lab in rows}
-    if len(labels) < 3:
-        raise UsageError(f"{args.input}: need examples of CONSENT, INSTRUCTION and NEITHER, got {sorted(labels)}")
-    if args.epochs < 1 or args.l2 < 0:
-        raise UsageError("--epochs must be >= 1 and --l2 >= 0")
-    head = train(rows, l2=args.l2, epochs=args.epochs)
-    out = Path(args.out) if args.out else DEFAULT_HEAD
-    try:
-        head.save(out)
-    except OSError as exc:
-        raise UsageError(f"cannot write {out}: {exc}") from None
-    print(json.dumps({"out": str(out), "model": head.model_id, **head.info}, indent=2))
+    r = bundle.record
+    print(json.dumps({
+        "out": str(out), "model": bundle.model_id, "temperature": bundle.temperature, "threshold": bundle.threshold,
+        "validation_gesture_f1": round(r["validation"]["score"]["gesture"]["f1"], 4),
+        "frozen_test_gesture_f1": round(r["frozen_test"]["score"]["gesture"]["f1"], 4),
+    }, indent=2))
     return 0
 
 
@@ -85,12 +96,11 @@ def _backend(args: argparse.Namespace):
     from common.settings import SettingsError, load_settings
     from services.gsd.backend import make_backend
     from services.gsd.config import Settings
-    from services.gsd.head import HeadError
 
     try:
         settings = load_settings(Settings, "gsd", args.settings, [*args.overrides, f"backend={args.backend}"])
         return make_backend(args.backend, settings)
-    except (SettingsError, HeadError, ValueError) as exc:
+    except (SettingsError, ValueError) as exc:  # ModelError is a ValueError
         raise UsageError(str(exc)) from None
 
 
@@ -119,35 +129,32 @@ def _eval(args: argparse.Namespace) -> int:
             plot_confusion(result, args.plot)
     except OSError as exc:
         raise UsageError(f"cannot write results: {exc}") from None
-    keys = ("n", "accuracy", "weighted_precision", "weighted_recall", "weighted_f1", "macro_f1", "unknown",
-            "latency_ms_p50", "latency_ms_p95", "peak_rss_mb")
-    print(json.dumps({k: round(result[k], 4) if isinstance(result[k], float) else result[k] for k in keys}))
+    keys = ("n", "accuracy", "weighted_f1", "macro_f1", "unknown", "latency_ms_p50", "latency_ms_p95", "peak_rss_mb")
+    summary = {k: round(result[k], 4) if isinstance(result[k], float) else result[k] for k in keys}
+    summary["gesture_f1"] = round(result["gesture"]["f1"], 4)
+    summary["ci95"] = {k: [round(x, 3) for x in v] for k, v in result["ci95"].items()}
+    print(json.dumps(summary))
     return 0
 
 
 def _eval_set(args: argparse.Namespace) -> int:
-    from services.gsd.evalset import EvalSetError, materialise
+    from services.gsd import corpus
     from services.gsd.tsv import write_labelled
 
     try:
-        rows = materialise(args.transcripts, split=args.split)
-        write_labelled(args.out, rows)
-    except (EvalSetError, OSError) as exc:
+        examples = corpus.transcript_examples(args.transcripts)
+    except corpus.CorpusError as exc:
         raise UsageError(str(exc)) from None
-    counts = {lab: sum(1 for _, l in rows if l == lab) for lab in ("CONSENT", "INSTRUCTION", "NEITHER")}
-    print(json.dumps({"out": args.out, "n": len(rows), **counts}))
-    return 0
-
-
-def _make_trainset(args: argparse.Namespace) -> int:
-    from services.gsd.evalset import transcript_runs
-    from services.gsd.trainset import build
-    from services.gsd.tsv import write_labelled
-
-    rows = build(seed=args.seed, avoid=transcript_runs())
+    open_, frozen = corpus.frozen_split(examples)
+    chosen = {"frozen": frozen, "open": open_, "all": examples}[args.part]
+    if args.corpus:
+        names = sorted({e.corpus for e in examples})
+        if args.corpus not in names:
+            raise UsageError(f"--corpus {args.corpus!r} is not one of {', '.join(names)}")
+        chosen = [e for e in chosen if e.corpus == args.corpus]
     try:
-        write_labelled(args.out, rows)
+        write_labelled(args.out, [(e.text, e.label, e.context) for e in chosen])
     except OSError as exc:
         raise UsageError(f"cannot write {args.out}: {exc}") from None
-    print(json.dumps({"out": args.out, "n": len(rows)}))
+    print(json.dumps({"out": args.out, "n": len(chosen), **corpus.counts(chosen)}))
     return 0

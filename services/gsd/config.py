@@ -6,9 +6,9 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-BACKENDS = ("embedded", "rules", "ollama", "cascade")
-DATA_DIR = Path(__file__).parent / "data"
-DEFAULT_HEAD = DATA_DIR / "head.npz"
+from services.gsd.model import DEFAULT_BUNDLE
+
+BACKENDS = ("embedded", "ollama", "cascade")
 
 
 class Settings(BaseModel):
@@ -16,13 +16,19 @@ class Settings(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    backend: Literal["embedded", "rules", "ollama", "cascade"] = Field(
-        "embedded", description="which classifier decides: embedded (CPU, default), rules, ollama, cascade")
+    backend: Literal["embedded", "ollama", "cascade"] = Field(
+        "embedded", description="which classifier decides: embedded (CPU, default), ollama, cascade")
     all_robots: bool = Field(
         False, description="subscribe to the utterances of every robot (medgest/*/asr/utterance)")
-    head_path: Path = Field(DEFAULT_HEAD, description="weights of the embedded backend's trained head (.npz)")
-    onnx_threads: int = Field(2, ge=1, le=64, description="onnxruntime intra-op threads for the embedder "
-                              "(2: p50 ~5 ms a sentence on 2 cores, 1: ~9 ms)")
+    model_path: Path = Field(DEFAULT_BUNDLE, description="folder of the embedded classifier (classifier.onnx + "
+                             "model.json, written by medgest gsd train)")
+    onnx_threads: int = Field(2, ge=1, le=64, description="onnxruntime intra-op threads for the classifier")
+    unknown_below: float = Field(
+        0.0, ge=0.0, lt=1.0, description="embedded: a calibrated confidence under this gives UNKNOWN (the "
+        "arbiter's default path); 0 keeps every answer, which scores best when no LLM is there to ask")
+    context_max_gap_s: float = Field(
+        30.0, ge=0.0, description="the robot's previous sentence is the context when it ended at most this "
+        "long before the next began")
     ollama_host: str | None = Field(
         None, description="Ollama server URL (default: the OLLAMA_HOST variable, else http://127.0.0.1:11434)")
     ollama_model: str = Field("qwen3:8b", description="Ollama model used by the ollama and cascade backends")

@@ -3,11 +3,11 @@
 1. ``build``: transcribe every video (or audio file) in a folder with the asr service's
    offline path (faster-whisper + its sentence reconstruction), cut each sentence's clip
    with FFmpeg, label every sentence with several labellers (any backends, e.g.
-   ``embedded``, ``rules``, ``ollama:qwen3:8b``, ``ollama:gemma3:4b``), write
+   ``embedded``, ``ollama:qwen3:8b``, ``ollama:gemma3:4b``), write
    ``sentences.tsv`` and ``disagreements.tsv`` (the sentences the labellers do not agree
    on, with an empty ``human`` column for a person to fill in).
 2. ``resolve``: read the filled-in file back, take the unanimous label or the human's,
-   write ``dataset.tsv`` (``text<TAB>label``, ready for ``medgest gsd train``) and
+   write ``dataset.tsv`` (``text<TAB>label``, ready for ``medgest gsd train --add``) and
    ``report.json``: the inter-model disagreement rate, pairwise agreement, and each
    model's agreement with the human on the disputed sentences and with the final labels.
 """

@@ -15,8 +15,8 @@ def register_dataset(acts: argparse._SubParsersAction) -> None:
     b = steps.add_parser("build", help="transcribe, rebuild sentences, cut clips, label with several models")
     b.add_argument("--videos", required=True, help="folder of videos (or audio files)")
     b.add_argument("--out", required=True, help="output folder")
-    b.add_argument("--labellers", default="embedded,rules",
-                   help="comma-separated backends, ollama:MODEL for an Ollama model (default embedded,rules)")
+    b.add_argument("--labellers", default="embedded,ollama:qwen3:8b",
+                   help="comma-separated backends, ollama:MODEL for an Ollama model (default embedded,ollama:qwen3:8b)")
     b.add_argument("--asr-model", default="tiny.en", help="Whisper model for transcription (default tiny.en)")
     b.add_argument("--no-clips", action="store_true", help="do not cut a clip per sentence")
     b.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
@@ -38,14 +38,13 @@ def _build(args: argparse.Namespace) -> int:
     from services.gsd.backend import BackendError
     from services.gsd.config import Settings
     from services.gsd.dataset import DatasetError, build, find_media, make_labellers
-    from services.gsd.head import HeadError
 
     try:
         find_media(args.videos)
         settings = load_settings(Settings, "gsd", None, args.overrides)
         labellers = make_labellers([s.strip() for s in args.labellers.split(",") if s.strip()], settings)
         asr = AsrSettings(model=args.asr_model)
-    except (DatasetError, SettingsError, HeadError, ValueError) as exc:
+    except (DatasetError, SettingsError, ValueError) as exc:  # ModelError is a ValueError
         raise UsageError(str(exc)) from None
 
     def transcribe(path: Path) -> list[dict]:

@@ -1,75 +1,85 @@
-"""The default backend: MiniLM sentence embedding + rule features -> trained
-logistic-regression head. CPU only, no server, never UNKNOWN."""
+"""The default backend: the fine-tuned MiniLM classifier (int8 ONNX on onnxruntime),
+temperature-calibrated, deciding gesture or not by the threshold chosen in training.
+CPU only, no server, no torch.
+
+Text it should not guess on gets UNKNOWN with a reason, so the arbiter takes its
+default path: no letters, mostly non-Latin script, control characters (binary), or a
+calibrated confidence under ``unknown_below``. Text over ``MAX_CHARS`` is cut to its
+first and last halves of that (a documented truncation, noted in the reason)."""
+
 from __future__ import annotations
 
 import logging
-import time
-from pathlib import Path
+import re
+import threading
+import unicodedata
+from collections import Counter
 
-import numpy as np
-
-from services.gsd import rules
-from services.gsd.backend import LABELS, Prediction
-from services.gsd.head import Head, fit, sha_of
+from services.gsd.backend import LABELS, UNKNOWN, Prediction
+from services.gsd.calibrate import decide, softmax
+from services.gsd.model import Bundle, OnnxClassifier
 
 log = logging.getLogger(__name__)
 
-RULE_SCALE = 1.0  #: rule features enter the head at this scale (embeddings are unit vectors)
+MAX_CHARS = 2000
+_LETTER = re.compile(r"[^\W\d_]")
 
 
-def featurise(emb: np.ndarray, texts: list[str], rule_scale: float = RULE_SCALE) -> np.ndarray:
-    r = np.stack([rules.features(t) for t in texts]) * rule_scale
-    return np.hstack([emb.astype(np.float32), r.astype(np.float32)])
+def screen(text: str) -> tuple[str, str]:
+    """(kind, reason) when ``text`` is not something to classify, else ("", "")."""
+    if any(unicodedata.category(c) == "Cc" and c not in "\t\n\r" for c in text):
+        return "binary", "binary text (control characters)"
+    letters = _LETTER.findall(text)
+    if not letters:
+        return "no_letters", "no letters"
+    latin = sum(1 for c in letters if "LATIN" in unicodedata.name(c, ""))
+    if latin < 0.5 * len(letters):
+        return "not_english", "not English text (mostly non-Latin script)"
+    return "", ""
+
+
+def clip(text: str) -> tuple[str, str]:
+    """(text to classify, note): long text keeps its start and its end."""
+    if len(text) <= MAX_CHARS:
+        return text, ""
+    half = MAX_CHARS // 2
+    return f"{text[:half]} {text[-half:]}", f"truncated from {len(text)} to {MAX_CHARS} characters"
 
 
 class EmbeddedBackend:
     name = "embedded"
 
-    def __init__(self, head: Head, embedder=None, threads: int = 2):
-        from services.gsd.embed import Embedder
+    def __init__(self, bundle: Bundle, threads: int = 2, unknown_below: float = 0.0):
+        self.bundle = bundle
+        self.model = bundle.model_id
+        self.unknown_below = unknown_below
+        self._clf = OnnxClassifier(bundle.onnx_path, bundle.use_context, threads)
+        self._lock = threading.Lock()
+        self.refused: Counter[str] = Counter()  #: UNKNOWN answers by kind, for the service state
 
-        self.head = head
-        self.embedder = embedder or Embedder(threads=threads)
-        self.model = head.model_id
-        self._scale = float(head.info.get("rule_scale", RULE_SCALE))
-        if head.W.shape[0] != self.embedder.dim + rules.N_FEATURES:
-            raise ValueError(f"head expects {head.W.shape[0]} features, this build makes "
-                             f"{self.embedder.dim + rules.N_FEATURES}: retrain it (medgest gsd train)")
+    @property
+    def reads_context(self) -> bool:
+        return self.bundle.use_context
 
-    def classify(self, text: str) -> Prediction:
-        x = featurise(self.embedder.encode_one(text)[None, :], [text], self._scale)
-        p = self.head.proba(x)[0]
-        k = int(np.argmax(p))
-        return Prediction(self.head.labels[k], float(p[k]), self.name, self.model)
+    def _unknown(self, kind: str, reason: str, confidence: float = 0.0) -> Prediction:
+        with self._lock:
+            self.refused[kind] += 1
+        return Prediction(UNKNOWN, confidence, self.name, self.model, reason)
+
+    def classify(self, text: str, context: str = "") -> Prediction:
+        kind, why = screen(text)
+        if kind:
+            return self._unknown(kind, why)
+        text, note = clip(text)
+        context, _ = clip(context)
+        p = softmax(self._clf.logits([text], [context]), self.bundle.temperature)
+        k, conf = decide(p, self.bundle.threshold)
+        label, confidence = LABELS[int(k[0])], float(conf[0])
+        if confidence < self.unknown_below:
+            return self._unknown("unsure", f"confidence {confidence:.2f} under unknown_below {self.unknown_below:.2f}",
+                                 confidence)
+        return Prediction(label, confidence, self.name, self.model, note)
 
 
 def from_settings(settings) -> EmbeddedBackend:
-    return EmbeddedBackend(Head.load(settings.head_path), threads=settings.onnx_threads)
-
-
-def train(rows: list[tuple[str, str]], embedder=None, l2: float = 3e-3, epochs: int = 600,
-          rule_scale: float = RULE_SCALE) -> Head:
-    """Fit a head on (text, label) rows; the embedder is built if not given."""
-    from services.gsd.embed import MODEL_ID, Embedder
-
-    embedder = embedder or Embedder()
-    texts = [t for t, _ in rows]
-    y = np.array([LABELS.index(lab) for _, lab in rows])
-    t0 = time.perf_counter()
-    x = featurise(embedder.encode(texts), texts, rule_scale)
-    W, b = fit(x, y, n_classes=len(LABELS), l2=l2, epochs=epochs, class_balance=False)
-    head = Head(W, b, LABELS, {
-        "embedder": MODEL_ID, "rules": rules.MODEL_ID, "rule_features": list(rules.FEATURE_NAMES + rules.DECISION_NAMES),
-        "rule_scale": rule_scale, "l2": l2, "class_balance": False, "epochs": epochs, "n": len(rows),
-        "counts": {lab: int((y == i).sum()) for i, lab in enumerate(LABELS)}, "train_sha": sha_of(rows)})
-    acc = float((np.argmax(head.proba(x), axis=1) == y).mean())
-    head.info["train_accuracy"] = round(acc, 4)
-    log.info("trained head on %d sentences in %.1f s (train accuracy %.3f)", len(rows),
-             time.perf_counter() - t0, acc)
-    return head
-
-
-def default_head_path() -> Path:
-    from services.gsd.config import DEFAULT_HEAD
-
-    return DEFAULT_HEAD
+    return EmbeddedBackend(Bundle.load(settings.model_path), settings.onnx_threads, settings.unknown_below)

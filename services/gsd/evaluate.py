@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from services.gsd.backend import LABELS, UNKNOWN, Backend
+from services.gsd.calibrate import gesture_f1
 
 log = logging.getLogger(__name__)
 COLUMNS = LABELS + (UNKNOWN,)
@@ -52,14 +53,16 @@ def metrics(gold: list[str], pred: list[str]) -> dict:
         "per_class": per_class,
         "confusion": conf,
         "unknown": sum(p not in LABELS for p in pred),
+        "gesture": gesture_f1(gold, pred),
     }
 
 
 def bootstrap_ci(gold: list[str], pred: list[str], resamples: int = 2000, seed: int = 0,
                  level: float = 0.95) -> dict[str, list[float]]:
-    """Percentile bootstrap interval of weighted and macro F1 over sentences: how far the
-    scores of a few hundred sentences can move by the luck of the draw (a split with 4
-    CONSENT moves macro F1 by ~0.1 per sentence). Deterministic for a given seed."""
+    """Percentile bootstrap interval of weighted, macro and gesture-decision F1 over
+    sentences: how far the scores of a few hundred sentences can move by the luck of the
+    draw (a split with 4 CONSENT moves macro F1 by ~0.1 per sentence). Deterministic for
+    a given seed."""
     if len(gold) != len(pred) or not gold:
         raise ValueError("need as many predictions as gold labels, at least one")
     k = len(LABELS)
@@ -76,26 +79,33 @@ def bootstrap_ci(gold: list[str], pred: list[str], resamples: int = 2000, seed: 
     weighted = (f1 * support).sum(1) / len(g)
     present = support > 0
     macro = (f1 * present).sum(1) / present.sum(1)
+    gold_pos, pred_pos = gi != LABELS.index("NEITHER"), (pi != LABELS.index("NEITHER")) & (pi != k)
+    g_tp = (gold_pos & pred_pos).sum(1).astype(float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # a resample with no gesture sentence, gold or predicted, has no gesture error to make
+        gesture = np.where(gold_pos.sum(1) + pred_pos.sum(1) > 0, 2 * g_tp / (gold_pos.sum(1) + pred_pos.sum(1)), 1.0)
     lo, hi = (1 - level) / 2 * 100, (1 + level) / 2 * 100
     return {name: [float(np.percentile(v, lo)), float(np.percentile(v, hi))]
-            for name, v in (("weighted_f1", weighted), ("macro_f1", macro))}
+            for name, v in (("weighted_f1", weighted), ("macro_f1", macro), ("gesture_f1", gesture))}
 
 
-def run_eval(backend: Backend, rows: list[tuple[str, str]], progress: bool = True) -> tuple[dict, list[dict]]:
-    """Classify every row one at a time (as the service does); metrics + per-row records."""
+def run_eval(backend: Backend, rows: list[tuple[str, str, str]], progress: bool = True) -> tuple[dict, list[dict]]:
+    """Classify every (text, gold, context) row one at a time, as the service does;
+    metrics + per-row records."""
     from tqdm import tqdm
 
     preds, lat, records = [], [], []
-    for text, gold in tqdm(rows, desc=f"gsd eval ({backend.name})", unit="sent", disable=not progress,
+    for text, gold, context in tqdm(rows, desc=f"gsd eval ({backend.name})", unit="sent", disable=not progress,
                            mininterval=0.5):
         t0 = time.perf_counter()
-        p = backend.classify(text)
+        p = backend.classify(text, context)
         ms = (time.perf_counter() - t0) * 1000.0
         preds.append(p.label)
         lat.append(ms)
         records.append({"text": text, "gold": gold, "label": p.label, "confidence": round(p.confidence, 4),
-                        "backend": p.backend, "model": p.model, "latency_ms": round(ms, 3)})
-    out = metrics([g for _, g in rows], preds)
+                        "backend": p.backend, "model": p.model, "reason": p.reason,
+                        "latency_ms": round(ms, 3)})
+    out = metrics([g for _, g, _ in rows], preds)
     out.update({
         "backend": backend.name,
         "model": getattr(backend, "model", ""),
@@ -103,7 +113,7 @@ def run_eval(backend: Backend, rows: list[tuple[str, str]], progress: bool = Tru
         "latency_ms_p95": float(np.percentile(lat, 95)),
         "peak_rss_mb": peak_rss_mb(),
         "decided_by": {b: sum(r["backend"] == b for r in records) for b in sorted({r["backend"] for r in records})},
-        "ci95": bootstrap_ci([g for _, g in rows], preds),
+        "ci95": bootstrap_ci([g for _, g, _ in rows], preds),
     })
     return out, records
 

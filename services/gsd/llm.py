@@ -80,10 +80,12 @@ class OllamaBackend:
             log.warning("ollama attempt %d/%d: %s", attempt, self.retries + 1, last)
         raise BackendError(last)
 
-    def classify(self, text: str) -> Prediction:
+    def classify(self, text: str, context: str = "") -> Prediction:
+        """The paper's prompt sees one sentence: ``context`` is not sent."""
         label = prompt.parse(self.ask(text))
         # the LLM gives no probability: 1.0 means it answered on-label, 0.0 that it did not
-        return Prediction(label, 1.0 if label != "UNKNOWN" else 0.0, self.name, self.model)
+        reason = "" if label != "UNKNOWN" else "the LLM answered off-label"
+        return Prediction(label, 1.0 if label != "UNKNOWN" else 0.0, self.name, self.model, reason)
 
 
 def from_settings(settings) -> OllamaBackend:

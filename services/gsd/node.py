@@ -6,23 +6,29 @@ Reads   ``medgest/<robot>/asr/utterance``  common.messages.Utterance (its ``text
         service's robot, or ``medgest/*/asr/utterance`` (every robot) when ``all_robots``.
 Writes  ``medgest/<utt.robot>/gsd/label``  common.messages.Label, exactly one per accepted
         utterance, on the utterance's own robot:
-          label          CONSENT | INSTRUCTION | NEITHER (UNKNOWN only from an LLM that
-                         answered off-label or could not be reached; never from embedded)
-          confidence     [0, 1] of the backend that decided
+          label          CONSENT | INSTRUCTION | NEITHER, or UNKNOWN with a ``reason``
+                         (text that is binary, not English, or under ``unknown_below``;
+                         an LLM that answered off-label or could not be reached)
+          confidence     [0, 1], calibrated, of the backend that decided
           backend        which backend decided (cascade: ``embedded`` or ``ollama``)
-          model          the model behind it (embedder + head id, or the Ollama model)
+          model          the model behind it (classifier bundle id, or the Ollama model)
           latency_ms     classification time of this sentence
           t0, t1, text   copied from the utterance (mimic cuts its camera window from t0/t1)
           utterance_stamp  the utterance's stamp (the arbiter measures latency from it)
         ``medgest/<robot>/state/gsd``  common.messages.ServiceState every ``state_period_s``:
-        counters (received, published, rejected) and info (backend, model, backend_errors, queue).
+        counters (received, published, rejected) and info (backend, model, backend_errors,
+        unknown answers by reason, queue).
+Context  the previous utterance of the same robot, when it ended at most
+        ``context_max_gap_s`` before this one began, is passed to the backend (the
+        embedded model reads it only if it was trained to).
 Rejects (logged, counted in bus.counters['rejected'], the service keeps running):
         undecodable or invalid utterances (common.bus), utterances whose text has no words,
         utterances beyond the ``queue_size`` backlog.
-Settings  services.gsd.config.Settings (table [gsd]): backend=embedded (embedded | rules |
-        ollama | cascade), all_robots=false, head_path, onnx_threads=2, ollama_host,
-        ollama_model=qwen3:8b, ollama_timeout_s=30, ollama_retries=2, cascade_threshold=0.75,
-        queue_size=64, state_period_s=1.
+Settings  services.gsd.config.Settings (table [gsd]): backend=embedded (embedded | ollama |
+        cascade), all_robots=false, model_path, onnx_threads=2, unknown_below=0,
+        context_max_gap_s=30, ollama_host, ollama_model=qwen3:8b, ollama_timeout_s=30,
+        ollama_retries=2, cascade_threshold=0.75, queue_size=64, state_period_s=1.
+Privacy  sentence text is logged at DEBUG only.
 The backend (and its model) loads in ``run()``, never at import.
 """
 from __future__ import annotations
@@ -49,6 +55,7 @@ class GsdNode:
         self.settings, self.bus, self.backend = settings, bus, backend
         self._queue: queue.Queue[Utterance] = queue.Queue(maxsize=settings.queue_size)
         self.backend_errors = 0  #: labels that are UNKNOWN because the backend could not answer
+        self._last: dict[str, Utterance] = {}  #: per robot, the utterance before (the context)
 
     def on_utterance(self, utt: Utterance) -> None:
         try:
@@ -56,17 +63,25 @@ class GsdNode:
         except queue.Full:
             self.bus.reject(keys.UTTERANCE, f"queue full ({self.settings.queue_size}): {utt.utterance_id} dropped")
 
+    def context_for(self, utt: Utterance) -> str:
+        prev = self._last.get(utt.robot)
+        self._last[utt.robot] = utt
+        if prev is None or not 0 <= utt.t0 - prev.t1 <= self.settings.context_max_gap_s:
+            return ""
+        return prev.text
+
     def handle(self, utt: Utterance) -> None:
         try:
-            label = label_for(self.backend, utt)
+            label = label_for(self.backend, utt, self.context_for(utt))
         except Rejected as exc:
             self.bus.reject(keys.UTTERANCE, str(exc))
             return
         if label.label.value == "UNKNOWN" and label.confidence == 0.0:
             self.backend_errors += 1
         self.bus.publish(keys.LABEL, label, robot=utt.robot)
-        log.info("%s %s %.2f (%s, %.1f ms): %s", utt.utterance_id, label.label.value, label.confidence,
-                 label.backend, label.latency_ms, utt.text[:80])
+        log.info("%s %s %.2f (%s, %.1f ms) %s", utt.utterance_id, label.label.value, label.confidence,
+                 label.backend, label.latency_ms, label.reason)
+        log.debug("%s text: %s", utt.utterance_id, utt.text[:80])
 
     def work(self, stop: threading.Event) -> None:
         while not stop.is_set():
@@ -80,17 +95,16 @@ class GsdNode:
                 log.exception("cannot label %s", utt.utterance_id)
 
     def info(self) -> dict:
-        return {"backend": self.backend.name, "backend_errors": self.backend_errors, "model": getattr(self.backend, "model", ""),
+        return {"backend": self.backend.name, "backend_errors": self.backend_errors,
+                "model": getattr(self.backend, "model", ""), "unknown": dict(getattr(self.backend, "refused", {})),
                 "queue": self._queue.qsize(), "all_robots": self.settings.all_robots}
 
 
 def run(settings: Settings, bus: Bus, stop: threading.Event, backend: Backend | None = None) -> None:
     if backend is None:
-        from services.gsd.head import HeadError
-
         try:
             backend = make_backend(settings.backend, settings)
-        except (HeadError, ValueError) as exc:
+        except ValueError as exc:  # ModelError and unknown names are ValueErrors
             log.error("cannot start the %s backend: %s", settings.backend, exc)
             raise SystemExit(2) from None
     node = GsdNode(settings, bus, backend)

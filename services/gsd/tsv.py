@@ -1,5 +1,6 @@
-"""The labelled-sentence TSV every gsd command reads (header ``text<TAB>label``), and
-the plain reader of the committed reference tables (eval_refs, agreement_refs)."""
+"""The labelled-sentence TSV every gsd command reads (header ``text<TAB>label``, and an
+optional third column ``context``: the speaker's sentence before), and the plain reader
+of the committed reference tables (eval_refs, agreement_refs)."""
 from __future__ import annotations
 
 import csv
@@ -12,7 +13,10 @@ class TsvError(ValueError):
     """A TSV file that cannot be used; one line naming the file and row."""
 
 
-def read_labelled(path: str | Path, allow_unknown: bool = False) -> list[tuple[str, str]]:
+Row = tuple[str, str, str]  #: text, label, context ("" when the file has no context column)
+
+
+def read_labelled(path: str | Path, allow_unknown: bool = False) -> list[Row]:
     path = Path(path)
     accepted = LABELS + ((UNKNOWN,) if allow_unknown else ())
     try:
@@ -20,7 +24,8 @@ def read_labelled(path: str | Path, allow_unknown: bool = False) -> list[tuple[s
             reader = csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE)
             header = next(reader, None)
             if header is None or [h.strip().lower() for h in header[:2]] != ["text", "label"]:
-                raise TsvError(f"{path}: first line must be the header text<TAB>label, got {header}")
+                raise TsvError(f"{path}: first line must be the header text<TAB>label[<TAB>context], got {header}")
+            has_context = len(header) > 2 and header[2].strip().lower() == "context"
             rows = []
             for i, row in enumerate(reader, start=2):
                 if not row or not "".join(row).strip():
@@ -32,7 +37,8 @@ def read_labelled(path: str | Path, allow_unknown: bool = False) -> list[tuple[s
                     raise TsvError(f"{path}:{i}: label {row[1]!r} is not one of {', '.join(accepted)}")
                 if not text:
                     raise TsvError(f"{path}:{i}: empty text")
-                rows.append((text, label))
+                context = row[2].strip() if has_context and len(row) > 2 else ""
+                rows.append((text, label, context))
     except FileNotFoundError:
         raise TsvError(f"{path} does not exist") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -56,10 +62,10 @@ def read_table(path: str | Path, header: list[str], error: type[Exception]) -> l
     return rows[1:]
 
 
-def write_labelled(path: str | Path, rows: list[tuple[str, str]]) -> None:
+def write_labelled(path: str | Path, rows: list[Row]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", encoding="utf-8") as f:
-        f.write("text\tlabel\n")
-        for text, label in rows:
-            f.write(f"{' '.join(text.split())}\t{label}\n")
+        f.write("text\tlabel\tcontext\n")
+        for text, label, context in rows:
+            f.write(f"{' '.join(text.split())}\t{label}\t{' '.join(context.split())}\n")

@@ -36,7 +36,9 @@ def fake_ollama(ollama_endpoint: Endpoint) -> FakeOllama:
 
 
 @pytest.fixture(scope="session")
-def embedder():
-    from services.gsd.embed import Embedder
+def embedded():
+    """The committed classifier, loaded once (about a second)."""
+    from services.gsd.embedded import EmbeddedBackend
+    from services.gsd.model import DEFAULT_BUNDLE, Bundle
 
-    return Embedder()
+    return EmbeddedBackend(Bundle.load(DEFAULT_BUNDLE))

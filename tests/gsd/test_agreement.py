@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from services.gsd.agreement import AGREEMENT, AgreementError, compare, read_agreement
-from services.gsd.evalset import read_refs
+from services.gsd.corpus import read_refs
 
 HEAD = "file\tid\tset\tlabeller\tlabel\n"
 
@@ -78,7 +78,7 @@ def test_a_tie_breaker_counts_only_where_it_labelled():
 
 def test_the_committed_relabellings_cover_the_held_out_splits_twice():
     sets = read_agreement(AGREEMENT)
-    refs = {(f, i): split for split in ("test", "test2") for f, i, _ in read_refs(split=split)}
+    refs = {(f, i): split for split in ("test", "test2") for f, i, _ in read_refs(drawn=split)}
     everything = {(f, i) for f, i, _ in read_refs()}
     assert {"test", "test2"} <= sets.keys()
     for name, labellers in sets.items():

@@ -1,5 +1,5 @@
 """The dataset pipeline: resolve/report on hand-made files, and one real run (Whisper on
-a real recording, clips cut by FFmpeg, rules vs an LLM behind the Ollama wire format)."""
+a real recording, clips cut by FFmpeg, the embedded model vs an LLM behind the Ollama wire format)."""
 from __future__ import annotations
 
 import argparse
@@ -67,7 +67,7 @@ def test_build_then_resolve_on_a_real_recording(tmp_path, fake_ollama):
     (media / "speech.flac").write_bytes(SHARED_AUDIO.read_bytes())
     fake_ollama.answers.extend(["Classification: INSTRUCTION\nReasoning: x"] * 10)
     out = tmp_path / "out"
-    args = argparse.Namespace(videos=str(media), out=str(out), labellers="rules,ollama:qwen3:8b", asr_model="tiny.en",
+    args = argparse.Namespace(videos=str(media), out=str(out), labellers="embedded,ollama:qwen3:8b", asr_model="tiny.en",
                               no_clips=False, overrides=[f"ollama_host={fake_ollama.host}"])
     assert _build(args) == 0
     with (out / "sentences.tsv").open() as f:
@@ -76,13 +76,13 @@ def test_build_then_resolve_on_a_real_recording(tmp_path, fake_ollama):
     assert all(float(r["t1"]) > float(r["t0"]) for r in rows) and "country" in " ".join(r["text"] for r in rows)
     with (out / "disagreements.tsv").open() as f:
         disputed = list(csv.DictReader(f, delimiter="\t"))
-    assert len(disputed) == sum(r["rules"] != r["ollama:qwen3:8b"] for r in rows) >= 1
+    assert len(disputed) == sum(r["embedded"] != r["ollama:qwen3:8b"] for r in rows) >= 1
     with pytest.raises(UsageError, match="still need a human label"):
         _resolve(argparse.Namespace(dir=str(out)))
     with (out / "disagreements.tsv").open("w") as f:  # the human says NEITHER to everything disputed
-        f.write("id\ttext\trules\tollama:qwen3:8b\thuman\n")
+        f.write("id\ttext\tembedded\tollama:qwen3:8b\thuman\n")
         for r in disputed:
-            f.write(f"{r['id']}\t{r['text']}\t{r['rules']}\t{r['ollama:qwen3:8b']}\tNEITHER\n")
+            f.write(f"{r['id']}\t{r['text']}\t{r['embedded']}\t{r['ollama:qwen3:8b']}\tNEITHER\n")
     assert _resolve(argparse.Namespace(dir=str(out))) == 0
     rep = json.loads((out / "report.json").read_text())
     assert rep["sentences"] == len(rows) and rep["agreement_with_human_on_disputed"]["ollama:qwen3:8b"] == 0.0

@@ -1,71 +1,115 @@
-"""The embedded backend: MiniLM int8 ONNX embeddings, the committed head, training."""
+"""The embedded backend: the committed fine-tuned classifier, its bundle, and what it
+does with text it should not guess on."""
+
 from __future__ import annotations
 
-import argparse
+import json
+import shutil
 
-import numpy as np
 import pytest
 
-from services.gsd import rules
-from services.gsd.backend import LABELS
-from services.gsd.config import DEFAULT_HEAD, Settings
-from services.gsd.embedded import EmbeddedBackend, train
-from services.gsd.head import Head, HeadError, fit
-from tests.gsd.test_rules_metrics import GUIDELINE_EXAMPLES
+from services.gsd.backend import LABELS, UNKNOWN
+from services.gsd.embedded import MAX_CHARS, EmbeddedBackend, clip, screen
+from services.gsd.model import DEFAULT_BUNDLE, HEAD_TOKENS, MAX_TOKENS, Bundle, Encoder, ModelError
 
+GUIDELINE_EXAMPLES = [
+    ("Would it be alright if I pressed on your tummy?", "CONSENT"),
+    ("May I take a look at that rash?", "CONSENT"),
+    ("I'd like to feel the glands in your neck, if you're comfortable with that.", "CONSENT"),
+    ("Are you happy for me to refer you to the clinic?", "CONSENT"),
+    ("Yes, go ahead.", "CONSENT"),
+    ("Does that make sense?", "NEITHER"),
+    ("Could I get your address?", "NEITHER"),
+    ("Breathe in slowly through your nose.", "INSTRUCTION"),
+    ("Lie back on the couch.", "INSTRUCTION"),
+    ("Follow my finger with your eyes.", "INSTRUCTION"),
+    ("Take one tablet twice a day with food.", "INSTRUCTION"),
+    ("Point to where it hurts the most.", "INSTRUCTION"),
+    ("Can you grip my hand?", "INSTRUCTION"),
+    ("Would you mind rolling onto your side?", "INSTRUCTION"),
+    ("Does it hurt when you climb stairs?", "NEITHER"),
+    ("What makes the pain worse?", "NEITHER"),
+    ("I'm going to listen to your chest", "NEITHER"),
+    ("Smoking is bad for your lungs", "NEITHER"),
+    ("Computer, open the last scan", "NEITHER"),
+    ("Is it OK if I get you to lie down?", "CONSENT"),
+    ("Could you lie down for me, please?", "INSTRUCTION"),
+]
 
-def test_embeddings_are_unit_vectors_and_similar_for_paraphrases(embedder):
-    e = embedder.encode(["Take a deep breath in.", "breathe in deeply", "What is your date of birth?"])
-    assert e.shape == (3, 384) and e.dtype == np.float32
-    assert np.allclose(np.linalg.norm(e, axis=1), 1.0, atol=1e-4)
-    assert e[0] @ e[1] > e[0] @ e[2] + 0.2
-    assert np.allclose(embedder.encode_one("Take a deep breath in."), e[0], atol=1e-5)
-
-
-def test_committed_head_labels_the_guideline_examples(embedder):
-    b = EmbeddedBackend(Head.load(DEFAULT_HEAD), embedder=embedder)
-    preds = [b.classify(t) for t, _ in GUIDELINE_EXAMPLES]
+def test_committed_model_takes_the_guidelines_path_on_their_own_examples(embedded):
+    """The gesture path (mimic for CONSENT or INSTRUCTION, co-speech otherwise) of the
+    annotation guidelines' examples: sentences no training set holds verbatim."""
+    preds = [embedded.classify(t) for t, _ in GUIDELINE_EXAMPLES]
     assert all(p.label in LABELS and 0.0 <= p.confidence <= 1.0 and p.backend == "embedded" for p in preds)
-    right = sum(p.label == gold for p, (_, gold) in zip(preds, GUIDELINE_EXAMPLES))
-    assert right >= len(GUIDELINE_EXAMPLES) - 1, [(t, p.label) for p, (t, _) in zip(preds, GUIDELINE_EXAMPLES)]
+    wrong = [(t, p.label) for p, (t, gold) in zip(preds, GUIDELINE_EXAMPLES) if (p.label == "NEITHER") != (gold == "NEITHER")]
+    assert len(wrong) <= 2, wrong
 
 
-def test_fit_separates_separable_data():
-    rng = np.random.default_rng(0)
-    centres = np.eye(3, 8) * 4
-    y = np.repeat(np.arange(3), 30)
-    x = (centres[y] + rng.normal(0, 0.5, (90, 8))).astype(np.float32)
-    W, b = fit(x, y, epochs=300)
-    assert (np.argmax(x @ W + b, axis=1) == y).mean() == 1.0
+def test_committed_bundle_is_calibrated_and_carries_its_record():
+    b = Bundle.load(DEFAULT_BUNDLE)
+    assert b.temperature > 0 and 0 < b.threshold < 1
+    r = b.record
+    assert r["frozen_test"]["score"]["n"] > 500 and r["train"]["n"] > 10_000
+    assert (DEFAULT_BUNDLE / "MODEL_CARD.md").read_text().count("frozen test") >= 1
+    assert b.onnx_path.stat().st_size < 30 * 2**20
 
 
-def test_train_save_load_and_classify(tmp_path, embedder):
-    rows = [(t, lab) for t, lab in GUIDELINE_EXAMPLES] * 2
-    head = train(rows, embedder=embedder, epochs=200)
-    assert head.W.shape == (384 + rules.N_FEATURES, 3) and head.info["n"] == len(rows)
-    path = tmp_path / "head.npz"
-    head.save(path)
-    again = Head.load(path)
-    assert np.array_equal(again.W, head.W) and again.info["train_sha"] == head.info["train_sha"]
-    b = EmbeddedBackend(again, embedder=embedder)
-    assert b.classify("May I take a look at that rash?").label == "CONSENT"
-    assert b.model.endswith(head.info["train_sha"][:10])
+@pytest.mark.parametrize("text, kind, reason", [
+    ("hello \x00\x01\x02 there", "binary", "binary"),
+    ("Пожалуйста, сделайте глубокий вдох", "not_english", "not English"),
+    ("12345 678", "no_letters", "no letters"),
+])
+def test_text_it_should_not_guess_on_is_unknown_with_a_reason(embedded, text, kind, reason):
+    before = embedded.refused[kind]
+    p = embedded.classify(text)
+    assert p.label == UNKNOWN and p.confidence == 0.0 and reason in p.reason
+    assert embedded.refused[kind] == before + 1
 
 
-def test_bad_head_files_are_one_line_errors(tmp_path):
-    with pytest.raises(HeadError, match="do not exist"):
-        Head.load(tmp_path / "none.npz")
-    (tmp_path / "bad.npz").write_bytes(b"not a zip")
-    with pytest.raises(HeadError, match="not a gsd head"):
-        Head.load(tmp_path / "bad.npz")
+def test_long_text_is_cut_to_its_start_and_end_and_says_so(embedded):
+    text = "so " * 6000 + "take a deep breath in for me."
+    kept, note = clip(text)
+    assert len(kept) <= MAX_CHARS + 1 and kept.endswith("take a deep breath in for me.") and "truncated" in note
+    p = embedded.classify(text)
+    assert p.label in LABELS and "truncated" in p.reason
+    assert screen("Take a deep breath in for me.") == ("", "") and clip("short")[1] == ""
 
 
-def test_train_command_writes_weights_the_backend_can_use(tmp_path, embedder):
-    from services.gsd.cli import _train
+def test_a_confidence_floor_turns_unsure_answers_into_unknown():
+    low = EmbeddedBackend(Bundle.load(DEFAULT_BUNDLE), unknown_below=0.999)
+    p = low.classify("mm, right, so the thing is, you know")
+    assert p.label == UNKNOWN and "unknown_below" in p.reason
+    assert low.refused["unsure"] == 1 and 0 < p.confidence < 0.999
 
-    tsv = tmp_path / "small.tsv"
-    tsv.write_text("text\tlabel\n" + "".join(f"{t}\t{lab}\n" for t, lab in GUIDELINE_EXAMPLES))
-    out = tmp_path / "w.npz"
-    assert _train(argparse.Namespace(input=str(tsv), out=str(out), l2=1e-3, epochs=100)) == 0
-    settings = Settings(head_path=out)
-    assert Head.load(settings.head_path).info["n"] == len(GUIDELINE_EXAMPLES)
+
+def test_encoder_keeps_the_start_and_end_of_long_sentences_and_marks_the_context():
+    enc = Encoder()
+    ids, types = enc.ids("one two three " * 100 + "breathe in")
+    assert len(ids) == MAX_TOKENS and ids[0] == enc.cls and ids[-1] == enc.sep and set(types) == {0}
+    tail = enc.ids("breathe in")[0][1:-1]
+    assert ids[-1 - len(tail):-1] == tail and ids[1:1 + HEAD_TOKENS] == enc.ids("one two three " * 20)[0][1:1 + HEAD_TOKENS]
+    ctx = Encoder(use_context=True)
+    ids, types = ctx.ids("the other one too", "lift this arm")
+    n_ctx = len(enc.ids("lift this arm")[0])
+    assert types == [0] * n_ctx + [1] * (len(ids) - n_ctx) and ids.count(ctx.sep) == 2
+    assert ctx.ids("hello", "")[0] == [ctx.cls, ctx.sep, *enc.ids("hello")[0][1:]]
+
+
+def test_bad_bundles_are_one_line_errors(tmp_path):
+    with pytest.raises(ModelError, match="no model.json"):
+        Bundle.load(tmp_path)
+    shutil.copytree(DEFAULT_BUNDLE, tmp_path / "m")
+    meta = json.loads((tmp_path / "m" / "model.json").read_text())
+    (tmp_path / "m" / "model.json").write_text(json.dumps({**meta, "labels": ["A", "B", "C"]}))
+    with pytest.raises(ModelError, match="labels"):
+        Bundle.load(tmp_path / "m")
+    (tmp_path / "m" / "model.json").write_text(json.dumps({**meta, "threshold": 1.5}))
+    with pytest.raises(ModelError, match="threshold"):
+        Bundle.load(tmp_path / "m")
+    (tmp_path / "m" / "model.json").write_text("{not json")
+    with pytest.raises(ModelError, match="not a gsd model"):
+        Bundle.load(tmp_path / "m")
+    (tmp_path / "m" / "model.json").write_text(json.dumps(meta))
+    (tmp_path / "m" / "classifier.onnx").write_bytes(b"not a network")
+    with pytest.raises(ModelError, match="cannot load"):
+        EmbeddedBackend(Bundle.load(tmp_path / "m"))

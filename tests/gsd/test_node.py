@@ -13,7 +13,6 @@ from common.messages import Label, Utterance
 from services.gsd.config import Settings
 from services.gsd.core import Rejected, label_for
 from services.gsd.node import run
-from services.gsd.rules import RulesBackend
 from tests.conftest import wait_matched
 
 T0 = 1_765_700_000.0
@@ -24,14 +23,14 @@ def utt(i: int, text: str, robot: str = "pepper1") -> Utterance:
                      confidence=0.9, stamp=T0 + i + 1.6)
 
 
-def test_label_copies_the_utterance_fields():
+def test_label_copies_the_utterance_fields(embedded):
     u = utt(3, "Lie back on the couch.")
-    lab = label_for(RulesBackend(), u)
-    assert (lab.label.value, lab.backend, lab.model) == ("INSTRUCTION", "rules", RulesBackend.model)
+    lab = label_for(embedded, u)
+    assert (lab.label.value, lab.backend, lab.model) == ("INSTRUCTION", "embedded", embedded.model)
     assert (lab.t0, lab.t1, lab.text, lab.utterance_stamp, lab.utterance_id) == (u.t0, u.t1, u.text, u.stamp, u.utterance_id)
     assert lab.latency_ms >= 0 and lab.robot == "pepper1"
     with pytest.raises(Rejected, match="no words"):
-        label_for(RulesBackend(), utt(4, " ... ?"))
+        label_for(embedded, utt(4, " ... ?"))
 
 
 def start(settings: Settings, bus, backend=None):
@@ -41,9 +40,9 @@ def start(settings: Settings, bus, backend=None):
     return stop, t
 
 
-def test_service_labels_utterances_and_rejects_bad_ones(bus_pair, collector):
+def test_service_labels_utterances_and_rejects_bad_ones(bus_pair, collector, embedded):
     a, b = bus_pair
-    stop, worker = start(Settings(backend="rules", state_period_s=0.2), a)
+    stop, worker = start(Settings(state_period_s=0.2), a, embedded)
     b.subscribe(keys.LABEL, Label, collector)
     try:
         wait_matched(b, keys.key("pepper1", keys.UTTERANCE))
@@ -74,7 +73,7 @@ def test_service_labels_utterances_and_rejects_bad_ones(bus_pair, collector):
     assert counters["published.gsd/label"] == 3
 
 
-def test_all_robots_mode_answers_each_robot_on_its_own_key(endpoint):
+def test_all_robots_mode_answers_each_robot_on_its_own_key(endpoint, embedded):
     from common.bus import Bus, TransportConfig
 
     svc = Bus(TransportConfig(listen=[endpoint], robot="pepper1"), "gsd")
@@ -83,7 +82,7 @@ def test_all_robots_mode_answers_each_robot_on_its_own_key(endpoint):
 
     got = Collector()
     with svc, cli:
-        stop, worker = start(Settings(backend="rules", all_robots=True), svc)
+        stop, worker = start(Settings(all_robots=True), svc, embedded)
         cli.subscribe(keys.LABEL, Label, got, robot="*")
         try:
             wait_matched(cli, keys.key("pepper2", keys.UTTERANCE))
@@ -109,4 +108,48 @@ def test_service_with_the_default_embedded_backend(bus_pair, collector):
         stop.set()
         worker.join(timeout=5)
     assert got[0].label.value == "INSTRUCTION" and got[0].backend == "embedded"
-    assert got[0].model.startswith("minilm-int8+rules+logreg")
+    assert got[0].model.startswith("minilm-l6-finetuned-int8:")
+
+
+class Recorder:
+    """Records what the node hands a backend (the context above all)."""
+
+    name = "recorder"
+    model = "recorder"
+
+    def __init__(self) -> None:
+        self.calls: list[tuple[str, str]] = []
+
+    def classify(self, text: str, context: str = ""):
+        from services.gsd.backend import Prediction
+
+        self.calls.append((text, context))
+        return Prediction("NEITHER", 0.9, self.name, self.model)
+
+
+def test_the_previous_sentence_of_the_same_robot_is_the_context_within_the_gap():
+    from services.gsd.node import GsdNode
+
+    class NoBus:
+        def publish(self, *a, **k) -> None: ...
+
+        def reject(self, *a, **k) -> None: ...
+
+    rec = Recorder()
+    node = GsdNode(Settings(context_max_gap_s=5.0), NoBus(), rec)  # type: ignore[arg-type]
+    first = utt(0, "Lift this arm for me.")
+    node.handle(first)
+    node.handle(utt(1, "Yes, the other one too.", robot="pepper2"))  # another robot: its own history
+    node.handle(utt(1, "Yes, the other one too."))  # begins before the first ended: overlapping speech, no context
+    late = Utterance(robot="pepper1", utterance_id="late", seq=9, text="And how is your sleep?", t0=T0 + 60,
+                     t1=T0 + 62, confidence=0.9, stamp=T0 + 62)
+    node.handle(late)
+    assert rec.calls[0] == ("Lift this arm for me.", "")
+    assert rec.calls[1] == ("Yes, the other one too.", "")
+    assert rec.calls[2] == ("Yes, the other one too.", "")
+    assert rec.calls[3] == ("And how is your sleep?", "")  # 58 s after: past the gap
+    gap_ok = Utterance(robot="pepper3", utterance_id="a", seq=0, text="Lift this arm.", t0=T0, t1=T0 + 1,
+                       confidence=0.9, stamp=T0 + 1)
+    node.handle(gap_ok)
+    node.handle(gap_ok.model_copy(update={"utterance_id": "b", "text": "Now the other.", "t0": T0 + 3, "t1": T0 + 4}))
+    assert rec.calls[-1] == ("Now the other.", "Lift this arm.")
