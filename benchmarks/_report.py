@@ -1,4 +1,5 @@
 """How the benchmark scripts end: the results as indented JSON on stdout, and in --out."""
+
 from __future__ import annotations
 
 import json

@@ -20,6 +20,7 @@
 Targets (issue 3, 2-core machine): tiny.en RTF <= 0.2; published <= 0.5 s after the
 sentence ends; WER <= 10 % on jfk; five spoken sentences -> five sentences.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,14 +35,14 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
 from common.paths import shared_data
 from services.asr.audio import load_file
 from services.asr.config import Settings
 from services.asr.metrics import wer
 from services.asr.sentences import ends_sentence
+
+ROOT = Path(__file__).resolve().parents[1]
+
 
 RATE = 16000
 JFK = shared_data("audio", "jfk.flac")
@@ -49,8 +50,11 @@ JFK = shared_data("audio", "jfk.flac")
 #: (read off the 10 ms frame levels of the file)
 JFK_SPEECH_END_S = 10.45
 #: our own clinician-style sentences (none from the shared transcripts), shared with tests/asr
-CLINIC = tuple(ln for ln in (ROOT / "tests" / "asr" / "clinic_sentences.txt").read_text().splitlines()
-               if ln.strip() and not ln.startswith("#"))
+CLINIC = tuple(
+    ln
+    for ln in (ROOT / "tests" / "asr" / "clinic_sentences.txt").read_text().splitlines()
+    if ln.strip() and not ln.startswith("#")
+)
 
 
 def jfk_reference() -> str:
@@ -85,15 +89,22 @@ def offline(path: Path, settings: Settings, reference: str, transcriber) -> dict
 
     r = transcribe_file(path, settings, transcriber=transcriber)
     text = " ".join(s["text"] for s in r["sentences"])
-    return {"rtf": r["rtf"], "wall_s": r["wall_s"], "duration_s": r["duration_s"], "wer": round(wer(reference, text), 4),
-            "sentences": len(r["sentences"]), "segments": r["segments"], "text": [s["text"] for s in r["sentences"]]}
+    return {
+        "rtf": r["rtf"],
+        "wall_s": r["wall_s"],
+        "duration_s": r["duration_s"],
+        "wer": round(wer(reference, text), 4),
+        "sentences": len(r["sentences"]),
+        "segments": r["segments"],
+        "text": [s["text"] for s in r["sentences"]],
+    }
 
 
 def voiced_frames(x: np.ndarray, db: float = -35.0, min_run: int = 3) -> np.ndarray:
     """True for each 10 ms frame of ``x`` whose RMS is above ``db`` dBFS, in runs of at
     least ``min_run`` frames (a click is not speech)."""
-    f = x[:len(x) // 160 * 160].reshape(-1, 160).astype(np.float64)
-    loud = 20 * np.log10(np.sqrt((f ** 2).mean(axis=1)) + 1e-9) > db
+    f = x[: len(x) // 160 * 160].reshape(-1, 160).astype(np.float64)
+    loud = 20 * np.log10(np.sqrt((f**2).mean(axis=1)) + 1e-9) > db
     out = np.zeros_like(loud)
     i = 0
     while i < len(loud):
@@ -119,7 +130,7 @@ def make_stream(d: Path, clinic: Path, gap_s: float = 0.8) -> tuple[Path, float,
     sf.write(path, x, RATE, subtype="PCM_16")
     jfk_at = (len(a) + int(gap_s * RATE)) / RATE
     voiced = voiced_frames(x)
-    voiced[int((jfk_at + JFK_SPEECH_END_S) * 100):] = False  # the crowd, not the speaker
+    voiced[int((jfk_at + JFK_SPEECH_END_S) * 100) :] = False  # the crowd, not the speaker
     return path, jfk_at, voiced
 
 
@@ -127,8 +138,13 @@ def summary(values: list[float]) -> dict:
     v = np.asarray(values, np.float64)
     if v.size == 0:
         return {"n": 0}
-    return {"n": int(v.size), "mean": round(float(v.mean()), 3), "p50": round(float(np.median(v)), 3),
-            "p95": round(float(np.percentile(v, 95)), 3), "max": round(float(v.max()), 3)}
+    return {
+        "n": int(v.size),
+        "mean": round(float(v.mean()), 3),
+        "p50": round(float(np.median(v)), 3),
+        "p95": round(float(np.percentile(v, 95)), 3),
+        "max": round(float(v.max()), 3),
+    }
 
 
 def streaming(path: Path, jfk_at: float, voiced: np.ndarray, settings: Settings, chunk_ms: int = 100) -> dict:
@@ -157,8 +173,9 @@ def streaming(path: Path, jfk_at: float, voiced: np.ndarray, settings: Settings,
         worker.start()
         b.subscribe(keys.UTTERANCE, Utterance, on_utt)
         start = time.time() + 1.0
-        r = publish_file(b, path, "pepper1", start_at=start, realtime=True, chunk_ms=chunk_ms,
-                         tail_silence_s=1.0, wait_s=30)
+        r = publish_file(
+            b, path, "pepper1", start_at=start, realtime=True, chunk_ms=chunk_ms, tail_silence_s=1.0, wait_s=30
+        )
         deadline = time.time() + 3
         while time.time() < deadline:  # the last sentence, or an idle flush
             time.sleep(0.05)
@@ -172,18 +189,28 @@ def streaming(path: Path, jfk_at: float, voiced: np.ndarray, settings: Settings,
         hi = int((u.t1 + 0.3 - start) * 100)
         if i + 1 < len(us):
             hi = min(hi, int((us[i + 1].t0 - start) * 100))
-        idx = np.nonzero(voiced[lo:max(hi, lo + 1)])[0]
+        idx = np.nonzero(voiced[lo : max(hi, lo + 1)])[0]
         speech_end = start + ((lo + idx[-1] + 1) / 100 if idx.size else u.t1 - start)
-        rows.append({"text": u.text, "source": "jfk" if u.t0 - start >= jfk_at - 0.3 else "clinic",
-                     "sentence": ends_sentence(u.text.split()[-1]),
-                     "published_after_speech_end_s": round(u.stamp - speech_end, 3),
-                     "received_after_speech_end_s": round(recv[u.utterance_id] - speech_end, 3),
-                     "published_after_t1_s": round(u.stamp - u.t1, 3)})
+        rows.append(
+            {
+                "text": u.text,
+                "source": "jfk" if u.t0 - start >= jfk_at - 0.3 else "clinic",
+                "sentence": ends_sentence(u.text.split()[-1]),
+                "published_after_speech_end_s": round(u.stamp - speech_end, 3),
+                "received_after_speech_end_s": round(recv[u.utterance_id] - speech_end, 3),
+                "published_after_t1_s": round(u.stamp - u.t1, 3),
+            }
+        )
     lat = [r["published_after_speech_end_s"] for r in rows]
-    return {"speculate": settings.speculate, "utterances": len(got),
-            "clinic_utterances": sum(r["source"] == "clinic" for r in rows),
-            "jfk_utterances": sum(r["source"] == "jfk" for r in rows),
-            "audio_s": r["duration_s"], "latency": summary(lat), "rows": rows}
+    return {
+        "speculate": settings.speculate,
+        "utterances": len(got),
+        "clinic_utterances": sum(r["source"] == "clinic" for r in rows),
+        "jfk_utterances": sum(r["source"] == "jfk" for r in rows),
+        "audio_s": r["duration_s"],
+        "latency": summary(lat),
+        "rows": rows,
+    }
 
 
 def main() -> int:
@@ -195,8 +222,14 @@ def main() -> int:
     ap.add_argument("--stream-only", action="store_true", help="only the streaming runs")
     ap.add_argument("--chunk-ms", type=int, default=100, help="audio chunk length the bridge publishes")
     ap.add_argument("--runs", type=int, default=3, help="streaming runs with the service settings (pooled)")
-    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                    help="an asr setting for every run (as `medgest asr run --set`)")
+    ap.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="an asr setting for every run (as `medgest asr run --set`)",
+    )
     args = ap.parse_args()
     import logging
 
@@ -211,9 +244,16 @@ def main() -> int:
     tr = WhisperTranscriber(**base.transcriber_kwargs())
     load_s = time.perf_counter() - t
     tr.warm_up()
-    result: dict = {"model": tr.model_name, "load_s": round(load_s, 3), "machine": platform.machine(),
-                    "cpus": __import__("os").cpu_count(), "load_avg": __import__("os").getloadavg()[0],
-                    "settings": base.model_dump(), "offline": {}, "streaming": []}
+    result: dict = {
+        "model": tr.model_name,
+        "load_s": round(load_s, 3),
+        "machine": platform.machine(),
+        "cpus": __import__("os").cpu_count(),
+        "load_avg": __import__("os").getloadavg()[0],
+        "settings": base.model_dump(),
+        "offline": {},
+        "streaming": [],
+    }
     with tempfile.TemporaryDirectory() as d:
         clinic, _spans = make_clinic(Path(d))
         refs = {"jfk": (JFK, jfk_reference()), "clinic": (clinic, " ".join(CLINIC))}
@@ -234,21 +274,27 @@ def main() -> int:
                 for name, (path, ref) in refs.items():
                     r = offline(path, s, ref, transcriber)
                     result["offline"][f"{name}/{vad}{tag}"] = r
-                    print(f"offline {name:6s} vad={vad:6s} window={w:g}s rtf={r['rtf']:.3f} "
-                          f"wer={r['wer']:.3f} sentences={r['sentences']} "
-                          f"(of {len(CLINIC) if name == 'clinic' else 1})")
+                    print(
+                        f"offline {name:6s} vad={vad:6s} window={w:g}s rtf={r['rtf']:.3f} "
+                        f"wer={r['wer']:.3f} sentences={r['sentences']} "
+                        f"(of {len(CLINIC) if name == 'clinic' else 1})"
+                    )
         if not args.no_stream:
             path, jfk_at, voiced = make_stream(Path(d), clinic)
-            configs = [("service", base)] * args.runs + [("no speculation", base.model_copy(update={"speculate": False}))]
+            configs = [("service", base)] * args.runs + [
+                ("no speculation", base.model_copy(update={"speculate": False}))
+            ]
             pooled: dict[str, list[float]] = {}
             for label, s in configs:
                 r = streaming(path, jfk_at, voiced, s, args.chunk_ms)
                 r["config"] = label
                 result["streaming"].append(r)
                 lat = r["latency"]
-                print(f"stream {label:14s} utterances={r['utterances']} (clinic {r['clinic_utterances']}/"
-                      f"{len(CLINIC)}, jfk {r['jfk_utterances']}) latency mean={lat['mean']:.3f}s "
-                      f"p50={lat['p50']:.3f}s p95={lat['p95']:.3f}s max={lat['max']:.3f}s")
+                print(
+                    f"stream {label:14s} utterances={r['utterances']} (clinic {r['clinic_utterances']}/"
+                    f"{len(CLINIC)}, jfk {r['jfk_utterances']}) latency mean={lat['mean']:.3f}s "
+                    f"p50={lat['p50']:.3f}s p95={lat['p95']:.3f}s max={lat['max']:.3f}s"
+                )
                 if label == "service":
                     for row in r["rows"]:
                         keys = ("all", row["source"], "sentences" if row["sentence"] else "held pieces")
@@ -256,8 +302,10 @@ def main() -> int:
                             pooled.setdefault(key, []).append(row["published_after_speech_end_s"])
             result["streaming_summary"] = {k: summary(v) for k, v in pooled.items()}
             for k, v in result["streaming_summary"].items():
-                print(f"stream service, {args.runs} runs, {k:11s}: n={v['n']} mean={v['mean']:.3f}s "
-                      f"p50={v['p50']:.3f}s p95={v['p95']:.3f}s max={v['max']:.3f}s")
+                print(
+                    f"stream service, {args.runs} runs, {k:11s}: n={v['n']} mean={v['mean']:.3f}s "
+                    f"p50={v['p50']:.3f}s p95={v['p95']:.3f}s max={v['max']:.3f}s"
+                )
     result["load_avg_end"] = __import__("os").getloadavg()[0]
     print(f"load average {result['load_avg']:.2f} at the start, {result['load_avg_end']:.2f} at the end")
     Path(args.out).write_text(json.dumps(result, indent=2) + "\n")

@@ -10,6 +10,7 @@ classifier does with the references, the targets would be above what the labels 
 The classifier is scored only on sentences of the frozen test conversations (it trained
 on the rest).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -71,8 +72,10 @@ def main() -> int:
         print(f"  {'pair':<24} {'n':>4} {'acc':>6} {'wF1':>6} {'macroF1':>8}  disagree  95% interval (wF1 / macro F1)")
         for r in rows:
             w, m = r["ci95"]["weighted_f1"], r["ci95"]["macro_f1"]
-            print(f"  {r['pair']:<24} {r['n']:>4} {r['accuracy']:>6.3f} {r['weighted_f1']:>6.3f} {r['macro_f1']:>8.3f}"
-                  f"  {r['disagree']:>8}  {w[0]:.3f}-{w[1]:.3f} / {m[0]:.3f}-{m[1]:.3f}")
+            print(
+                f"  {r['pair']:<24} {r['n']:>4} {r['accuracy']:>6.3f} {r['weighted_f1']:>6.3f} {r['macro_f1']:>8.3f}"
+                f"  {r['disagree']:>8}  {w[0]:.3f}-{w[1]:.3f} / {m[0]:.3f}-{m[1]:.3f}"
+            )
     if args.out:
         args.out.write_text(json.dumps(result, indent=2) + "\n")
     return 0

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from common.paths import shared_data
 from services.gsd.corpus import WRITTEN_HELDOUT
+from services.gsd.evaluate import SCORE_HEADER, score_cells
 from services.gsd.tsv import read_labelled, write_labelled
 
 CORPORA = ("aci_bench", "fareez_osce", "primock57")
@@ -63,14 +64,13 @@ def main() -> int:
                 r["set"] = name
                 runs.append(r)
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores (latency rises with other load)")
-    print("| backend | set | n | gesture F1 (95 % CI) | P / R | macro F1 (95 % CI) | weighted F1 | UNKNOWN | p50 ms | RSS MB |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| backend | set " + SCORE_HEADER + " UNKNOWN | p50 ms | RSS MB |")
+    print("|---" * 10 + "|")
     for r in runs:
-        ci, g = r["ci95"], r["gesture"]
-        print(f"| {r['backend']} | {r['set']} | {r['n']} | {g['f1']:.3f} ({ci['gesture_f1'][0]:.3f}-{ci['gesture_f1'][1]:.3f}) "
-              f"| {g['precision']:.3f} / {g['recall']:.3f} | {r['macro_f1']:.3f} ({ci['macro_f1'][0]:.3f}-"
-              f"{ci['macro_f1'][1]:.3f}) | {r['weighted_f1']:.3f} | {r['unknown']} | {r['latency_ms_p50']:.1f} "
-              f"| {r['peak_rss_mb']:.0f} |")
+        print(
+            f"| {r['backend']} | {r['set']} {score_cells(r)} {r['unknown']} | {r['latency_ms_p50']:.1f} "
+            f"| {r['peak_rss_mb']:.0f} |"
+        )
     Path(args.out).write_text(json.dumps({"loadavg": os.getloadavg(), "runs": runs}, indent=2))
     return 0
 

@@ -27,6 +27,7 @@ from pathlib import Path
 
 from services.gsd import corpus
 from services.gsd.corpus import Example
+from services.gsd.evaluate import SCORE_HEADER, score_cells
 from services.gsd.finetune import TrainConfig
 from services.gsd.train import evaluate_bundle, score, train_bundle
 
@@ -59,15 +60,10 @@ def run_scheme(name, folds, written, cfg, work: Path) -> dict:
 
 
 def table(results: dict) -> str:
-    lines = ["| scheme | fold | n | gesture F1 (95 % CI) | P / R | macro F1 (95 % CI) | weighted F1 |", "|---|---|---|---|---|---|---|"]
+    lines = ["| scheme | fold " + SCORE_HEADER, "|---" * 7 + "|"]
     for name, r in results.items():
         for fold, s in [("pooled", r["pooled"]), *[(f["fold"], f) for f in r["folds"]]]:
-            ci, g = s["ci95"], s["gesture"]
-            lines.append(
-                f"| {name} | {fold} | {s['n']} | {g['f1']:.3f} ({ci['gesture_f1'][0]:.3f}-{ci['gesture_f1'][1]:.3f}) "
-                f"| {g['precision']:.3f} / {g['recall']:.3f} | {s['macro_f1']:.3f} "
-                f"({ci['macro_f1'][0]:.3f}-{ci['macro_f1'][1]:.3f}) | {s['weighted_f1']:.3f} |"
-            )
+            lines.append(f"| {name} | {fold} {score_cells(s)}")
     return "\n".join(lines)
 
 

@@ -35,7 +35,9 @@ def draw(per_class: int):
     _, frozen = corpus.frozen_split(corpus.transcript_examples())
     out = []
     for label in ("CONSENT", "INSTRUCTION", "NEITHER"):
-        pool = sorted((e for e in frozen if e.label == label), key=lambda e: hashlib.sha256(e.text.encode()).hexdigest())
+        pool = sorted(
+            (e for e in frozen if e.label == label), key=lambda e: hashlib.sha256(e.text.encode()).hexdigest()
+        )
         out += pool[:per_class]
     return out
 
@@ -54,8 +56,8 @@ def main(argv: list[str] | None = None) -> int:
     from services.asr.metrics import wer
     from services.asr.offline import transcribe_file
     from services.asr.transcriber import WhisperTranscriber
-    from services.gsd.embedded import from_settings
     from services.gsd.config import Settings
+    from services.gsd.embedded import from_settings
 
     sentences = draw(args.per_class)
     gsd = from_settings(Settings())
@@ -98,8 +100,10 @@ def main(argv: list[str] | None = None) -> int:
     print("| Whisper | n | path accuracy (heard) | path accuracy (written) | heard = written path | WER | RTF |")
     print("|---|---|---|---|---|---|---|")
     for model, r in results.items():
-        print(f"| {model} | {r['n']} | {r['path_accuracy']:.3f} | {r['path_accuracy_written']:.3f} | "
-              f"{r['path_agrees_with_written']:.3f} | {r['wer_mean']:.3f} | {r['rtf']:.3f} |")
+        print(
+            f"| {model} | {r['n']} | {r['path_accuracy']:.3f} | {r['path_accuracy_written']:.3f} | "
+            f"{r['path_agrees_with_written']:.3f} | {r['wer_mean']:.3f} | {r['rtf']:.3f} |"
+        )
     Path(args.out).write_text(json.dumps(results, indent=2))
     return 0
 

@@ -7,6 +7,7 @@ Targets (issue 5): >= 30 frames/s on one core on raise_arm_thumbs_up.mp4; mean
 limb-direction error within 10 deg of the best Pepper can reach and clearly better
 than reference-2d; trajectory ready <= 50 ms after the label.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,7 +25,6 @@ import numpy as np
 from common.paths import shared_data
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 VIDEO = shared_data("video")
 
 
@@ -55,10 +55,14 @@ def throughput(frames: list[np.ndarray], fps: float, max_width: int, method: str
             pose_s += t1 - t0
             map_s += t2 - t1
     n = len(frames)
-    return {"max_width": max_width or frames[0].shape[1], "frames": n,
-            "frames_with_person": sum(st.person for st in steps),
-            "fps": round(n / (pose_s + map_s), 1), "pose_ms": round(1000 * pose_s / n, 2),
-            "mapping_ms": round(1000 * map_s / n, 3)}, steps
+    return {
+        "max_width": max_width or frames[0].shape[1],
+        "frames": n,
+        "frames_with_person": sum(st.person for st in steps),
+        "fps": round(n / (pose_s + map_s), 1),
+        "pose_ms": round(1000 * pose_s / n, 2),
+        "mapping_ms": round(1000 * map_s / n, 3),
+    }, steps
 
 
 def fidelity_cmp(frames: list[np.ndarray], fps: float) -> dict:
@@ -98,8 +102,18 @@ def latency(frames: list[np.ndarray], fps: float, runs: int) -> dict:
         for k in range(runs):
             a = float(rng.uniform(0, dur - 2.0))
             b = float(min(dur, a + rng.uniform(1.0, 4.0)))
-            labels.append(Label(robot="pepper1", utterance_id=f"u{k}", label=SpeechAct.INSTRUCTION, confidence=1.0,
-                                backend="bench", latency_ms=0.0, t0=base + a, t1=base + b))
+            labels.append(
+                Label(
+                    robot="pepper1",
+                    utterance_id=f"u{k}",
+                    label=SpeechAct.INSTRUCTION,
+                    confidence=1.0,
+                    backend="bench",
+                    latency_ms=0.0,
+                    t0=base + a,
+                    t1=base + b,
+                )
+            )
         core_ms = []
         for lab in labels:
             t0 = time.perf_counter()
@@ -130,15 +144,23 @@ def latency(frames: list[np.ndarray], fps: float, runs: int) -> dict:
                 sent = time.perf_counter()
                 b.publish(keys.LABEL, lab)
                 with cv:
-                    cv.wait_for(lambda: lab.utterance_id in got, 5.0)
+                    cv.wait_for(lambda lab=lab: lab.utterance_id in got, 5.0)
                 if lab.utterance_id in got:
                     bus_ms.append(1000 * (got[lab.utterance_id] - sent))
             stop.set()
             th.join(3)
 
     def stats(v: list[float]) -> dict:
-        return {"n": len(v), "median_ms": round(statistics.median(v), 2),
-                "p90_ms": round(float(np.percentile(v, 90)), 2), "max_ms": round(max(v), 2)} if v else {"n": 0}
+        return (
+            {
+                "n": len(v),
+                "median_ms": round(statistics.median(v), 2),
+                "p90_ms": round(float(np.percentile(v, 90)), 2),
+                "max_ms": round(max(v), 2),
+            }
+            if v
+            else {"n": 0}
+        )
 
     return {"core": stats(core_ms), "bus": stats(bus_ms)}
 
@@ -156,8 +178,11 @@ def main() -> int:
     frames, fps = load_frames(VIDEO / "raise_arm_thumbs_up.mp4")
     res["throughput_raise_arm"] = [throughput(frames, fps, w)[0] for w in (0, 640, 320)]
     for r in res["throughput_raise_arm"]:
-        print(f"raise-arm, input width {r['max_width']}: {r['fps']} frames/s "
-              f"(pose {r['pose_ms']} ms + mapping {r['mapping_ms']} ms per frame)", flush=True)
+        print(
+            f"raise-arm, input width {r['max_width']}: {r['fps']} frames/s "
+            f"(pose {r['pose_ms']} ms + mapping {r['mapping_ms']} ms per frame)",
+            flush=True,
+        )
     res["fidelity_raise_arm"] = fidelity_cmp(frames, fps)
     dframes, dfps = load_frames(VIDEO / "dancing_man.mp4")
     res["throughput_dancing_man"] = throughput(dframes, dfps, 640)[0]
@@ -165,14 +190,19 @@ def main() -> int:
     for clip in ("raise_arm", "dancing_man"):
         f = res[f"fidelity_{clip}"]
         w, r = f["world-3d"], f["reference-2d"]
-        print(f"{clip}: limb error world-3d mean {w['mean']} p90 {w['p90']} deg | reference-2d mean {r['mean']} "
-              f"p90 {r['p90']} deg | best reachable mean {w['best_reachable']['mean']} deg ({w['samples']} limb samples)",
-              flush=True)
+        print(
+            f"{clip}: limb error world-3d mean {w['mean']} p90 {w['p90']} deg | reference-2d mean {r['mean']} "
+            f"p90 {r['p90']} deg | best reachable mean {w['best_reachable']['mean']} deg ({w['samples']} limb samples)",
+            flush=True,
+        )
     res["latency"] = latency(frames, fps, args.latency_runs)
     lat = res["latency"]
-    print(f"label -> trajectory: core median {lat['core']['median_ms']} ms (max {lat['core']['max_ms']}), "
-          f"over the bus median {lat['bus'].get('median_ms')} ms (p90 {lat['bus'].get('p90_ms')}, "
-          f"max {lat['bus'].get('max_ms')})", flush=True)
+    print(
+        f"label -> trajectory: core median {lat['core']['median_ms']} ms (max {lat['core']['max_ms']}), "
+        f"over the bus median {lat['bus'].get('median_ms')} ms (p90 {lat['bus'].get('p90_ms')}, "
+        f"max {lat['bus'].get('max_ms')})",
+        flush=True,
+    )
     if args.out:
         Path(args.out).write_text(json.dumps(res, indent=2))
     return 0

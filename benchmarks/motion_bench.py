@@ -19,6 +19,7 @@ Targets (issue 7): p99 jitter <= 5 ms; watchdog to safe pose <= 0.5 s after inpu
 (``--heartbeat`` sets the deadman timeout measured; the move itself is velocity- and
 acceleration-limited, so reaching the pose takes that timeout plus ~0.3 s).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,7 +35,6 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
 from common.joints import REST_POSE, SAFE_POSE  # noqa: E402
 from common.messages import Label, MotionCommand, SpeechAct, Trajectory  # noqa: E402
@@ -50,9 +50,20 @@ def gesture(uid: str, duration: float, amp: float = 0.6) -> tuple[Label, Traject
     t = np.linspace(0, duration, int(duration * 25) + 1)
     s = (1 - np.cos(2 * np.pi * t / duration)) / 2
     d = np.array([0.3, 0.1, -amp, amp / 2, 0.4, -amp / 2, -amp, -amp / 2, -0.4, amp / 2, 0.1, 0.1])
-    lab = Label(robot="pepper1", utterance_id=uid, label=SpeechAct.CONSENT, confidence=1, backend="bench",
-                latency_ms=0, t0=0, t1=1, utterance_stamp=time.time())
-    return lab, Trajectory(robot="pepper1", utterance_id=uid, source="mimic", times=t, angles=REST_POSE + np.outer(s, d))
+    lab = Label(
+        robot="pepper1",
+        utterance_id=uid,
+        label=SpeechAct.CONSENT,
+        confidence=1,
+        backend="bench",
+        latency_ms=0,
+        t0=0,
+        t1=1,
+        utterance_stamp=time.time(),
+    )
+    return lab, Trajectory(
+        robot="pepper1", utterance_id=uid, source="mimic", times=t, angles=REST_POSE + np.outer(s, d)
+    )
 
 
 class Rig:
@@ -125,9 +136,17 @@ def control_loop(seconds: float, rt_priority: int = 0) -> dict:
             if out.command is not None:
                 be.send(out.command)
             work.append((time.perf_counter() - t0) * 1000)
-    return {"rt_priority": rt_priority, "load_avg_after": os.getloadavg(), "ticks": int(len(j) + 1), "gestures": n, "jitter_ms_p50": float(np.percentile(j, 50)),
-            "jitter_ms_p99": float(np.percentile(j, 99)), "jitter_ms_max": float(np.max(j)),
-            "tick_work_ms_p50": float(np.percentile(work, 50)), "tick_work_ms_p99": float(np.percentile(work, 99))}
+    return {
+        "rt_priority": rt_priority,
+        "load_avg_after": os.getloadavg(),
+        "ticks": int(len(j) + 1),
+        "gestures": n,
+        "jitter_ms_p50": float(np.percentile(j, 50)),
+        "jitter_ms_p99": float(np.percentile(j, 99)),
+        "jitter_ms_max": float(np.max(j)),
+        "tick_work_ms_p50": float(np.percentile(work, 50)),
+        "tick_work_ms_p99": float(np.percentile(work, 99)),
+    }
 
 
 def deadman(heartbeat: float, repeats: int = 5) -> dict:
@@ -139,7 +158,7 @@ def deadman(heartbeat: float, repeats: int = 5) -> dict:
             n = len(rig.outcomes())
             rig.play(f"d{k}", 6.0)
             t_silent = time.monotonic()  # nothing more is sent from here on
-            (t_out, o), = rig.wait_outcomes(n + 1)[n:]
+            ((t_out, o),) = rig.wait_outcomes(n + 1)[n:]
             assert o.reason == "upstream silent", o.reason
             detect.append(t_out - t_silent)
             end = time.monotonic() + 10
@@ -153,10 +172,13 @@ def deadman(heartbeat: float, repeats: int = 5) -> dict:
             rig.stop.wait(0.5)
     finally:
         rig.close()
-    return {"heartbeat_timeout_s": heartbeat, "detect_and_start_safe_s_max": max(detect),
-            "safe_pose_reached_s_max": max(reach),
-            "detect_and_start_safe_s": [round(x, 4) for x in detect],
-            "safe_pose_reached_s": [round(x, 4) for x in reach]}
+    return {
+        "heartbeat_timeout_s": heartbeat,
+        "detect_and_start_safe_s_max": max(detect),
+        "safe_pose_reached_s_max": max(reach),
+        "detect_and_start_safe_s": [round(x, 4) for x in detect],
+        "safe_pose_reached_s": [round(x, 4) for x in reach],
+    }
 
 
 class HangingMotion:
@@ -188,7 +210,7 @@ def backend_silent(repeats: int = 5) -> dict:
     lat = []
     for k in range(repeats):
         fake = HangingMotion()
-        rig = Rig(NaoqiBackend("tcp://fake:9559", call_timeout_s=0.2, factory=lambda url: (fake, None)))
+        rig = Rig(NaoqiBackend("tcp://fake:9559", call_timeout_s=0.2, factory=lambda url, fake=fake: (fake, None)))
         try:
             rig.play(f"b{k}", 4.0)
             end = time.monotonic() + 5
@@ -196,7 +218,7 @@ def backend_silent(repeats: int = 5) -> dict:
                 rig.stop.wait(0.01)
             fake.hang.set()
             t_hang = time.monotonic()
-            (t_out, o), = rig.wait_outcomes(1)
+            ((t_out, o),) = rig.wait_outcomes(1)
             assert "backend fault" in o.reason
             lat.append(t_out - t_hang)
         finally:
@@ -240,8 +262,7 @@ def main() -> int:
     ap.add_argument("--heartbeat", type=float, default=0.3, help="deadman timeout to measure (s)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.CRITICAL)  # the faults below are provoked on purpose
-    res = {"machine": {"platform": platform.platform(), "cpus": os.cpu_count(),
-                       "load_avg": os.getloadavg()}}
+    res = {"machine": {"platform": platform.platform(), "cpus": os.cpu_count(), "load_avg": os.getloadavg()}}
     res["control_loop"] = control_loop(args.seconds)
     print("control loop:", json.dumps(res["control_loop"]))
     res["control_loop_rt"] = control_loop(args.seconds, rt_priority=10)
@@ -254,10 +275,12 @@ def main() -> int:
     print("estop:", json.dumps(res["estop"]))
     res["safety_100k"] = safety_cost()
     print("safety 100k:", json.dumps(res["safety_100k"]))
-    res["targets"] = {"jitter_p99_le_5ms": res["control_loop"]["jitter_ms_p99"] <= 5.0,
-                      "jitter_p99_le_5ms_rt": res["control_loop_rt"]["jitter_ms_p99"] <= 5.0,
-                      "deadman_starts_safe_le_0_5s": res["deadman"]["detect_and_start_safe_s_max"] <= 0.5,
-                      "deadman_reaches_safe_le_0_5s": res["deadman"]["safe_pose_reached_s_max"] <= 0.5}
+    res["targets"] = {
+        "jitter_p99_le_5ms": res["control_loop"]["jitter_ms_p99"] <= 5.0,
+        "jitter_p99_le_5ms_rt": res["control_loop_rt"]["jitter_ms_p99"] <= 5.0,
+        "deadman_starts_safe_le_0_5s": res["deadman"]["detect_and_start_safe_s_max"] <= 0.5,
+        "deadman_reaches_safe_le_0_5s": res["deadman"]["safe_pose_reached_s_max"] <= 0.5,
+    }
     Path(args.out).write_text(json.dumps(res, indent=2))
     print("targets:", res["targets"], "->", args.out)
     return 0

@@ -14,6 +14,7 @@ the sentence was said. ``--max-lateness`` sets the arbiter's max_lateness_s
 (MEDGEST_MOTION__MAX_LATENESS_S; 0 = off, the old behaviour: every one plays, late);
 default: the deployed setting. Prints one JSON object.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,15 +24,20 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))
 
 from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
 
 #: our own sentences (not from the shared transcripts)
-SENTENCES = ("Please lift your left hand up to your shoulder.", "The swelling should go down in a few days.",
-             "Could you tell me when the pain started?", "Now slowly bend your knee towards your chest.",
-             "We will call you when the scan is ready.", "Try to relax your shoulders for me.",
-             "Your blood pressure looks fine today.", "Keep your arm still while I check it.")
+SENTENCES = (
+    "Please lift your left hand up to your shoulder.",
+    "The swelling should go down in a few days.",
+    "Could you tell me when the pain started?",
+    "Now slowly bend your knee towards your chest.",
+    "We will call you when the scan is ready.",
+    "Try to relax your shoulders for me.",
+    "Your blood pressure looks fine today.",
+    "Keep your arm still while I check it.",
+)
 
 
 def measure(cut_s: float, every: float) -> dict:
@@ -63,18 +69,31 @@ def measure(cut_s: float, every: float) -> dict:
     rows = []
     for uid in said:
         o = outs.get(uid, {})
-        rows.append({"id": uid, "said_s_before_return": round(t_back - said_t[uid], 2), "label": labels.get(uid),
-                     "status": o.get("status", "no outcome"), "reason": o.get("reason", ""),
-                     "source": o.get("source"),
-                     "started_s_after_said": round(starts[uid] - said_t[uid], 2) if uid in starts else None})
+        rows.append(
+            {
+                "id": uid,
+                "said_s_before_return": round(t_back - said_t[uid], 2),
+                "label": labels.get(uid),
+                "status": o.get("status", "no outcome"),
+                "reason": o.get("reason", ""),
+                "source": o.get("source"),
+                "started_s_after_said": round(starts[uid] - said_t[uid], 2) if uid in starts else None,
+            }
+        )
     played = [r["started_s_after_said"] for r in rows if r["status"] == "executed" and r["started_s_after_said"]]
-    return {"max_lateness_s": Settings().max_lateness_s if "MEDGEST_MOTION__MAX_LATENESS_S" not in os.environ
-            else float(os.environ["MEDGEST_MOTION__MAX_LATENESS_S"]),
-            "cut_s": round(t_back - t_cut, 2), "said": len(said), "every_utterance_ended": bool(ended),
-            "executed": sum(r["status"] == "executed" for r in rows),
-            "dropped_stale": sum(r["reason"].startswith("stale") for r in rows),
-            "dropped_other": sum(r["status"] == "dropped" and not r["reason"].startswith("stale") for r in rows),
-            "played_lateness_s_max": max(played) if played else None, "sentences": rows}
+    return {
+        "max_lateness_s": Settings().max_lateness_s
+        if "MEDGEST_MOTION__MAX_LATENESS_S" not in os.environ
+        else float(os.environ["MEDGEST_MOTION__MAX_LATENESS_S"]),
+        "cut_s": round(t_back - t_cut, 2),
+        "said": len(said),
+        "every_utterance_ended": bool(ended),
+        "executed": sum(r["status"] == "executed" for r in rows),
+        "dropped_stale": sum(r["reason"].startswith("stale") for r in rows),
+        "dropped_other": sum(r["status"] == "dropped" and not r["reason"].startswith("stale") for r in rows),
+        "played_lateness_s_max": max(played) if played else None,
+        "sentences": rows,
+    }
 
 
 def main() -> int:
@@ -92,8 +111,11 @@ def main() -> int:
         return 2
     if args.max_lateness is not None:
         os.environ["MEDGEST_MOTION__MAX_LATENESS_S"] = f"{args.max_lateness:g}"  # the rig's services inherit it
-    res = {"load_avg": [round(x, 2) for x in os.getloadavg()], **measure(args.cut_s, args.every),
-           "load_avg_after": [round(x, 2) for x in os.getloadavg()]}
+    res = {
+        "load_avg": [round(x, 2) for x in os.getloadavg()],
+        **measure(args.cut_s, args.every),
+        "load_avg_after": [round(x, 2) for x in os.getloadavg()],
+    }
     return emit(res, args.out)
 
 

@@ -7,6 +7,7 @@ Across a LAN add the session lease (lease_ms in deploy/hosts, 800 ms) to both.
 
     python benchmarks/motion_upstream.py [--runs 5] [--out motion_upstream.json]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,13 +35,18 @@ def _port() -> int:
 
 def once(i: int) -> dict:
     ep = f"tcp/127.0.0.1:{_port()}"
-    settings = Settings(auto_activate=True, state_hz=50, watch_services=["gsd"], backend="record",
-                        record_path="/dev/null")
-    safe = np.clip(SAFE_POSE, settings.engine_config("pepper1").safety.lower,
-                   settings.engine_config("pepper1").safety.upper)
+    settings = Settings(
+        auto_activate=True, state_hz=50, watch_services=["gsd"], backend="record", record_path="/dev/null"
+    )
+    safe = np.clip(
+        SAFE_POSE, settings.engine_config("pepper1").safety.lower, settings.engine_config("pepper1").safety.upper
+    )
     stop = threading.Event()
-    with Bus(TransportConfig(listen=[ep]), "motion") as a, Bus(TransportConfig(connect=[ep]), "bench") as b, \
-            Bus(TransportConfig(connect=[ep]), "gsd") as gsd:
+    with (
+        Bus(TransportConfig(listen=[ep]), "motion") as a,
+        Bus(TransportConfig(connect=[ep]), "bench") as b,
+        Bus(TransportConfig(connect=[ep]), "gsd") as gsd,
+    ):
         events: dict[str, float] = {}
         executing = threading.Event()
 
@@ -62,12 +68,28 @@ def once(i: int) -> dict:
         t = np.linspace(0, 6, 61)
         angles = np.tile(SAFE_POSE, (61, 1))
         angles[:, 2] = angles[:, 6] = 0.2  # both arms forward: far from the safe pose
-        angles = np.clip(angles, settings.engine_config("pepper1").safety.lower + 0.05,
-                         settings.engine_config("pepper1").safety.upper - 0.05)
-        b.publish(keys.SGEN_TRAJECTORY, Trajectory(robot="pepper1", utterance_id=f"u{i}", source="sgen",
-                                                   times=t, angles=angles))
-        b.publish(keys.LABEL, Label(robot="pepper1", utterance_id=f"u{i}", label=SpeechAct.NEITHER,
-                                    confidence=1, backend="bench", latency_ms=0, t0=0, t1=6))
+        angles = np.clip(
+            angles,
+            settings.engine_config("pepper1").safety.lower + 0.05,
+            settings.engine_config("pepper1").safety.upper - 0.05,
+        )
+        b.publish(
+            keys.SGEN_TRAJECTORY,
+            Trajectory(robot="pepper1", utterance_id=f"u{i}", source="sgen", times=t, angles=angles),
+        )
+        b.publish(
+            keys.LABEL,
+            Label(
+                robot="pepper1",
+                utterance_id=f"u{i}",
+                label=SpeechAct.NEITHER,
+                confidence=1,
+                backend="bench",
+                latency_ms=0,
+                t0=0,
+                t1=6,
+            ),
+        )
         executing.wait(10)
         time.sleep(1.5)  # mid-gesture, arms up front
         events["lost"] = time.monotonic()
@@ -86,10 +108,12 @@ def main() -> None:
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     runs = [once(i) for i in range(args.runs)]
-    res = {"runs": runs,
-           "dropped_s_max": max(r.get("dropped", float("inf")) for r in runs),
-           "safe_reached_s_median": statistics.median(r.get("safe", float("inf")) for r in runs),
-           "safe_reached_s_max": max(r.get("safe", float("inf")) for r in runs)}
+    res = {
+        "runs": runs,
+        "dropped_s_max": max(r.get("dropped", float("inf")) for r in runs),
+        "safe_reached_s_median": statistics.median(r.get("safe", float("inf")) for r in runs),
+        "safe_reached_s_max": max(r.get("safe", float("inf")) for r in runs),
+    }
     print(json.dumps(res))
     if args.out:
         open(args.out, "w").write(json.dumps(res, indent=2))

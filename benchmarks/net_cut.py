@@ -19,6 +19,7 @@ once started, from typical poses: every 0.2 s of the recorded mimic and sgen ges
 of tests/recordings/ and a few fixed poses. This is what is left of the 1 s after the
 lease. Prints one JSON object (median / max of each number).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -32,7 +33,6 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))
 
 from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
 
@@ -56,15 +56,22 @@ def moves() -> dict:
         res = [r for r in (safe_move(tr, t) for t in np.arange(0.2, float(tr.times[-1]), 0.2)) if r]
         ts = [r["reached_s"] for r in res]
         out["gestures"][f"{tr.source} {tr.utterance_id}"] = {
-            "n": len(ts), "median_s": round(statistics.median(ts), 3), "max_s": round(max(ts), 3),
+            "n": len(ts),
+            "median_s": round(statistics.median(ts), 3),
+            "max_s": round(max(ts), 3),
             "max_distance_rad": round(max(r["distance_rad"] for r in res), 2),
-            "max_overshoot_rad": round(max(r["overshoot_rad"] for r in res), 3)}
+            "max_overshoot_rad": round(max(r["overshoot_rad"] for r in res), 3),
+        }
     raised = SAFE.copy()
     raised[INDEX["RShoulderPitch"]] = -1.5
     top = SAFE.copy()
     top[[INDEX["LShoulderPitch"], INDEX["RShoulderPitch"]]] = -2.0
-    for name, pose in (("rest", REST_POSE), ("arms held forward (the cut test's)", FORWARD),
-                       ("right arm raised", raised), ("both arms straight up", top)):
+    for name, pose in (
+        ("rest", REST_POSE),
+        ("arms held forward (the cut test's)", FORWARD),
+        ("right arm raised", raised),
+        ("both arms straight up", top),
+    ):
         r = safe_move(hold_pose(pose), 3.0)
         out["poses"][name] = {k: round(v, 3) for k, v in r.items()} if r else None
     logging.disable(logging.NOTSET)
@@ -85,10 +92,16 @@ def network(runs: int, cut_s: float) -> dict:
     for k in ("cut_s", "detect_s", "safe_move_start_s", "safe_reached_s", "services_back_s", "resumed_s"):
         v = [r[k] for r in results]
         summary[k] = {"median": round(statistics.median(v), 3), "max": round(max(v), 3)}
-    return {"runs": results, "summary": summary, "link": rig.link,
-            "met": {"safe_pose_within_1s": summary["safe_reached_s"]["max"] <= 1.0,
-                    "safe_move_started_within_1s": summary["safe_move_start_s"]["max"] <= 1.0,
-                    "recovered_within_2s": summary["resumed_s"]["max"] <= 2.0}}
+    return {
+        "runs": results,
+        "summary": summary,
+        "link": rig.link,
+        "met": {
+            "safe_pose_within_1s": summary["safe_reached_s"]["max"] <= 1.0,
+            "safe_move_started_within_1s": summary["safe_move_start_s"]["max"] <= 1.0,
+            "recovered_within_2s": summary["resumed_s"]["max"] <= 2.0,
+        },
+    }
 
 
 def main() -> int:
@@ -108,8 +121,13 @@ def main() -> int:
             return 2
         res["network"] = network(args.runs, args.cut_s)
         res["load_avg_after"] = [round(x, 2) for x in os.getloadavg()]
-    res["setup"] = {"cut_s": args.cut_s, "runs": args.runs, "motion_backend": "record", "state_hz": 50,
-                    "gsd_backend": os.environ.get("MEDGEST_GSD__BACKEND", "deploy/hosts/gpu.toml's")}
+    res["setup"] = {
+        "cut_s": args.cut_s,
+        "runs": args.runs,
+        "motion_backend": "record",
+        "state_hz": 50,
+        "gsd_backend": os.environ.get("MEDGEST_GSD__BACKEND", "deploy/hosts/gpu.toml's"),
+    }
     return emit(res, args.out)
 
 

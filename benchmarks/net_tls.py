@@ -10,6 +10,7 @@ sends it back; a hop is half a round trip. Rounds alternate TCP and TLS so both 
 the same machine load. Prints one JSON object: per transport p50/p90/p99 of the hop
 (microseconds) and the TLS - TCP difference of each; target: p99 difference <= 1 ms.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,7 +25,6 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))
 
 from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
 
@@ -42,8 +42,9 @@ def free_port() -> int:
 
 def transport(kind: str, port: int, certs: Path, name: str, listen: bool) -> TransportConfig:
     ep = [f"{kind}/127.0.0.1:{port}"]
-    tls = (TlsFiles(ca=certs / "ca.crt", cert=certs / f"{name}.crt", key=certs / f"{name}.key")
-           if kind == "tls" else None)
+    tls = (
+        TlsFiles(ca=certs / "ca.crt", cert=certs / f"{name}.crt", key=certs / f"{name}.key") if kind == "tls" else None
+    )
     return TransportConfig(mode="peer", listen=ep if listen else [], connect=[] if listen else ep, tls=tls)
 
 
@@ -61,8 +62,12 @@ def measure(kind: str, certs: Path, n: int, size: int, warmup: int = 200) -> np.
     import zenoh
 
     port = free_port()
-    proc = subprocess.Popen([sys.executable, __file__, "--echo", kind, str(port), str(certs)],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, __file__, "--echo", kind, str(port), str(certs)],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         assert proc.stdout.readline().strip() == "ready"
         with zenoh.open(zenoh_config(transport(kind, port, certs, "bench", listen=False))) as s:
@@ -109,8 +114,11 @@ def main() -> int:
     args = p.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         certs = Path(tmp)
-        subprocess.run([str(REPO / "deploy" / "make-certs.sh"), "-o", tmp, "echo:127.0.0.1", "bench:127.0.0.1"],
-                       check=True, capture_output=True)
+        subprocess.run(
+            [str(REPO / "deploy" / "make-certs.sh"), "-o", tmp, "echo:127.0.0.1", "bench:127.0.0.1"],
+            check=True,
+            capture_output=True,
+        )
         samples: dict[str, list[np.ndarray]] = {"tcp": [], "tls": []}
         for _ in range(args.rounds):
             for kind in ("tcp", "tls"):
@@ -119,8 +127,14 @@ def main() -> int:
     res["tls_minus_tcp"] = {q: round(res["tls"][q] - res["tcp"][q], 1) for q in ("p50_us", "p90_us", "p99_us")}
     res["target"] = "tls_minus_tcp.p99_us <= 1000"
     res["met"] = res["tls_minus_tcp"]["p99_us"] <= 1000
-    res["setup"] = {"size": args.size, "rounds": args.rounds, "n_per_round": args.n, "hop": "half round trip",
-                    "mtls": True, "where": "two processes, zenoh peers on 127.0.0.1"}
+    res["setup"] = {
+        "size": args.size,
+        "rounds": args.rounds,
+        "n_per_round": args.n,
+        "hop": "half round trip",
+        "mtls": True,
+        "where": "two processes, zenoh peers on 127.0.0.1",
+    }
     return emit(res, args.out)
 
 

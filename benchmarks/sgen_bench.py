@@ -6,6 +6,7 @@ random-timing baseline, limit / velocity fractions; retarget time per shared BVH
 Speech is made here with espeak-ng from the sentences below (written for this
 benchmark, not from the shared transcripts), resampled to 16 kHz like ASR's output.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -21,15 +22,13 @@ from pathlib import Path
 import numpy as np
 import soundfile as sf
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from common.joints import VMAX, within_limits  # noqa: E402
+from common.joints import VMAX, within_limits
 from common.paths import shared_data
-from services.sgen.bvh import read_bvh  # noqa: E402
-from services.sgen.embedded import generate  # noqa: E402
-from services.sgen.metrics import report  # noqa: E402
-from services.sgen.prosody import analyse  # noqa: E402
-from services.sgen.retarget import RetargetOptions, retarget_motion  # noqa: E402
+from services.sgen.bvh import read_bvh
+from services.sgen.embedded import generate
+from services.sgen.metrics import report
+from services.sgen.prosody import analyse
+from services.sgen.retarget import RetargetOptions, retarget_motion
 
 SENTENCES = [
     "The garden behind the old library fills with tulips every spring.",
@@ -75,12 +74,21 @@ def main() -> int:
                 ms.append(1000 * (time.perf_counter() - t))
             rep = report(g.times, g.angles, analyse(x, sr).onsets)
             ba = rep["beat_alignment"]
-            rows.append({"sentence": i, "duration_s": round(len(x) / sr, 3), "ms": round(float(np.median(ms)), 2),
-                         "strokes": g.info["strokes"], "gestures": g.info["gestures"],
-                         "beat_alignment": ba["score"], "random_baseline": ba["random_baseline"],
-                         "frac_frames_at_limit": rep["frac_frames_at_limit"],
-                         "peak_velocity_ratio": rep["peak_velocity_ratio"], "mean_abs_jerk": rep["mean_abs_jerk"],
-                         "within_limits": within_limits(g.angles)})
+            rows.append(
+                {
+                    "sentence": i,
+                    "duration_s": round(len(x) / sr, 3),
+                    "ms": round(float(np.median(ms)), 2),
+                    "strokes": g.info["strokes"],
+                    "gestures": g.info["gestures"],
+                    "beat_alignment": ba["score"],
+                    "random_baseline": ba["random_baseline"],
+                    "frac_frames_at_limit": rep["frac_frames_at_limit"],
+                    "peak_velocity_ratio": rep["peak_velocity_ratio"],
+                    "mean_abs_jerk": rep["mean_abs_jerk"],
+                    "within_limits": within_limits(g.angles),
+                }
+            )
     retarget = []
     for f in sorted(glob.glob(str(BVH_DIR / "*.bvh"))):
         t = time.perf_counter()
@@ -88,11 +96,18 @@ def main() -> int:
         r = retarget_motion(m, RetargetOptions(rate_hz=25))
         ms = 1000 * (time.perf_counter() - t)
         v = np.abs(np.diff(r.angles, axis=0)) / np.diff(r.times)[:, None]
-        retarget.append({"file": Path(f).name, "skeleton": r.info["skeleton"], "frames": m.n_frames,
-                         "ms": round(ms, 1), "ms_per_frame": round(ms / m.n_frames, 3),
-                         "velocity_limited_frames": r.info["velocity_limited_frames"],
-                         "peak_velocity_ratio": round(float((v / VMAX).max()), 3),
-                         "within_limits": within_limits(r.angles)})
+        retarget.append(
+            {
+                "file": Path(f).name,
+                "skeleton": r.info["skeleton"],
+                "frames": m.n_frames,
+                "ms": round(ms, 1),
+                "ms_per_frame": round(ms / m.n_frames, 3),
+                "velocity_limited_frames": r.info["velocity_limited_frames"],
+                "peak_velocity_ratio": round(float((v / VMAX).max()), 3),
+                "within_limits": within_limits(r.angles),
+            }
+        )
     ba = np.array([r["beat_alignment"] for r in rows], float)
     base = np.array([r["random_baseline"] for r in rows], float)
     summary = {

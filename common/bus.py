@@ -13,6 +13,7 @@ publisher/subscriber: history for restarted subscribers, miss detection and
 recovery after a link cut; gaps that cannot be filled are counted as
 ``missed.<stream>``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,8 +23,9 @@ import os
 import threading
 import uuid
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable, Literal, TypeVar
+from typing import Any, Literal, TypeVar
 
 import zenoh
 import zenoh.ext as zext
@@ -46,20 +48,27 @@ class TransportConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     mode: Literal["peer", "client", "router"] = Field(
-        "peer", description="zenoh mode: peer (one machine), client (LAN host), router")
+        "peer", description="zenoh mode: peer (one machine), client (LAN host), router"
+    )
     connect: list[str] = Field(default_factory=list, description="endpoints to connect to, e.g. tcp/10.0.0.2:7447")
     listen: list[str] = Field(default_factory=list, description="endpoints to listen on")
     config: Path | None = Field(None, description="a zenoh JSON5 config file; flags override it")
     multicast_scouting: bool = Field(False, description="find peers by multicast (off: explicit endpoints)")
     robot: str = Field("pepper1", description="robot id: the <robot> in medgest/<robot>/...")
-    tls: TlsFiles | None = Field(None, description="mutual TLS with the site CA: a tls table with ca, cert, key; "
-                                 "then links are tls/ (tcp/ only on loopback)")
-    acl: dict[str, AclHost] | None = Field(None, description="router only: certificate name -> {role, robots}; "
-                                           "everything else is denied (common.secure)")
-    lease_ms: int | None = Field(None, ge=500, le=600_000,
-                                 description="session lease: a silent link is declared dead after it (zenoh: 10000)")
-    reconnect_max_ms: int = Field(1000, ge=50, le=60_000,
-                                  description="longest wait between two attempts to (re)connect an endpoint")
+    tls: TlsFiles | None = Field(
+        None,
+        description="mutual TLS with the site CA: a tls table with ca, cert, key; "
+        "then links are tls/ (tcp/ only on loopback)",
+    )
+    acl: dict[str, AclHost] | None = Field(
+        None, description="router only: certificate name -> {role, robots}; everything else is denied (common.secure)"
+    )
+    lease_ms: int | None = Field(
+        None, ge=500, le=600_000, description="session lease: a silent link is declared dead after it (zenoh: 10000)"
+    )
+    reconnect_max_ms: int = Field(
+        1000, ge=50, le=60_000, description="longest wait between two attempts to (re)connect an endpoint"
+    )
 
     @field_validator("connect", "listen")
     @classmethod
@@ -75,12 +84,14 @@ class TransportConfig(BaseModel):
         return keys.check_robot(v, allow_any=True)
 
     @model_validator(mode="after")
-    def _tls_everywhere(self) -> "TransportConfig":
+    def _tls_everywhere(self) -> TransportConfig:
         if self.tls is not None:
             plain = [e for e in (*self.connect, *self.listen) if not e.startswith("tls/") and not is_loopback(e)]
             if plain:
-                raise ValueError("with tls set every endpoint must be tls/HOST:PORT (or tcp/ on loopback, "
-                                 f"for this host's own processes), got {plain[0]!r}")
+                raise ValueError(
+                    "with tls set every endpoint must be tls/HOST:PORT (or tcp/ on loopback, "
+                    f"for this host's own processes), got {plain[0]!r}"
+                )
         if self.acl and self.tls is None:
             raise ValueError("acl needs tls: the router knows hosts by their certificate names")
         return self
@@ -96,16 +107,21 @@ def is_loopback(endpoint: str) -> bool:
 def add_transport_args(parser: argparse.ArgumentParser) -> None:
     """The transport flags every service and tool accepts (style.md #5)."""
     g = parser.add_argument_group("transport")
-    g.add_argument("--mode", choices=["peer", "client", "router"], default=None,
-                   help="zenoh mode (default peer)")
-    g.add_argument("--connect", action="append", default=None, metavar="ENDPOINT",
-                   help="endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7447")
-    g.add_argument("--listen", action="append", default=None, metavar="ENDPOINT",
-                   help="endpoint to listen on (repeatable)")
-    g.add_argument("--zenoh-config", dest="zenoh_config", default=None, metavar="FILE",
-                   help="zenoh JSON5 config file")
-    g.add_argument("--multicast-scouting", action="store_true", default=None,
-                   help="discover peers by multicast (off by default)")
+    g.add_argument("--mode", choices=["peer", "client", "router"], default=None, help="zenoh mode (default peer)")
+    g.add_argument(
+        "--connect",
+        action="append",
+        default=None,
+        metavar="ENDPOINT",
+        help="endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7447",
+    )
+    g.add_argument(
+        "--listen", action="append", default=None, metavar="ENDPOINT", help="endpoint to listen on (repeatable)"
+    )
+    g.add_argument("--zenoh-config", dest="zenoh_config", default=None, metavar="FILE", help="zenoh JSON5 config file")
+    g.add_argument(
+        "--multicast-scouting", action="store_true", default=None, help="discover peers by multicast (off by default)"
+    )
     g.add_argument("--robot", default=None, help="robot id (default pepper1)")
     g.add_argument("--tls-ca", dest="tls_ca", default=None, metavar="PEM", help="site CA certificate (mutual TLS)")
     g.add_argument("--tls-cert", dest="tls_cert", default=None, metavar="PEM", help="this host's certificate")
@@ -148,9 +164,14 @@ def transport_from_args(args: argparse.Namespace, base: dict[str, Any] | None = 
         tls = dict(data.get("tls") or {})
         tls.update({k: v for k, v in tls_flags.items() if v})
         data["tls"] = tls
-    for flag, field in (("mode", "mode"), ("connect", "connect"), ("listen", "listen"),
-                        ("zenoh_config", "config"), ("multicast_scouting", "multicast_scouting"),
-                        ("robot", "robot")):
+    for flag, field in (
+        ("mode", "mode"),
+        ("connect", "connect"),
+        ("listen", "listen"),
+        ("zenoh_config", "config"),
+        ("multicast_scouting", "multicast_scouting"),
+        ("robot", "robot"),
+    ):
         value = getattr(args, flag, None)
         if value is not None:
             data[field] = value
@@ -194,9 +215,16 @@ def zenoh_config(t: TransportConfig, hub: bool = True) -> zenoh.Config:
     if t.lease_ms is not None:
         conf.insert_json5("transport/link/tx/lease", json.dumps(t.lease_ms))
     if t.connect:
-        conf.insert_json5("connect/retry", json.dumps({
-            "period_init_ms": min(100, t.reconnect_max_ms), "period_max_ms": t.reconnect_max_ms,
-            "period_increase_factor": 2}))
+        conf.insert_json5(
+            "connect/retry",
+            json.dumps(
+                {
+                    "period_init_ms": min(100, t.reconnect_max_ms),
+                    "period_max_ms": t.reconnect_max_ms,
+                    "period_increase_factor": 2,
+                }
+            ),
+        )
     return conf
 
 
@@ -232,7 +260,7 @@ class Bus:
         self._token: Any = None
 
     # -- lifecycle -----------------------------------------------------------
-    def __enter__(self) -> "Bus":
+    def __enter__(self) -> Bus:
         if self._session is None:
             self._session = open_session(self.transport)
         return self
@@ -244,19 +272,19 @@ class Bus:
         for h in self._handles:
             try:
                 h.undeclare()
-            except Exception:  # noqa: BLE001 - already gone
+            except Exception:
                 pass
         self._handles.clear()
         for p in self._publishers.values():
             try:
                 p.undeclare()
-            except Exception:  # noqa: BLE001
+            except Exception:
                 pass
         self._publishers.clear()
         if self._token is not None:
             try:
                 self._token.undeclare()
-            except Exception:  # noqa: BLE001
+            except Exception:
                 pass
             self._token = None
         if self._session is not None and self._own_session:
@@ -273,8 +301,7 @@ class Bus:
     def announce(self, robot: str | None = None) -> None:
         """Declare this service's liveliness token (medgest/<robot>/alive/<svc>/<id>)."""
         robot = robot or (self.robot if self.robot != keys.ANY_ROBOT else "all")
-        self._token = self.session.liveliness().declare_token(
-            keys.alive_key(robot, self.service, self.instance))
+        self._token = self.session.liveliness().declare_token(keys.alive_key(robot, self.service, self.instance))
 
     # -- publish / subscribe -------------------------------------------------
     def publish(self, stream: str, msg: Message, robot: str | None = None) -> None:
@@ -293,15 +320,21 @@ class Bus:
             q = qos_for(stream)
             if q.recoverable:
                 pub = zext.declare_advanced_publisher(
-                    self.session, key, congestion_control=q.congestion, priority=q.priority,
-                    express=q.express, cache=zext.CacheConfig(max_samples=q.history),
+                    self.session,
+                    key,
+                    congestion_control=q.congestion,
+                    priority=q.priority,
+                    express=q.express,
+                    cache=zext.CacheConfig(max_samples=q.history),
                     # periodic, not sporadic: a sporadic heartbeat goes out once after a sample, so
                     # a lease lapse that swallows both leaves the subscriber unaware it missed one
                     sample_miss_detection=zext.MissDetectionConfig(heartbeat=q.heartbeat_s),
-                    publisher_detection=True)
+                    publisher_detection=True,
+                )
             else:
                 pub = self.session.declare_publisher(
-                    key, congestion_control=q.congestion, priority=q.priority, express=q.express)
+                    key, congestion_control=q.congestion, priority=q.priority, express=q.express
+                )
             self._publishers[key] = pub
         return pub
 
@@ -313,8 +346,7 @@ class Bus:
             self.last_reject = f"{stream}: {reason}"
         log.warning("rejected message on %s: %s", stream, reason)
 
-    def subscribe(self, stream: str, model: type[M], handler: Callable[[M], None],
-                  robot: str | None = None) -> None:
+    def subscribe(self, stream: str, model: type[M], handler: Callable[[M], None], robot: str | None = None) -> None:
         """Call ``handler(msg)`` for each valid message; reject the rest."""
         key = keys.key(robot or self.robot, stream)
 
@@ -332,7 +364,7 @@ class Bus:
                 self.counters[f"received.{stream}"] += 1
             try:
                 handler(msg)
-            except Exception:  # noqa: BLE001 - a handler bug must not kill the session
+            except Exception:
                 with self._lock:
                     self.counters["handler_errors"] += 1
                 log.exception("handler for %s failed", stream)
@@ -345,9 +377,12 @@ class Bus:
             self._handles.append(self.session.declare_subscriber(key, on_sample))
             return
         sub = zext.declare_advanced_subscriber(
-            self.session, key, on_sample,
+            self.session,
+            key,
+            on_sample,
             history=zext.HistoryConfig(detect_late_publishers=True, max_samples=q.history, max_age=q.max_age_s),
-            recovery=zext.RecoveryConfig(periodic_queries=None, heartbeat=True))
+            recovery=zext.RecoveryConfig(periodic_queries=None, heartbeat=True),
+        )
         self._handles.append(sub)
         self._handles.insert(0, sub.sample_miss_listener(lambda miss: self._missed(stream, miss.nb)))
 

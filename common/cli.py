@@ -6,6 +6,7 @@ common/ at the top, so ``medgest --help`` stays fast and heavy models load only
 when a command runs. Every handler returns an exit code; expected errors print one
 line and return non-zero (2 for bad input), never a traceback.
 """
+
 from __future__ import annotations
 
 import argparse

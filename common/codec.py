@@ -4,6 +4,7 @@ typed binary (ext type 1: dtype, shape, raw little-endian bytes), never as lists
 ``decode`` raises ``DecodeError`` with a reason a log line can carry; it never
 lets a msgpack or pydantic exception escape.
 """
+
 from __future__ import annotations
 
 from typing import Any, TypeVar
@@ -36,7 +37,7 @@ def _pack_default(obj: Any) -> Any:
         return msgpack.ExtType(_EXT_NDARRAY, header + a.tobytes())
     if isinstance(obj, (np.floating, np.integer, np.bool_)):
         return obj.item()
-    if hasattr(obj, "value") and isinstance(getattr(obj, "value"), str):  # Enum
+    if hasattr(obj, "value") and isinstance(obj.value, str):  # Enum
         return obj.value
     raise TypeError(f"cannot encode {type(obj).__name__}")
 
@@ -48,11 +49,13 @@ def _ext_hook(code: int, data: bytes) -> Any:
     unpacker.feed(data)
     try:
         dt, shape = unpacker.unpack()
-    except Exception as exc:  # noqa: BLE001 - any malformed header
+    except Exception as exc:
         raise DecodeError(f"bad array header: {exc}") from None
     offset = unpacker.tell()
-    if dt not in _ALLOWED_DTYPES or not isinstance(shape, list) or not all(
-        isinstance(s, int) and s >= 0 for s in shape
+    if (
+        dt not in _ALLOWED_DTYPES
+        or not isinstance(shape, list)
+        or not all(isinstance(s, int) and s >= 0 for s in shape)
     ):
         raise DecodeError(f"bad array header dtype={dt!r} shape={shape!r}")
     dtype = np.dtype(dt)
@@ -88,7 +91,7 @@ def decode(payload: bytes, expected: type[M] | None = None) -> M:
         body = msgpack.unpackb(payload, ext_hook=_ext_hook, raw=False, strict_map_key=True)
     except DecodeError:
         raise
-    except Exception as exc:  # noqa: BLE001 - msgpack raises many types
+    except Exception as exc:
         raise DecodeError(f"undecodable msgpack: {type(exc).__name__}: {exc}") from None
     if not isinstance(body, dict):
         raise DecodeError(f"expected a map, got {type(body).__name__}")

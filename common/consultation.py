@@ -4,6 +4,7 @@ the project), spoken with espeak-ng into one 16 kHz mono track with pauses.
 
 Speaking evaluation sentences is not training: nothing here feeds a model.
 """
+
 from __future__ import annotations
 
 import re
@@ -49,7 +50,8 @@ def load_lines(shared: Path, refs: Path = REFS) -> list[Line]:
             if not path.is_file():
                 raise ConsultationError(f"{path} is missing: the demo speaks sentences from the shared transcripts")
             by_file[fname] = dict(
-                ln.split("\t", 1) for ln in path.read_text(errors="replace").splitlines() if "\t" in ln)
+                ln.split("\t", 1) for ln in path.read_text(errors="replace").splitlines() if "\t" in ln
+            )
         text = by_file[fname].get(sid)
         if text is None:
             raise ConsultationError(f"sentence {sid} not found in {fname}")
@@ -78,8 +80,12 @@ def speak(text: str, voice: str = "en-us", wpm: int = 155) -> np.ndarray:
         raise ConsultationError("espeak-ng is not installed (apt-get install espeak-ng; deploy/demo.sh does it)")
     with tempfile.TemporaryDirectory() as d:
         wav = Path(d) / "s.wav"
-        subprocess.run([exe, "-v", voice, "-s", str(wpm), "-w", str(wav), text], check=True,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        subprocess.run(
+            [exe, "-v", voice, "-s", str(wpm), "-w", str(wav), text],
+            check=True,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+        )
         audio, rate = sf.read(wav, dtype="float32")
     if audio.ndim > 1:
         audio = audio.mean(axis=1)
@@ -89,8 +95,9 @@ def speak(text: str, voice: str = "en-us", wpm: int = 155) -> np.ndarray:
     return (np.clip(audio, -1, 1) * 32767).astype(np.int16)
 
 
-def build_track(lines: list[Line], out_wav: Path, lead_s: float = 0.8, gap_s: float = 1.4,
-                tail_s: float = 2.0) -> list[Line]:
+def build_track(
+    lines: list[Line], out_wav: Path, lead_s: float = 0.8, gap_s: float = 1.4, tail_s: float = 2.0
+) -> list[Line]:
     """Speak every line into one track; returns the lines with their [t0, t1] in it."""
     import soundfile as sf
 

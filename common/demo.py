@@ -7,6 +7,7 @@ every utterance ASR published has an outcome from the arbiter, stops everything
 cleanly and writes DIR/summary.json, DIR/recording.mcap, DIR/status.json,
 DIR/robot.mp4 (the simulated robot, filmed) and DIR/logs/.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,11 +31,16 @@ REPO = Path(__file__).resolve().parent.parent
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="run the whole pipeline on one machine on a sample consultation")
     p.add_argument("--out", default="demo-out", help="output folder (default ./demo-out)")
-    p.add_argument("--shared", default=str(shared_dir()),
-                   help="the shared data folder (default ../shared, or $MEDGEST_SHARED)")
+    p.add_argument(
+        "--shared", default=str(shared_dir()), help="the shared data folder (default ../shared, or $MEDGEST_SHARED)"
+    )
     p.add_argument("--video", default=None, help="camera clip (default shared raise_arm_thumbs_up.mp4)")
-    p.add_argument("--sentences", default=None, metavar="TSV",
-                   help="speak your own script (TSV text<TAB>expected) instead of the shared sentences")
+    p.add_argument(
+        "--sentences",
+        default=None,
+        metavar="TSV",
+        help="speak your own script (TSV text<TAB>expected) instead of the shared sentences",
+    )
     p.add_argument("--robot", default="pepper1", help="robot id")
     p.add_argument("--timeout", type=float, default=180.0, help="give up after this many seconds")
     p.add_argument("--no-render", action="store_true", help="skip filming the simulated robot")
@@ -57,8 +63,7 @@ class Procs:
     def start(self, name: str, argv: list[str]) -> subprocess.Popen:
         fh = open(self.logdir / f"{name}.log", "wb")
         env = dict(os.environ, PYTHONUNBUFFERED="1")
-        proc = subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=env,
-                                start_new_session=True)
+        proc = subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=env, start_new_session=True)
         fh.close()
         self.procs[name] = proc
         log.info("started %s (pid %d)", name, proc.pid)

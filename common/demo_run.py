@@ -1,4 +1,5 @@
 """The demo's run: processes up, consultation played, outcomes collected, summary."""
+
 from __future__ import annotations
 
 import json
@@ -18,8 +19,17 @@ from common.tools import alive_services
 
 log = logging.getLogger(__name__)
 #: streams the demo records (camera frames are left out: ~1 MB each)
-RECORDED = (keys.AUDIO, keys.UTTERANCE, keys.LABEL, keys.MIMIC_TRAJECTORY, keys.SGEN_TRAJECTORY,
-            keys.MOTION_OUTCOME, keys.MOTION_SENT, keys.MOTION_STATE, keys.MOTION_COMMAND)
+RECORDED = (
+    keys.AUDIO,
+    keys.UTTERANCE,
+    keys.LABEL,
+    keys.MIMIC_TRAJECTORY,
+    keys.SGEN_TRAJECTORY,
+    keys.MOTION_OUTCOME,
+    keys.MOTION_SENT,
+    keys.MOTION_STATE,
+    keys.MOTION_COMMAND,
+)
 QUIET_S = 4.0  #: after the audio ends, this long without news means ASR has said everything
 
 
@@ -77,8 +87,9 @@ class DemoRun:
         bus.subscribe(keys.MOTION_OUTCOME, Outcome, lambda m: self._keep(self.outcomes, m))
         bus.subscribe(keys.MOTION_SENT, Trajectory, self._on_sent)
         recorded = [keys.key(self.robot, s) for s in RECORDED]
-        self.procs.start("recorder", [py, "-m", "common", "record", "--out", str(self.out / "recording.mcap"),
-                                      *transport, *recorded])
+        self.procs.start(
+            "recorder", [py, "-m", "common", "record", "--out", str(self.out / "recording.mcap"), *transport, *recorded]
+        )
         extra = {"motion": ["--set", "auto_activate=true", "--set", "backend=pybullet"]}
         for name in SERVICES:
             self.procs.start(name, [py, "-m", f"services.{name}", *transport, *extra.get(name, [])])
@@ -93,10 +104,36 @@ class DemoRun:
         (self.out / "status.json").write_text(json.dumps({"robots": status}, indent=2, sort_keys=True))
         log.info("alive: %s", {r: sorted(s) for r, s in status.items()})
         start_at = time.time() + 1.5
-        self.procs.start("camera", [py, "-m", "common", "camera", str(self.video), "--loop",
-                                    "--start-at", f"{start_at:.3f}", "--width", "640", *transport])
-        self.procs.start("audio", [py, "-m", "common", "asr", "publish", str(self.out / "consultation.wav"),
-                                   "--start-at", f"{start_at:.3f}", *transport])
+        self.procs.start(
+            "camera",
+            [
+                py,
+                "-m",
+                "common",
+                "camera",
+                str(self.video),
+                "--loop",
+                "--start-at",
+                f"{start_at:.3f}",
+                "--width",
+                "640",
+                *transport,
+            ],
+        )
+        self.procs.start(
+            "audio",
+            [
+                py,
+                "-m",
+                "common",
+                "asr",
+                "publish",
+                str(self.out / "consultation.wav"),
+                "--start-at",
+                f"{start_at:.3f}",
+                *transport,
+            ],
+        )
         audio = self.procs.procs["audio"]
         remaining = timeout - (time.monotonic() - started)
         if not _wait(lambda: audio.poll() is not None, remaining, 0.2):
@@ -124,16 +161,18 @@ class DemoRun:
             rows = []
             for u in utts:
                 o, lab = self.outcomes.get(u.utterance_id), self.labels.get(u.utterance_id)
-                rows.append({
-                    "id": u.utterance_id,
-                    "text": u.text,
-                    "label": lab.label.value if lab else None,
-                    "label_backend": lab.backend if lab else None,
-                    "source": o.source if o else None,
-                    "status": o.status if o else "dropped",
-                    "reason": (o.reason if o else "no outcome from the arbiter before the demo ended"),
-                    "latency_ms": round(o.latency_ms, 1) if o and o.latency_ms is not None else None,
-                })
+                rows.append(
+                    {
+                        "id": u.utterance_id,
+                        "text": u.text,
+                        "label": lab.label.value if lab else None,
+                        "label_backend": lab.backend if lab else None,
+                        "source": o.source if o else None,
+                        "status": o.status if o else "dropped",
+                        "reason": (o.reason if o else "no outcome from the arbiter before the demo ended"),
+                        "latency_ms": round(o.latency_ms, 1) if o and o.latency_ms is not None else None,
+                    }
+                )
         labels: dict[str, int] = {}
         for r in rows:
             if r["label"]:
@@ -155,11 +194,13 @@ class DemoRun:
         if self.render and self.sent:
             try:
                 self._render(self.out / "robot.mp4")
-            except Exception as exc:  # noqa: BLE001 - the film is a by-product
+            except Exception as exc:
                 log.warning("could not film the simulated robot: %s", exc)
         ok = s["utterances"] > 0 and s["dropped"] == 0
-        print(f"demo: {s['utterances']} utterances, {s['executed']} executed, {s['dropped']} dropped; "
-              f"labels {s['labels']}; sources {s['sources']}; results in {self.out}")
+        print(
+            f"demo: {s['utterances']} utterances, {s['executed']} executed, {s['dropped']} dropped; "
+            f"labels {s['labels']}; sources {s['sources']}; results in {self.out}"
+        )
         return 0 if ok else 1
 
     def _render(self, path: Path) -> None:

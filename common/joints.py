@@ -3,6 +3,7 @@
 Messages, trajectory files and plots all use ``JOINT_NAMES`` order. Limits come
 from the ros-naoqi pepper_description URDF / NAOqi 2.5 joint pages.
 """
+
 from __future__ import annotations
 
 import math
@@ -28,16 +29,39 @@ INDEX = {name: i for i, name in enumerate(JOINT_NAMES)}
 
 #: Lower / upper position limits (rad) and maximum velocity (rad/s).
 LOWER = np.array(
-    [-2.08567, -0.706858, -2.08567, 0.00872665, -2.08567, -1.56207,
-     -2.08567, -1.56207, -2.08567, 0.00872665, -0.514872, -1.03847]
+    [
+        -2.08567,
+        -0.706858,
+        -2.08567,
+        0.00872665,
+        -2.08567,
+        -1.56207,
+        -2.08567,
+        -1.56207,
+        -2.08567,
+        0.00872665,
+        -0.514872,
+        -1.03847,
+    ]
 )
 UPPER = np.array(
-    [2.08567, 0.637045, 2.08567, 1.56207, 2.08567, -0.00872665,
-     2.08567, -0.00872665, 2.08567, 1.56207, 0.514872, 1.03847]
+    [
+        2.08567,
+        0.637045,
+        2.08567,
+        1.56207,
+        2.08567,
+        -0.00872665,
+        2.08567,
+        -0.00872665,
+        2.08567,
+        1.56207,
+        0.514872,
+        1.03847,
+    ]
 )
 VMAX = np.array(
-    [7.33998, 9.22756, 7.33998, 9.22756, 7.33998, 9.22756,
-     7.33998, 9.22756, 7.33998, 9.22756, 2.27032, 2.93276]
+    [7.33998, 9.22756, 7.33998, 9.22756, 7.33998, 9.22756, 7.33998, 9.22756, 7.33998, 9.22756, 2.27032, 2.93276]
 )
 for _a in (LOWER, UPPER, VMAX):
     _a.setflags(write=False)
@@ -45,14 +69,12 @@ for _a in (LOWER, UPPER, VMAX):
 #: The paper's safe pose: arms hanging (shoulder pitch pi/2), elbow yaws -+pi/2,
 #: everything else 0 -- clipped into the limits (the roll joints cannot reach 0).
 SAFE_POSE = np.clip(
-    np.array([0.0, 0.0, math.pi / 2, 0.0, -math.pi / 2, 0.0,
-              math.pi / 2, 0.0, math.pi / 2, 0.0, 0.0, 0.0]),
+    np.array([0.0, 0.0, math.pi / 2, 0.0, -math.pi / 2, 0.0, math.pi / 2, 0.0, math.pi / 2, 0.0, 0.0, 0.0]),
     LOWER,
     UPPER,
 )
 #: A calm rest between sentences: arms down and slightly out, elbows a little bent.
-REST_POSE = np.array([0.0, -0.1, 1.45, 0.12, -1.2, -0.35,
-                      1.45, -0.12, 1.2, 0.35, 0.0, 0.0])
+REST_POSE = np.array([0.0, -0.1, 1.45, 0.12, -1.2, -0.35, 1.45, -0.12, 1.2, 0.35, 0.0, 0.0])
 SAFE_POSE.setflags(write=False)
 REST_POSE.setflags(write=False)
 

@@ -3,6 +3,7 @@
 Streams are named by constants so a typo is an AttributeError, not a silent
 subscription to nothing. ``robot="*"`` gives a wildcard for multi-robot services.
 """
+
 from __future__ import annotations
 
 import re
@@ -24,8 +25,19 @@ MOTION_OUTCOME = "motion/outcome"
 SERVICE_STATE = "state"  #: medgest/<robot>/state/<service>
 ALIVE = "alive"  #: medgest/<robot>/alive/<service>/<instance>
 
-STREAMS = (AUDIO, CAMERA, UTTERANCE, LABEL, MIMIC_TRAJECTORY, SGEN_TRAJECTORY, SGEN_BVH,
-           MOTION_COMMAND, MOTION_STATE, MOTION_SENT, MOTION_OUTCOME)
+STREAMS = (
+    AUDIO,
+    CAMERA,
+    UTTERANCE,
+    LABEL,
+    MIMIC_TRAJECTORY,
+    SGEN_TRAJECTORY,
+    SGEN_BVH,
+    MOTION_COMMAND,
+    MOTION_STATE,
+    MOTION_SENT,
+    MOTION_OUTCOME,
+)
 SERVICES = ("asr", "gsd", "mimic", "sgen", "motion")
 
 _ROBOT_RE = re.compile(r"^[A-Za-z0-9_\-]{1,64}$")

@@ -1,4 +1,5 @@
 """Logging set-up, called once from a ``main()``; modules use ``logging.getLogger(__name__)``."""
+
 from __future__ import annotations
 
 import logging

@@ -7,6 +7,7 @@ capture host's clock, the same clock for audio and camera. Arrays are numpy and
 travel as typed binary (common.codec). Validation rejects NaN/inf, wrong shapes
 and wrong dtypes, so a decoded message is always safe to use.
 """
+
 from __future__ import annotations
 
 import time
@@ -143,7 +144,7 @@ class Utterance(Message):
         return a
 
     @model_validator(mode="after")
-    def _ordered(self) -> "Utterance":
+    def _ordered(self) -> Utterance:
         if not (np.isfinite(self.t0) and np.isfinite(self.t1)) or self.t1 < self.t0:
             raise ValueError(f"need finite t0 <= t1, got t0={self.t0} t1={self.t1}")
         return self
@@ -196,7 +197,7 @@ class Trajectory(Message):
         return _array(v, np.float64, 2, "angles")
 
     @model_validator(mode="after")
-    def _shape(self) -> "Trajectory":
+    def _shape(self) -> Trajectory:
         if tuple(self.joint_names) != JOINT_NAMES:
             raise ValueError(f"joint_names must be {list(JOINT_NAMES)}")
         n = len(self.times)
@@ -264,6 +265,5 @@ class ServiceState(Message):
 
 MESSAGE_TYPES: dict[str, type[Message]] = {
     m.TYPE: m
-    for m in (AudioChunk, CameraFrame, Utterance, Label, Trajectory, Outcome,
-              MotionCommand, MotionState, ServiceState)
+    for m in (AudioChunk, CameraFrame, Utterance, Label, Trajectory, Outcome, MotionCommand, MotionState, ServiceState)
 }

@@ -12,6 +12,7 @@ a random tag, so parallel runs do not meet, and everything is removed on close
         p = lan.popen("robot", [sys.executable, "-m", "services.asr", ...])
         lan.cut("robot"); ...; lan.restore("robot")
 """
+
 from __future__ import annotations
 
 import logging
@@ -78,7 +79,7 @@ class Lan:
         self._procs: list[subprocess.Popen] = []
         self._made: list[str] = []
 
-    def __enter__(self) -> "Lan":
+    def __enter__(self) -> Lan:
         _ip("netns", "add", self.router_ns)
         self._made.append(self.router_ns)
         _ip("link", "set", "lo", "up", ns=self.router_ns)

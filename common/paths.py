@@ -1,5 +1,6 @@
 """Where the shared data folder is: ``$MEDGEST_SHARED``, else ``../shared`` beside
 the repository (as CI and every developer machine lay it out)."""
+
 from __future__ import annotations
 
 import os

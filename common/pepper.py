@@ -5,6 +5,7 @@ ShoulderPitch (about y) -> ShoulderRoll (about z) -> upper arm to the elbow ->
 a fixed pitch of -0.157 rad -> ElbowYaw (about x) -> ElbowRoll (about z) ->
 forearm to the wrist. The right arm mirrors the left in y.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -6,6 +6,7 @@ ElbowYaw, ElbowRoll on Pepper's own chain (common.pepper), clipped into the
 joint limits. Used by mimic (pose landmarks) and sgen (BVH bone directions), so a
 source skeleton's rest pose never matters: only directions do.
 """
+
 from __future__ import annotations
 
 import math
@@ -61,8 +62,7 @@ def _shoulder_branches(side: str, m: float, u: np.ndarray) -> list[tuple[float, 
     return out
 
 
-def _solve_elbow(side: str, m: float, sp: float, sr: float, f: np.ndarray,
-                 hint: float) -> tuple[float, float]:
+def _solve_elbow(side: str, m: float, sp: float, sr: float, f: np.ndarray, hint: float) -> tuple[float, float]:
     r = rot_y(sp) @ rot_z(sr) @ rot_y(ELBOW_FIXED_PITCH)
     f2 = r.T @ f  # forearm in the elbow frame before yaw and roll
     er = -m * math.acos(float(np.clip(f2[0], -1.0, 1.0)))  # left negative when bent
@@ -75,8 +75,9 @@ def _solve_elbow(side: str, m: float, sp: float, sr: float, f: np.ndarray,
     return _clip(side, "ElbowYaw", ey), _clip(side, "ElbowRoll", er)
 
 
-def solve_arm(side: str, upper_dir: np.ndarray, fore_dir: np.ndarray,
-              yaw_hint: float | None = None) -> tuple[float, float, float, float]:
+def solve_arm(
+    side: str, upper_dir: np.ndarray, fore_dir: np.ndarray, yaw_hint: float | None = None
+) -> tuple[float, float, float, float]:
     """(shoulder pitch, shoulder roll, elbow yaw, elbow roll) for one arm.
 
     Of the two shoulder branches, the one whose clipped solution puts both limbs
@@ -105,8 +106,9 @@ def solve_arm(side: str, upper_dir: np.ndarray, fore_dir: np.ndarray,
     return best[1]
 
 
-def solve_arms(dirs: dict[str, tuple[np.ndarray, np.ndarray]], base: np.ndarray,
-               yaw_hints: dict[str, float] | None = None) -> np.ndarray:
+def solve_arms(
+    dirs: dict[str, tuple[np.ndarray, np.ndarray]], base: np.ndarray, yaw_hints: dict[str, float] | None = None
+) -> np.ndarray:
     """Write both arms' solutions into a copy of the 12-joint ``base`` pose."""
     out = np.array(base, dtype=float, copy=True)
     for side, (u, f) in dirs.items():

@@ -12,6 +12,7 @@ and, for example, send the robot to its safe pose until they are back::
 
 Tokens of services for every robot (announced under ``all``) count for each robot.
 """
+
 from __future__ import annotations
 
 import logging
@@ -29,8 +30,13 @@ log = logging.getLogger(__name__)
 class Presence:
     """Tracks the live instances of ``services`` for ``robot`` (default: the bus's)."""
 
-    def __init__(self, bus, services: Iterable[str], robot: str | None = None,
-                 on_change: Callable[[str, bool], None] | None = None):
+    def __init__(
+        self,
+        bus,
+        services: Iterable[str],
+        robot: str | None = None,
+        on_change: Callable[[str, bool], None] | None = None,
+    ):
         self.bus = bus
         self.services = tuple(services)
         self.robot = robot or bus.robot
@@ -40,7 +46,7 @@ class Presence:
         self._subs: list = []
         self.changed_at: dict[str, float] = {}
 
-    def start(self) -> "Presence":
+    def start(self) -> Presence:
         for robot in {self.robot, "all"}:
             key = keys.alive_pattern(robot)
             self._subs.append(self.bus.session.liveliness().declare_subscriber(key, self._on_token, history=True))
@@ -50,7 +56,7 @@ class Presence:
         for s in self._subs:
             try:
                 s.undeclare()
-            except Exception:  # noqa: BLE001 - session already closed
+            except Exception:
                 pass
         self._subs.clear()
 
@@ -80,6 +86,6 @@ class Presence:
         with self._cv:
             return [s for s in self.services if not self._instances[s]]
 
-    def wait(self, pred: Callable[["Presence"], bool], timeout: float) -> bool:
+    def wait(self, pred: Callable[[Presence], bool], timeout: float) -> bool:
         with self._cv:
             return self._cv.wait_for(lambda: pred(self), timeout)

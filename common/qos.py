@@ -20,6 +20,7 @@ only 20 s of labels and trajectories (a restarted arbiter must not replay a minu
 of gestures). Motion commands keep no history at all: a restarted arbiter must
 never act on an old ``activate``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

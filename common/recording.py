@@ -5,6 +5,7 @@ exactly as it travelled), one schema per medgest message type (read from the
 payload's ``_type`` without decoding its arrays). Files are zstd-chunked, so
 Foxglove and the ``mcap`` CLI can open them.
 """
+
 from __future__ import annotations
 
 import logging
@@ -38,7 +39,7 @@ def message_type(payload: bytes) -> str:
             if k == "_type":
                 v = up.unpack()
                 return v if isinstance(v, str) else "unknown"
-    except Exception:  # noqa: BLE001 - any non-medgest payload
+    except Exception:
         pass
     return "unknown"
 
@@ -85,7 +86,7 @@ class McapRecorder:
             self._writer.finish()
             self._fh.close()
 
-    def __enter__(self) -> "McapRecorder":
+    def __enter__(self) -> McapRecorder:
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -113,12 +114,17 @@ def read(path: str | Path, keys: Iterable[str] | None = None) -> Iterator[Record
                     yield Recorded(channel.topic, bytes(message.data), message.log_time)
     except RecordingError:
         raise
-    except Exception as exc:  # noqa: BLE001 - mcap raises many kinds on a bad file
+    except Exception as exc:
         raise RecordingError(f"{p}: not a readable MCAP file ({type(exc).__name__}: {exc})") from None
 
 
-def replay(messages: Iterable[Recorded], publish: Callable[[str, bytes], None], speed: float = 1.0,
-           stop: threading.Event | None = None, clock: Callable[[], float] = time.monotonic) -> int:
+def replay(
+    messages: Iterable[Recorded],
+    publish: Callable[[str, bytes], None],
+    speed: float = 1.0,
+    stop: threading.Event | None = None,
+    clock: Callable[[], float] = time.monotonic,
+) -> int:
     """Publish ``messages`` keeping their spacing divided by ``speed`` (0 = as fast as possible)."""
     if speed < 0:
         raise ValueError("speed must be >= 0")

@@ -23,6 +23,7 @@ leave the robot host unless a host allowed to read them subscribes.
 file; ``python -m common.secure zenoh-config FILE`` the whole zenoh config of its
 router (for a site that runs ``zenohd -c``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -88,24 +89,31 @@ _MOTION_OUT = (keys.MOTION_STATE, keys.MOTION_SENT, keys.MOTION_OUTCOME)
 ROLES: dict[str, Role] = {
     # next to the robot: sensor bridge, asr, mimic, the arbiter, the operator's commands
     "robot": Role(
-        publish=(keys.AUDIO, keys.CAMERA, keys.UTTERANCE, keys.MIMIC_TRAJECTORY, keys.MOTION_COMMAND,
-                 *_MOTION_OUT),
-        subscribe=(keys.AUDIO, keys.CAMERA, keys.UTTERANCE, keys.LABEL, keys.MIMIC_TRAJECTORY,
-                   keys.SGEN_TRAJECTORY, keys.MOTION_COMMAND, *_MOTION_OUT),
-        doc="robot host: audio/camera bridge, asr, mimic, motion, operator commands"),
+        publish=(keys.AUDIO, keys.CAMERA, keys.UTTERANCE, keys.MIMIC_TRAJECTORY, keys.MOTION_COMMAND, *_MOTION_OUT),
+        subscribe=(
+            keys.AUDIO,
+            keys.CAMERA,
+            keys.UTTERANCE,
+            keys.LABEL,
+            keys.MIMIC_TRAJECTORY,
+            keys.SGEN_TRAJECTORY,
+            keys.MOTION_COMMAND,
+            *_MOTION_OUT,
+        ),
+        doc="robot host: audio/camera bridge, asr, mimic, motion, operator commands",
+    ),
     # the GPU PC: the classifier and the gesture generator (utterances carry their audio);
     # an external generator (services/sgen/HANDOFF.md), on this host or another GPU host
     # of this role, answers sgen with BVH text on sgen/bvh/<utterance id>
     "gpu": Role(
         publish=(keys.LABEL, keys.SGEN_TRAJECTORY, keys.SGEN_BVH),
         subscribe=(keys.UTTERANCE, keys.LABEL, keys.SGEN_BVH, keys.MOTION_OUTCOME),
-        doc="GPU PC: gsd, sgen and an external gesture generator's BVH; reads sentences, never raw audio "
-            "or camera"),
+        doc="GPU PC: gsd, sgen and an external gesture generator's BVH; reads sentences, never raw audio or camera",
+    ),
     # a dashboard: how motions ended, nothing clinical
     "monitor": Role(
-        publish=(),
-        subscribe=(keys.MOTION_STATE, keys.MOTION_OUTCOME),
-        doc="dashboard: motion state and outcomes only"),
+        publish=(), subscribe=(keys.MOTION_STATE, keys.MOTION_OUTCOME), doc="dashboard: motion state and outcomes only"
+    ),
 }
 
 # messages seen by the router, by who sends them (advanced pub/sub included: its
@@ -122,8 +130,9 @@ class AclHost(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     role: str = Field(description=f"one of {', '.join(ROLES)}")
-    robots: list[str] = Field(default_factory=lambda: [keys.ANY_ROBOT],
-                              description='robot ids this host serves ("*" = all)')
+    robots: list[str] = Field(
+        default_factory=lambda: [keys.ANY_ROBOT], description='robot ids this host serves ("*" = all)'
+    )
 
     @field_validator("role")
     @classmethod
@@ -136,7 +145,7 @@ class AclHost(BaseModel):
     @classmethod
     def _robots(cls, v: list[str]) -> list[str]:
         if not v:
-            raise ValueError("robots must name at least one robot id (or \"*\")")
+            raise ValueError('robots must name at least one robot id (or "*")')
         return [keys.check_robot(r, allow_any=True) for r in v]
 
 
@@ -151,7 +160,7 @@ def _keys_for(robots: list[str], streams: tuple[str, ...], any_robot: bool = Fal
     the subscription of a service for every robot (``medgest/*/...``) must be listed
     as such to be announced to a robot host's publisher."""
     out = []
-    for r in ([*robots, keys.ANY_ROBOT] if any_robot and keys.ANY_ROBOT not in robots else robots):
+    for r in [*robots, keys.ANY_ROBOT] if any_robot and keys.ANY_ROBOT not in robots else robots:
         for s in streams:
             k = keys.key(r, s)
             out += [f"{k}/**"] if s in _KEYED else [k, f"{k}/@adv/**"]
@@ -166,26 +175,42 @@ def acl_json(hosts: dict[str, AclHost]) -> dict[str, Any]:
     subjects: list[dict[str, Any]] = []
     policies: list[dict[str, Any]] = []
     common_keys = [f"{keys.PREFIX}/*/{keys.ALIVE}/**", f"{keys.PREFIX}/*/{keys.SERVICE_STATE}/*"]
-    rules.append({"id": "common", "permission": "allow", "flows": ["ingress", "egress"],
-                  "messages": _ALL, "key_exprs": common_keys})
+    rules.append(
+        {
+            "id": "common",
+            "permission": "allow",
+            "flows": ["ingress", "egress"],
+            "messages": _ALL,
+            "key_exprs": common_keys,
+        }
+    )
     for cn, host in sorted(hosts.items()):
         role = ROLES[host.role]
         ids = ["common"]
         for suffix, streams, flow, messages in (
-                ("pub-in", role.publish, "ingress", _PUB_IN), ("pub-out", role.publish, "egress", _PUB_OUT),
-                ("sub-in", role.subscribe, "ingress", _SUB_IN), ("sub-out", role.subscribe, "egress", _SUB_OUT)):
+            ("pub-in", role.publish, "ingress", _PUB_IN),
+            ("pub-out", role.publish, "egress", _PUB_OUT),
+            ("sub-in", role.subscribe, "ingress", _SUB_IN),
+            ("sub-out", role.subscribe, "egress", _SUB_OUT),
+        ):
             if not streams:
                 continue
             rid = f"{cn}/{suffix}"
             # only declarations and queries go out to a publisher: those of a
             # subscriber for every robot must reach it too (no data flows that way)
-            rules.append({"id": rid, "permission": "allow", "flows": [flow], "messages": messages,
-                          "key_exprs": _keys_for(host.robots, streams, any_robot=suffix == "pub-out")})
+            rules.append(
+                {
+                    "id": rid,
+                    "permission": "allow",
+                    "flows": [flow],
+                    "messages": messages,
+                    "key_exprs": _keys_for(host.robots, streams, any_robot=suffix == "pub-out"),
+                }
+            )
             ids.append(rid)
         subjects.append({"id": cn, "cert_common_names": [cn]})
         policies.append({"id": f"{cn}/policy", "rules": ids, "subjects": [cn]})
-    return {"enabled": True, "default_permission": "deny", "rules": rules,
-            "subjects": subjects, "policies": policies}
+    return {"enabled": True, "default_permission": "deny", "rules": rules, "subjects": subjects, "policies": policies}
 
 
 class _ConfigError(Exception):
@@ -221,14 +246,19 @@ def main(argv: list[str] | None = None) -> int:
     z = sub.add_parser("zenoh-config", help="print the full zenoh config of a host file (for zenohd -c)")
     z.add_argument("file")
     for q in (a, z):
-        q.add_argument("--table", default="auto",
-                       help="table of the host file to read (default: [router] if there is one, else [transport])")
+        q.add_argument(
+            "--table",
+            default="auto",
+            help="table of the host file to read (default: [router] if there is one, else [transport])",
+        )
     sub.add_parser("roles", help="list the roles and their streams")
     args = p.parse_args(argv)
     if args.cmd == "roles":
         for name, r in ROLES.items():
-            print(f"{name}: {r.doc}\n  publish:   {', '.join(r.publish) or '-'}\n"
-                  f"  subscribe: {', '.join(r.subscribe) or '-'}")
+            print(
+                f"{name}: {r.doc}\n  publish:   {', '.join(r.publish) or '-'}\n"
+                f"  subscribe: {', '.join(r.subscribe) or '-'}"
+            )
         return 0
     try:
         t = _load_transport(args.file, args.table)

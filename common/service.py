@@ -6,6 +6,7 @@ A service provides ``Settings`` (a pydantic model) and ``run(settings, bus, stop
 ``service_main`` does the rest, so ``python -m services.<name>`` and
 ``medgest <name> run`` behave the same.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -14,7 +15,8 @@ import logging
 import signal
 import sys
 import threading
-from typing import Callable, TypeVar
+from collections.abc import Callable
+from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -41,8 +43,9 @@ def add_service_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
 
 
-def add_service_parser(sub: argparse._SubParsersAction, name: str, help: str, run_help: str = "",
-                       description: str | None = None) -> argparse._SubParsersAction:
+def add_service_parser(
+    sub: argparse._SubParsersAction, name: str, help: str, run_help: str = "", description: str | None = None
+) -> argparse._SubParsersAction:
     """``medgest <name>`` with its ``run`` action (the service: Settings from
     services.<name>.config and run() from services.<name>.node, imported only when it
     runs); returns the sub-actions so the service can add its own commands."""
@@ -111,8 +114,7 @@ def run_from_args(args: argparse.Namespace, name: str, model: type[S], run: RunF
     return 0
 
 
-def service_main(name: str, model: type[S], run: RunFn, argv: list[str] | None = None,
-                 description: str = "") -> int:
+def service_main(name: str, model: type[S], run: RunFn, argv: list[str] | None = None, description: str = "") -> int:
     """``python -m services.<name>``: parse flags and call ``run_from_args``."""
     args = build_parser(name, description or f"the medgest {name} service").parse_args(argv)
     return run_from_args(args, name, model, run)
@@ -126,8 +128,13 @@ class StatePublisher:
         self._robot = bus.robot if bus.robot != keys.ANY_ROBOT else "all"
 
     def publish_once(self) -> None:
-        msg = ServiceState(robot=self._robot, service=self.bus.service, counters=self.bus.snapshot(),
-                           last_reject=self.bus.last_reject, info=(self.extra() if self.extra else {}))
+        msg = ServiceState(
+            robot=self._robot,
+            service=self.bus.service,
+            counters=self.bus.snapshot(),
+            last_reject=self.bus.last_reject,
+            info=(self.extra() if self.extra else {}),
+        )
         from common.codec import encode  # local: avoid a cycle at import time
 
         self.bus.session.put(keys.state_key(self._robot, self.bus.service), encode(msg))
@@ -136,7 +143,7 @@ class StatePublisher:
         while not stop.wait(self.period_s):
             try:
                 self.publish_once()
-            except Exception:  # noqa: BLE001 - a closing session
+            except Exception:
                 if stop.is_set():
                     return
                 log.exception("cannot publish state")

@@ -6,6 +6,7 @@ then ``--set FIELD=VALUE`` flags. Values are parsed as JSON when they can be
 (``--set threshold=0.7``, ``--set 'connect=["tcp/h:7447"]'``), else kept as text.
 A bad value raises ``SettingsError`` whose one line says what is accepted.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,10 +26,17 @@ class SettingsError(ValueError):
 
 
 def add_settings_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--settings", default=None, metavar="FILE",
-                        help="TOML host file; its [<service>] table sets this service")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                        help="override one setting (repeatable)")
+    parser.add_argument(
+        "--settings", default=None, metavar="FILE", help="TOML host file; its [<service>] table sets this service"
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override one setting (repeatable)",
+    )
 
 
 def read_host_file(path: str | Path | None) -> dict[str, Any]:
@@ -63,8 +71,13 @@ def describe_error(model: type[BaseModel], exc: ValidationError, section: str) -
     return f"{section} settings: {field}: {msg}{shown}"
 
 
-def load_settings(model: type[S], section: str, file: str | Path | None = None,
-                  overrides: list[str] | None = None, env: dict[str, str] | None = None) -> S:
+def load_settings(
+    model: type[S],
+    section: str,
+    file: str | Path | None = None,
+    overrides: list[str] | None = None,
+    env: dict[str, str] | None = None,
+) -> S:
     """Build ``model`` for ``section`` from the layered sources above."""
     data: dict[str, Any] = {}
     table = read_host_file(file).get(section, {})
@@ -74,7 +87,7 @@ def load_settings(model: type[S], section: str, file: str | Path | None = None,
     prefix = f"MEDGEST_{section.upper()}__"
     for name, value in (os.environ if env is None else env).items():
         if name.startswith(prefix):
-            data[name[len(prefix):].lower()] = _parse_value(value)
+            data[name[len(prefix) :].lower()] = _parse_value(value)
     for item in overrides or []:
         if "=" not in item:
             raise SettingsError(f"--set {item!r}: expected FIELD=VALUE")

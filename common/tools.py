@@ -5,6 +5,7 @@ of deploy/hosts/: status, record and replay join the bus as that host's services
 (its ``[transport]`` table), the router runs as that host's router (its ``[router]``
 table: endpoints, TLS, access control, lease). Flags override the file.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,8 +25,12 @@ log = logging.getLogger(__name__)
 
 def add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
     add_transport_args(p)
-    p.add_argument("--settings", default=None, metavar="FILE",
-                   help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it")
+    p.add_argument(
+        "--settings",
+        default=None,
+        metavar="FILE",
+        help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it",
+    )
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -38,9 +43,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("record", help="record bus traffic into an MCAP file")
     add_bus_args(p)
     p.add_argument("--out", required=True, help="output .mcap file")
-    p.add_argument("keyexprs", nargs="*", default=None, metavar="KEYEXPR",
-                   help="key expressions to record (default: every stream and service state of --robot, "
-                        "'*' for every robot; what a site router's ACL lets this host read)")
+    p.add_argument(
+        "keyexprs",
+        nargs="*",
+        default=None,
+        metavar="KEYEXPR",
+        help="key expressions to record (default: every stream and service state of --robot, "
+        "'*' for every robot; what a site router's ACL lets this host read)",
+    )
     p.add_argument("--duration", type=float, default=None, help="stop after S seconds (default: on signal)")
     p.set_defaults(func=cmd_record)
 
@@ -49,8 +59,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("file", help=".mcap file made by medgest record")
     p.add_argument("--speed", type=float, default=1.0, help="time factor (2 = twice as fast, 0 = no waits)")
     p.add_argument("--topic", action="append", default=None, help="only this key (repeatable)")
-    p.add_argument("--wait-subscribers", type=float, default=2.0,
-                   help="seconds to wait for a subscriber of the first key before starting")
+    p.add_argument(
+        "--wait-subscribers",
+        type=float,
+        default=2.0,
+        help="seconds to wait for a subscriber of the first key before starting",
+    )
     p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("router", help="run a zenoh router (Python-hosted) for a LAN")
@@ -183,8 +197,11 @@ def cmd_router(args: argparse.Namespace) -> int:
     stop = threading.Event()
     install_stop_handlers(stop)
     with Bus(t, "router"):
-        log.info("router up, listening on %s%s%s", ", ".join(t.listen) or "zenoh defaults",
-                 f", connected to {', '.join(t.connect)}" if t.connect else "",
-                 f", TLS, access control for {', '.join(sorted(t.acl))}" if t.acl else ", TLS" if t.tls else "")
+        log.info(
+            "router up, listening on %s%s%s",
+            ", ".join(t.listen) or "zenoh defaults",
+            f", connected to {', '.join(t.connect)}" if t.connect else "",
+            f", TLS, access control for {', '.join(sorted(t.acl))}" if t.acl else ", TLS" if t.tls else "",
+        )
         stop.wait()
     return 0

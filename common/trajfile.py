@@ -2,6 +2,7 @@
 ``{"joint_names": [12 names], "times": [s, ...], "angles": [[12 floats], ...]}``
 (times in seconds from the start of the clip; extra keys, e.g. "info", are kept).
 """
+
 from __future__ import annotations
 
 import json

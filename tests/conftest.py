@@ -1,4 +1,5 @@
 """Shared fixtures: two real zenoh peers on 127.0.0.1 with scouting off."""
+
 from __future__ import annotations
 
 import socket

@@ -1,4 +1,5 @@
 """``python -m services.asr``: the asr service (see services/asr/node.py)."""
+
 import sys
 
 from common.service import service_main

@@ -9,6 +9,7 @@
 - ``check_chunk``: why a chunk must be rejected (clipping), or None. NaN / inf float
   chunks never get here: common.messages rejects them at decode time.
 """
+
 from __future__ import annotations
 
 import logging
@@ -60,7 +61,7 @@ def load_file(path: str | Path) -> np.ndarray:
 
             data, rate = sf.read(str(p), dtype="float32", always_2d=True)
             x = resample(data.mean(axis=1), int(rate))
-        except Exception:  # noqa: BLE001 - soundfile raises several types; try FFmpeg next
+        except Exception:
             x = None
     if x is None:
         x = _load_av(p)
@@ -87,9 +88,11 @@ def _load_av(p: Path) -> np.ndarray:
                 parts.append(out.to_ndarray().reshape(-1))
     except AudioFileError:
         raise
-    except Exception as exc:  # noqa: BLE001 - av.error.* and OSError
-        raise AudioFileError(f"{p}: not a readable audio or video file ({type(exc).__name__}: "
-                             f"{str(exc).splitlines()[0] if str(exc) else 'no detail'})") from None
+    except Exception as exc:
+        raise AudioFileError(
+            f"{p}: not a readable audio or video file ({type(exc).__name__}: "
+            f"{str(exc).splitlines()[0] if str(exc) else 'no detail'})"
+        ) from None
     return np.concatenate(parts).astype(np.float32) if parts else np.zeros(0, np.float32)
 
 

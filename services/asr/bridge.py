@@ -8,6 +8,7 @@ on the same clock with the same ``--start-at``. ``tail_silence_s`` of zeros is
 appended so the last sentence ends on its own. ``publish_mic``: the same from a
 sounddevice input stream (optional dependency, ``pip install medgest[mic]``).
 """
+
 from __future__ import annotations
 
 import logging
@@ -38,7 +39,7 @@ def file_blocks(x: np.ndarray, chunk_ms: int = 100, tail_silence_s: float = 0.0)
     if tail_silence_s > 0:
         pcm = np.concatenate([pcm, np.zeros(int(tail_silence_s * RATE), np.int16)])
     for i in range(0, len(pcm), step):
-        yield i, pcm[i:i + step]
+        yield i, pcm[i : i + step]
 
 
 def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.Event) -> bool:
@@ -57,10 +58,18 @@ def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.
         pub.undeclare()
 
 
-def publish_file(bus: Bus, path: str | Path, robot: str, start_at: float | None = None,
-                 realtime: bool = True, chunk_ms: int = 100, tail_silence_s: float = 0.0,
-                 stop: threading.Event | None = None, wait_s: float = 5.0,
-                 samples: np.ndarray | None = None) -> dict:
+def publish_file(
+    bus: Bus,
+    path: str | Path,
+    robot: str,
+    start_at: float | None = None,
+    realtime: bool = True,
+    chunk_ms: int = 100,
+    tail_silence_s: float = 0.0,
+    stop: threading.Event | None = None,
+    wait_s: float = 5.0,
+    samples: np.ndarray | None = None,
+) -> dict:
     """Publish a file's audio (``samples``: already decoded by load_file); returns
     {"chunks", "duration_s", "start", "end"}."""
     stop = stop or threading.Event()
@@ -81,13 +90,11 @@ def publish_file(bus: Bus, path: str | Path, robot: str, start_at: float | None 
             delay = due - time.time()
             if delay > 0 and stop.wait(delay):
                 break
-        bus.publish(keys.AUDIO, AudioChunk(robot=robot, seq=seq, t0=t0, sample_rate=RATE,
-                                           samples=block, source="file"))
+        bus.publish(keys.AUDIO, AudioChunk(robot=robot, seq=seq, t0=t0, sample_rate=RATE, samples=block, source="file"))
         n += 1
     duration = len(x) / RATE
     log.info("published %d chunks (%.2f s of audio) from %s", n, duration, path)
-    return {"chunks": n, "duration_s": round(duration, 3), "start": start,
-            "end": start + duration + tail_silence_s}
+    return {"chunks": n, "duration_s": round(duration, 3), "start": start, "end": start + duration + tail_silence_s}
 
 
 def check_mic(device: str | int | None = None):
@@ -97,19 +104,26 @@ def check_mic(device: str | int | None = None):
         import sounddevice as sd
     except (ImportError, OSError) as exc:
         detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise MicUnavailable(f"no microphone support: sounddevice is not usable ({detail}); "
-                             "pip install 'medgest[mic]' and the PortAudio library") from None
+        raise MicUnavailable(
+            f"no microphone support: sounddevice is not usable ({detail}); "
+            "pip install 'medgest[mic]' and the PortAudio library"
+        ) from None
     try:
         sd.check_input_settings(device=device, channels=1, samplerate=RATE, dtype="int16")
-    except Exception as exc:  # noqa: BLE001 - PortAudioError, ValueError
+    except Exception as exc:
         detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise MicUnavailable(f"no usable microphone{f' {device!r}' if device is not None else ''}: "
-                             f"{detail}") from None
+        raise MicUnavailable(f"no usable microphone{f' {device!r}' if device is not None else ''}: {detail}") from None
     return sd
 
 
-def publish_mic(bus: Bus, robot: str, chunk_ms: int = 100, stop: threading.Event | None = None,
-                device: str | int | None = None, duration_s: float | None = None) -> int:
+def publish_mic(
+    bus: Bus,
+    robot: str,
+    chunk_ms: int = 100,
+    stop: threading.Event | None = None,
+    device: str | int | None = None,
+    duration_s: float | None = None,
+) -> int:
     """Publish the default (or named) microphone until ``stop`` or ``duration_s``."""
     stop = stop or threading.Event()
     sd = check_mic(device)
@@ -126,8 +140,7 @@ def publish_mic(bus: Bus, robot: str, chunk_ms: int = 100, stop: threading.Event
 
     n = 0
     started = time.monotonic()
-    with sd.InputStream(samplerate=RATE, channels=1, dtype="int16", blocksize=block,
-                        device=device, callback=callback):
+    with sd.InputStream(samplerate=RATE, channels=1, dtype="int16", blocksize=block, device=device, callback=callback):
         log.info("publishing the microphone on %s", keys.key(robot, keys.AUDIO))
         while not stop.is_set():
             if duration_s is not None and time.monotonic() - started > duration_s:
@@ -136,7 +149,8 @@ def publish_mic(bus: Bus, robot: str, chunk_ms: int = 100, stop: threading.Event
                 t0, samples = blocks.get(timeout=0.1)
             except queue.Empty:
                 continue
-            bus.publish(keys.AUDIO, AudioChunk(robot=robot, seq=n, t0=t0, sample_rate=RATE,
-                                               samples=samples, source="mic"))
+            bus.publish(
+                keys.AUDIO, AudioChunk(robot=robot, seq=n, t0=t0, sample_rate=RATE, samples=samples, source="mic")
+            )
             n += 1
     return n

@@ -3,6 +3,7 @@
 Only the standard library and common/ are imported here; the model code loads inside
 the handlers.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -62,8 +63,18 @@ def _publish(args: argparse.Namespace) -> int:
                 n = publish_mic(bus, transport.robot, args.chunk_ms, stop, device, duration_s=args.duration)
                 print(f"published {n} microphone chunks")
             else:
-                r = publish_file(bus, args.file, transport.robot, args.start_at, not args.no_realtime,
-                                 args.chunk_ms, args.tail_silence, stop, args.wait, samples)
+                r = publish_file(
+                    bus,
+                    args.file,
+                    transport.robot,
+                    args.start_at,
+                    not args.no_realtime,
+                    args.chunk_ms,
+                    args.tail_silence,
+                    stop,
+                    args.wait,
+                    samples,
+                )
                 print(json.dumps(r))
     except (AudioFileError, MicUnavailable) as exc:
         raise UsageError(str(exc)) from None
@@ -122,24 +133,46 @@ def _setup_models(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    acts = add_service_parser(sub, "asr", help="speech to sentences (faster-whisper, streaming)",
-                              description="speech to sentences: the asr service and its tools",
-                              run_help="run the asr service (AudioChunk in, Utterance out)")
+    acts = add_service_parser(
+        sub,
+        "asr",
+        help="speech to sentences (faster-whisper, streaming)",
+        description="speech to sentences: the asr service and its tools",
+        run_help="run the asr service (AudioChunk in, Utterance out)",
+    )
 
-    pub = acts.add_parser("publish", help="publish a file's (or, with --mic, a live microphone's) "
-                          "audio as AudioChunks (the microphone needs the optional sounddevice)")
+    pub = acts.add_parser(
+        "publish",
+        help="publish a file's (or, with --mic, a live microphone's) "
+        "audio as AudioChunks (the microphone needs the optional sounddevice)",
+    )
     pub.add_argument("file", nargs="?", default=None, help="wav/flac/mp3 or a video file")
     pub.add_argument("--mic", action="store_true", help="publish the microphone instead of a file")
-    pub.add_argument("--start-at", type=float, default=None, metavar="EPOCH",
-                     help="Unix time of the first sample (default: now); start the camera on the same")
+    pub.add_argument(
+        "--start-at",
+        type=float,
+        default=None,
+        metavar="EPOCH",
+        help="Unix time of the first sample (default: now); start the camera on the same",
+    )
     pub.add_argument("--no-realtime", action="store_true", help="publish as fast as possible")
     pub.add_argument("--chunk-ms", type=int, default=100, help="chunk length in ms (default 100)")
-    pub.add_argument("--tail-silence", type=float, default=0.0, metavar="S",
-                     help="seconds of silence appended after the file")
-    pub.add_argument("--wait", type=float, default=5.0, metavar="S",
-                     help="wait up to S seconds for a subscriber before starting (default 5)")
-    pub.add_argument("--mic-device", default=None, metavar="NAME|INDEX",
-                     help="--mic: the input device (default: the system's default input)")
+    pub.add_argument(
+        "--tail-silence", type=float, default=0.0, metavar="S", help="seconds of silence appended after the file"
+    )
+    pub.add_argument(
+        "--wait",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="wait up to S seconds for a subscriber before starting (default 5)",
+    )
+    pub.add_argument(
+        "--mic-device",
+        default=None,
+        metavar="NAME|INDEX",
+        help="--mic: the input device (default: the system's default input)",
+    )
     pub.add_argument("--duration", type=float, default=None, metavar="S", help="--mic: stop after S seconds")
     pub.add_argument("--log-level", default=None)
     add_transport_args(pub)

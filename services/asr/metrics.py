@@ -1,4 +1,5 @@
 """Word error rate (pure): what the tests and benchmarks/asr_bench.py score with."""
+
 from __future__ import annotations
 
 import re

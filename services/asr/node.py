@@ -42,6 +42,7 @@ Settings  services.asr.config.Settings (table [asr]): model=tiny.en, device=cpu,
 The model loads in ``run()`` (never at import), from disk only. When no audio has come
 for ``idle_flush_s`` the sentence in progress is finished (the source stopped).
 """
+
 from __future__ import annotations
 
 import logging
@@ -76,9 +77,19 @@ class _RobotStream:
         self.pending = False  #: audio fed since the last flush
 
     def utterance(self, s: HeardSentence, model: str) -> Utterance:
-        msg = Utterance(robot=self.robot, utterance_id=f"{self.robot}-{self.run_start_ms}-{self.seq:04d}",
-                        seq=self.seq, text=s.text[:4000], t0=s.t0, t1=s.t1, language=s.language,
-                        confidence=s.confidence, sample_rate=16000, audio=s.audio, model=model)
+        msg = Utterance(
+            robot=self.robot,
+            utterance_id=f"{self.robot}-{self.run_start_ms}-{self.seq:04d}",
+            seq=self.seq,
+            text=s.text[:4000],
+            t0=s.t0,
+            t1=s.t1,
+            language=s.language,
+            confidence=s.confidence,
+            sample_rate=16000,
+            audio=s.audio,
+            model=model,
+        )
         self.seq += 1
         return msg
 
@@ -129,8 +140,9 @@ class AsrNode:
         for s in heard:
             msg = st.utterance(s, self.tr.model_name)
             self.bus.publish(keys.UTTERANCE, msg)
-            log.info("utterance %s [%.2f, %.2f] conf %.2f: %s", msg.utterance_id, msg.t0, msg.t1,
-                     msg.confidence, msg.text)
+            log.info(
+                "utterance %s [%.2f, %.2f] conf %.2f: %s", msg.utterance_id, msg.t0, msg.t1, msg.confidence, msg.text
+            )
 
     def flush_idle(self) -> None:
         now = time.monotonic()
@@ -140,16 +152,27 @@ class AsrNode:
                 self._publish(st, st.core.flush())
 
     def info(self) -> dict:
-        info: dict = {"model": self.tr.model_name, "vad": self.settings.vad, "queue": self.queue.qsize(),
-                      "audio_gaps": self.audio_gaps}
+        info: dict = {
+            "model": self.tr.model_name,
+            "vad": self.settings.vad,
+            "queue": self.queue.qsize(),
+            "audio_gaps": self.audio_gaps,
+        }
         for robot, st in self.streams.items():
             s = st.core.stats
-            info[robot] = {"audio_s": round(s.audio_s, 2), "segments": s.segments, "sentences": s.sentences,
-                           "transcribe_s": round(s.transcribe_s, 2), "speculations": s.speculations,
-                           "speculations_used": s.speculations_used,
-                           "speculations_deferred": s.speculations_deferred, "early_ends": s.early_ends,
-                           "tails_joined": s.tails_joined, "tails_absorbed": s.tails_absorbed,
-                           "clock_gaps": s.gaps}
+            info[robot] = {
+                "audio_s": round(s.audio_s, 2),
+                "segments": s.segments,
+                "sentences": s.sentences,
+                "transcribe_s": round(s.transcribe_s, 2),
+                "speculations": s.speculations,
+                "speculations_used": s.speculations_used,
+                "speculations_deferred": s.speculations_deferred,
+                "early_ends": s.early_ends,
+                "tails_joined": s.tails_joined,
+                "tails_absorbed": s.tails_absorbed,
+                "clock_gaps": s.gaps,
+            }
         return info
 
     def loop(self, stop: threading.Event) -> None:
@@ -161,7 +184,7 @@ class AsrNode:
                 continue
             try:
                 self.process(chunk)
-            except Exception:  # noqa: BLE001 - one bad chunk must not stop the service
+            except Exception:
                 self.bus.counters["handler_errors"] += 1
                 log.exception("processing a chunk from %s failed", chunk.robot)
 

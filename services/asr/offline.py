@@ -5,6 +5,7 @@ with t0 = offset in seconds (plus ``start``), exactly as the service would see i
 from the bus, then flushed. Speculation is off (there is no latency to hide) and a sentence that ends
 in "." waits for a lower-case continuation (``confirm_s``, see services.asr.stream).
 """
+
 from __future__ import annotations
 
 import logging
@@ -23,19 +24,19 @@ log = logging.getLogger(__name__)
 RATE = 16000
 
 
-def build_core(settings: Settings, speculate: bool | None = None,
-               transcriber: WhisperTranscriber | None = None) -> StreamingASR:
+def build_core(
+    settings: Settings, speculate: bool | None = None, transcriber: WhisperTranscriber | None = None
+) -> StreamingASR:
     tr = transcriber or WhisperTranscriber(**settings.transcriber_kwargs())
     return StreamingASR(tr, make_vad(settings.vad), settings.stream_options(speculate))
 
 
-def run_samples(core: StreamingASR, x: np.ndarray, chunk_ms: int = 100,
-                start: float = 0.0) -> list[HeardSentence]:
+def run_samples(core: StreamingASR, x: np.ndarray, chunk_ms: int = 100, start: float = 0.0) -> list[HeardSentence]:
     """Feed ``x`` (float32 16 kHz) through ``core`` chunk by chunk, then flush."""
     step = max(1, int(RATE * chunk_ms / 1000))
     out: list[HeardSentence] = []
     for i in range(0, len(x), step):
-        out += core.feed(x[i:i + step], start + i / RATE)
+        out += core.feed(x[i : i + step], start + i / RATE)
     out += core.flush()
     return out
 
@@ -46,8 +47,9 @@ OFFLINE_CONFIRM_S = 2.0
 OFFLINE_WINDOW_S = 0.0
 
 
-def transcribe_file(path: str | Path, settings: Settings, chunk_ms: int = 100,
-                    transcriber: WhisperTranscriber | None = None) -> dict:
+def transcribe_file(
+    path: str | Path, settings: Settings, chunk_ms: int = 100, transcriber: WhisperTranscriber | None = None
+) -> dict:
     """``{"sentences": [...], "model", "rtf", ...}`` for one file (AudioFileError if unreadable).
 
     Unless ``settings.confirm_s`` is set, sentences ending in "." wait up to
@@ -77,8 +79,13 @@ def transcribe_file(path: str | Path, settings: Settings, chunk_ms: int = 100,
         "segments": core.stats.segments,
         "options": settings.model_dump(),
         "sentences": [
-            {"text": s.text, "t0": round(s.t0, 3), "t1": round(s.t1, 3),
-             "confidence": round(s.confidence, 3), "language": s.language}
+            {
+                "text": s.text,
+                "t0": round(s.t0, 3),
+                "t1": round(s.t1, 3),
+                "confidence": round(s.confidence, 3),
+                "language": s.language,
+            }
             for s in sentences
         ],
     }

@@ -21,6 +21,7 @@ and work on the flat list of timed words:
 Times here are sample indices on the core's absolute 16 kHz timeline, so the
 caller can map them to the audio clock and cut the audio exactly.
 """
+
 from __future__ import annotations
 
 import re
@@ -29,8 +30,24 @@ from dataclasses import dataclass, field, replace
 _TERMINAL = re.compile(r"[.?!\u2026]+[\"'\u201d\u2019)\]]*$")
 _TRAILING_OFF = re.compile(r"(\.\.\.|\u2026)[\"'\u201d\u2019)\]]*$")
 _ABBREV = {
-    "dr.", "mr.", "mrs.", "ms.", "prof.", "st.", "vs.", "etc.", "e.g.", "i.e.", "approx.",
-    "no.", "mg.", "ml.", "jr.", "sr.", "a.m.", "p.m.",
+    "dr.",
+    "mr.",
+    "mrs.",
+    "ms.",
+    "prof.",
+    "st.",
+    "vs.",
+    "etc.",
+    "e.g.",
+    "i.e.",
+    "approx.",
+    "no.",
+    "mg.",
+    "ml.",
+    "jr.",
+    "sr.",
+    "a.m.",
+    "p.m.",
 }
 
 
@@ -104,10 +121,19 @@ def continues(word: str) -> bool:
 #: of their own, so a clip that is only one of these belongs to the sentence before it.
 #: Kept to pure politeness on purpose: "okay?" or "is that alright?" can carry the
 #: consent the classifier looks for and are never treated as tails.
-TAILS = frozenset({
-    "please", "thank you", "thanks", "thank you very much", "thanks very much",
-    "for me", "for me please", "please thank you", "thank you please",
-})
+TAILS = frozenset(
+    {
+        "please",
+        "thank you",
+        "thanks",
+        "thank you very much",
+        "thanks very much",
+        "for me",
+        "for me please",
+        "please thank you",
+        "thank you please",
+    }
+)
 
 
 def is_tail(text: str) -> bool:
@@ -124,16 +150,16 @@ def join_tail(prev: Sentence, tail: Sentence) -> Sentence:
     last = prev.words[-1]
     m = _TERMINAL.search(last.text.rstrip())
     mark = m.group(0) if m else ""
-    base = last.text.rstrip()[:m.start()] if m else last.text.rstrip()
+    base = last.text.rstrip()[: m.start()] if m else last.text.rstrip()
     words = prev.words[:-1] + [replace(last, text=base.rstrip(",;:") + ",")]
     tw = list(tail.words)
     first = tw[0].text
     i = next((k for k, c in enumerate(first) if c.isalpha()), None)
     if i is not None and not re.match(r"I\b", first[i:]):
-        first = first[:i] + first[i].lower() + first[i + 1:]
+        first = first[:i] + first[i].lower() + first[i + 1 :]
     tw[0] = replace(tw[0], text=first if first[:1].isspace() else " " + first)
     tm = _TERMINAL.search(tw[-1].text.rstrip())
-    tbase = tw[-1].text.rstrip()[:tm.start()] if tm else tw[-1].text.rstrip()
+    tbase = tw[-1].text.rstrip()[: tm.start()] if tm else tw[-1].text.rstrip()
     final = "?" if "?" in mark else (tm.group(0) if tm else (mark or "."))
     tw[-1] = replace(tw[-1], text=tbase + final)
     return Sentence(words + tw)
@@ -144,16 +170,16 @@ def attach_tails(sentences: list[Sentence], max_gap: int) -> list[Sentence]:
     starts at most ``max_gap`` samples after it ends."""
     out: list[Sentence] = []
     for snt in sentences:
-        if out and out[-1].words and snt.words and is_tail(snt.text) \
-                and snt.start - out[-1].end <= max_gap:
+        if out and out[-1].words and snt.words and is_tail(snt.text) and snt.start - out[-1].end <= max_gap:
             out[-1] = join_tail(out[-1], snt)
         else:
             out.append(snt)
     return out
 
 
-def split_sentences(words: list[Word], max_words: int = 40, max_s: float = 12.0,
-                    min_gap_s: float = 0.3, rate: int = 16000) -> list[Sentence]:
+def split_sentences(
+    words: list[Word], max_words: int = 40, max_s: float = 12.0, min_gap_s: float = 0.3, rate: int = 16000
+) -> list[Sentence]:
     """Cut ``words`` into sentences (terminal punctuation, then run-on splitting).
 
     The last sentence may be incomplete (no terminal punctuation): the caller decides
@@ -175,14 +201,14 @@ def split_sentences(words: list[Word], max_words: int = 40, max_s: float = 12.0,
     return result
 
 
-def _split_run_on(words: list[Word], max_words: int, max_s: float, min_gap_s: float,
-                  rate: int) -> list[Sentence]:
+def _split_run_on(words: list[Word], max_words: int, max_s: float, min_gap_s: float, rate: int) -> list[Sentence]:
     too_long = len(words) > max_words or (words[-1].end - words[0].start) / rate > max_s
     if not too_long or len(words) < 2:
         return [Sentence(list(words))]
     cut = _best_cut(words, min_gap_s, rate)
-    return (_split_run_on(words[:cut], max_words, max_s, min_gap_s, rate)
-            + _split_run_on(words[cut:], max_words, max_s, min_gap_s, rate))
+    return _split_run_on(words[:cut], max_words, max_s, min_gap_s, rate) + _split_run_on(
+        words[cut:], max_words, max_s, min_gap_s, rate
+    )
 
 
 def _best_cut(words: list[Word], min_gap_s: float, rate: int) -> int:

@@ -54,6 +54,7 @@ A jump forward in the chunk clock of more than ``max_gap_s`` (lost chunks, a new
 source) closes the segment in progress; a chunk that overlaps the previous one
 raises ``ChunkRejected``. ``flush()`` ends the stream (a file's end).
 """
+
 from __future__ import annotations
 
 import bisect
@@ -154,8 +155,9 @@ class StreamingASR:
 
     def __init__(self, transcriber: Transcriber, vad: VadModel, options: StreamOptions = StreamOptions()):
         self.tr, self.vad, self.opt = transcriber, vad, options
-        self.seg = Segmenter(options.threshold, options.min_silence_s, options.pause_s,
-                             options.min_speech_s, options.max_segment_s)
+        self.seg = Segmenter(
+            options.threshold, options.min_silence_s, options.pause_s, options.min_speech_s, options.max_segment_s
+        )
         self.stats = StreamStats()
         self._buf = np.zeros(0, np.float32)
         self._buf_start = 0  #: absolute index of _buf[0]
@@ -212,7 +214,7 @@ class StreamingASR:
         n_win = (self._n - self._vad_pos) // WINDOW
         if n_win > 0:
             a = self._vad_pos - self._buf_start
-            windows = self._buf[a:a + n_win * WINDOW]
+            windows = self._buf[a : a + n_win * WINDOW]
             probs = self.vad.probs(windows)
             events = self.seg.process(probs, self._vad_pos)
             self._vad_pos += n_win * WINDOW
@@ -274,7 +276,7 @@ class StreamingASR:
         else:
             if spec is not None:
                 spec.future.cancel()
-            clip = self._buf[s - self._buf_start:e - self._buf_start]
+            clip = self._buf[s - self._buf_start : e - self._buf_start]
             transcript = self.tr.transcribe(clip, s)
         self._prev_clip_end = ev.end
         self.stats.segments += 1
@@ -285,7 +287,7 @@ class StreamingASR:
 
     def _speculate(self, ev: VadEvent) -> None:
         s, e = self._clip_bounds(ev.start, ev.end)
-        clip = self._buf[s - self._buf_start:e - self._buf_start].copy()
+        clip = self._buf[s - self._buf_start : e - self._buf_start].copy()
         self._running = self._pool.submit(self.tr.transcribe, clip, s)
         self._spec = _Spec(ev.start, ev.end, s, self._running)
         self.stats.speculations += 1
@@ -353,14 +355,19 @@ class StreamingASR:
             n = len(sentences)
             sentences = attach_tails(sentences, gap)
             self.stats.tails_joined += n - len(sentences)
-            if sentences and not tail and not out and self._last_words_end is not None \
-                    and is_tail(sentences[0].text) and sentences[0].start - self._last_words_end <= gap:
+            if (
+                sentences
+                and not tail
+                and not out
+                and self._last_words_end is not None
+                and is_tail(sentences[0].text)
+                and sentences[0].start - self._last_words_end <= gap
+            ):
                 # the sentence it closes is already out: no utterance of its own
                 dropped = sentences.pop(0)
                 self._last_words_end = dropped.end
                 self.stats.tails_absorbed += 1
-                log.info("politeness tail %r absorbed into the sentence before it (already published)",
-                         dropped.text)
+                log.info("politeness tail %r absorbed into the sentence before it (already published)", dropped.text)
         if sentences:
             last = sentences[-1]
             if not last.is_complete() and self.opt.hold_s > 0:
@@ -391,23 +398,28 @@ class StreamingASR:
             if i + 1 < len(sentences):  # do not run into the next sentence
                 e = min(e, (snt.end + sentences[i + 1].start) // 2)
             e = max(min(e, self._n), s + 1)
-            audio = to_int16(self._buf[s - self._buf_start:e - self._buf_start])
-            out.append(HeardSentence(snt.text, self.time_of(s), self.time_of(e),
-                                     snt.confidence, self._language or "en", audio, s, e))
+            audio = to_int16(self._buf[s - self._buf_start : e - self._buf_start])
+            out.append(
+                HeardSentence(
+                    snt.text, self.time_of(s), self.time_of(e), snt.confidence, self._language or "en", audio, s, e
+                )
+            )
             self._last_end, self._last_words_end = e, snt.end
             self.stats.sentences += 1
         return out
 
     def _trim(self) -> None:
         keep = self._n - int(1.0 * RATE)
-        for idx in (self.seg.start, self._spec.offset if self._spec else None,
-                    self._tail[0].start if self._tail else None):
+        for idx in (
+            self.seg.start,
+            self._spec.offset if self._spec else None,
+            self._tail[0].start if self._tail else None,
+        ):
             if idx is not None:
                 keep = min(keep, idx - int(self.opt.pad_s * RATE) - int(self.opt.sentence_pad_s * RATE))
         keep = max(self._buf_start, min(keep, self._vad_pos))
         if keep - self._buf_start > 10 * RATE:
-            self._buf = self._buf[keep - self._buf_start:].copy()
+            self._buf = self._buf[keep - self._buf_start :].copy()
             self._buf_start = keep
             k = max(0, bisect.bisect_right(self._anchor_idx, keep) - 1)
             del self._anchor_idx[:k], self._anchor_t[:k]
-

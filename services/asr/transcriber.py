@@ -28,6 +28,7 @@ than 29 s or one with a prompt.
 ``window_s = 0`` (the default here; the service's setting is 10) always uses the
 standard 30 s path.
 """
+
 from __future__ import annotations
 
 import logging
@@ -66,7 +67,7 @@ def repeats(text: str, n: int = 3) -> bool:
     w = [t for t in (x.strip(".,?!;:\"'").lower() for x in text.split()) if t]
     for size in range(n, len(w) // 2 + 1):
         for i in range(len(w) - 2 * size + 1):
-            if w[i:i + size] == w[i + size:i + 2 * size]:
+            if w[i : i + size] == w[i + size : i + 2 * size]:
                 return True
     return False
 
@@ -79,20 +80,31 @@ def check_device(device: str) -> None:
 
     try:
         n = ctranslate2.get_cuda_device_count()
-    except Exception:  # noqa: BLE001 - a CPU-only build or a broken driver
+    except Exception:
         n = 0
     if n < 1:
-        raise DeviceError("device cuda requested but CTranslate2 finds no CUDA GPU here; "
-                          "use --device cpu (compute_type int8) or run on the GPU host")
+        raise DeviceError(
+            "device cuda requested but CTranslate2 finds no CUDA GPU here; "
+            "use --device cpu (compute_type int8) or run on the GPU host"
+        )
 
 
 class WhisperTranscriber:
     """faster-whisper with word timestamps; one call per speech segment."""
 
-    def __init__(self, model: str = "tiny.en", device: str = "cpu", compute_type: str = "int8",
-                 cpu_threads: int = 2, beam_size: int = 1, language: str | None = "en",
-                 models_dir: str | None = None, no_speech_threshold: float = 0.6,
-                 logprob_threshold: float = -1.0, window_s: float = 0.0):
+    def __init__(
+        self,
+        model: str = "tiny.en",
+        device: str = "cpu",
+        compute_type: str = "int8",
+        cpu_threads: int = 2,
+        beam_size: int = 1,
+        language: str | None = "en",
+        models_dir: str | None = None,
+        no_speech_threshold: float = 0.6,
+        logprob_threshold: float = -1.0,
+        window_s: float = 0.0,
+    ):
         path = resolve_model(model, models_dir)
         check_device(device)
         from faster_whisper import WhisperModel
@@ -106,15 +118,19 @@ class WhisperTranscriber:
         log.info("loading whisper %s from %s (%s, %s)", self.model_name, path, device, compute_type)
         logging.getLogger("faster_whisper").setLevel(logging.WARNING)  # it logs every segment at INFO
         try:
-            self._model = WhisperModel(str(path), device=device, compute_type=compute_type,
-                                       cpu_threads=cpu_threads, local_files_only=True)
+            self._model = WhisperModel(
+                str(path), device=device, compute_type=compute_type, cpu_threads=cpu_threads, local_files_only=True
+            )
         except ValueError as exc:  # e.g. a compute type the device does not support
-            raise DeviceError(f"cannot load {self.model_name} on {device} with compute_type "
-                              f"{compute_type}: {str(exc).splitlines()[0]}") from None
+            raise DeviceError(
+                f"cannot load {self.model_name} on {device} with compute_type "
+                f"{compute_type}: {str(exc).splitlines()[0]}"
+            ) from None
         if language and not self._model.model.is_multilingual and language != "en":
             raise ValueError(f"model {self.model_name} is English-only; language {language!r} unavailable")
-        self._tok = Tokenizer(self._model.hf_tokenizer, self._model.model.is_multilingual,
-                              task="transcribe", language=language or "en")
+        self._tok = Tokenizer(
+            self._model.hf_tokenizer, self._model.model.is_multilingual, task="transcribe", language=language or "en"
+        )
 
     def warm_up(self) -> None:
         """One decode of a short tone so the first real segment is not slower."""
@@ -137,9 +153,16 @@ class WhisperTranscriber:
     # -- the standard path: faster-whisper, 30 s window -------------------------
     def _standard(self, clip: np.ndarray, offset: int, prompt: str | None) -> tuple[list[Word], str]:
         segments, info = self._model.transcribe(
-            clip, language=self.language, beam_size=self.beam_size,
-            word_timestamps=True, vad_filter=False, condition_on_previous_text=False,
-            temperature=0.0, without_timestamps=False, initial_prompt=prompt or None)
+            clip,
+            language=self.language,
+            beam_size=self.beam_size,
+            word_timestamps=True,
+            vad_filter=False,
+            condition_on_previous_text=False,
+            temperature=0.0,
+            without_timestamps=False,
+            initial_prompt=prompt or None,
+        )
         words: list[Word] = []
         for seg in segments:
             if seg.no_speech_prob > self.no_speech_threshold and seg.avg_logprob < self.logprob_threshold:
@@ -164,16 +187,22 @@ class WhisperTranscriber:
         window = float(min(MAX_WINDOW_S, max(window_s, math.ceil(clip_s + 1.0))))
         n_win = int(window * RATE)
         # as faster-whisper does: the clip's own mel, then zeros (a quiet floor) to the window
-        mel = fw.feature_extractor(clip)[:, :len(clip) // HOP]
+        mel = fw.feature_extractor(clip)[:, : len(clip) // HOP]
         mel = np.pad(mel, ((0, 0), (0, n_win // HOP - mel.shape[1])))
         enc = fw.model.encode(get_ctranslate2_storage(np.ascontiguousarray(mel[None])))
         prompt = list(tok.sot_sequence)
         budget = min(fw.max_length - len(prompt), int(16 + 15 * clip_s))
         res = fw.model.generate(
-            enc, [prompt], beam_size=self.beam_size, max_length=len(prompt) + budget,
-            return_scores=True, return_no_speech_prob=True, suppress_blank=True,
+            enc,
+            [prompt],
+            beam_size=self.beam_size,
+            max_length=len(prompt) + budget,
+            return_scores=True,
+            return_no_speech_prob=True,
+            suppress_blank=True,
             suppress_tokens=list(get_suppressed_tokens(tok, [-1])),
-            max_initial_timestamp_index=round(1.0 * TOKENS_PER_S))[0]
+            max_initial_timestamp_index=round(1.0 * TOKENS_PER_S),
+        )[0]
         tokens = res.sequences_ids[0]
         text_tokens = [t for t in tokens if t < tok.eot]
         text = tok.decode(text_tokens).strip()
@@ -201,12 +230,20 @@ class WhisperTranscriber:
         if bounds[-1] >= len(jump_t):  # alignment shorter than the tokens: let faster-whisper do it
             return None, window
         probs = np.asarray(al.text_token_probs, np.float64)
-        timed = [{"word": w, "tokens": t, "start": float(jump_t[a]), "end": float(jump_t[b]),
-                  "probability": float(np.mean(probs[a:b])) if b > a else 0.0}
-                 for w, t, a, b in zip(words, word_tokens, bounds[:-1], bounds[1:])]
+        timed = [
+            {
+                "word": w,
+                "tokens": t,
+                "start": float(jump_t[a]),
+                "end": float(jump_t[b]),
+                "probability": float(np.mean(probs[a:b])) if b > a else 0.0,
+            }
+            for w, t, a, b in zip(words, word_tokens, bounds[:-1], bounds[1:])
+        ]
         merge_punctuations(timed, _PREPEND, _APPEND)
-        return [self._word(w["word"], w["start"], w["end"], w["probability"], offset, len(clip))
-                for w in timed if w["word"]], window
+        return [
+            self._word(w["word"], w["start"], w["end"], w["probability"], offset, len(clip)) for w in timed if w["word"]
+        ], window
 
     @staticmethod
     def _word(text: str, start_s: float, end_s: float, p: float, offset: int, n: int) -> Word:

@@ -18,6 +18,7 @@ speculatively) and an *end* once the silence is long enough to be sure; the call
 may end a quiet segment sooner with ``end_now()`` (services.asr.stream does when the
 speculative transcript is a finished sentence).
 """
+
 from __future__ import annotations
 
 import logging
@@ -58,8 +59,7 @@ class SileroVad:
         opts.inter_op_num_threads = 1
         opts.intra_op_num_threads = 1
         opts.log_severity_level = 4
-        self._session = onnxruntime.InferenceSession(path, providers=["CPUExecutionProvider"],
-                                                     sess_options=opts)
+        self._session = onnxruntime.InferenceSession(path, providers=["CPUExecutionProvider"], sess_options=opts)
         self.reset()
 
     def reset(self) -> None:
@@ -71,10 +71,10 @@ class SileroVad:
         windows = np.asarray(windows, np.float32).reshape(-1, WINDOW)
         if len(windows) == 0:
             return np.zeros(0, np.float32)
-        prev = np.vstack([self._context[None, :], windows[:-1, -self.CONTEXT:]])
+        prev = np.vstack([self._context[None, :], windows[:-1, -self.CONTEXT :]])
         batch = np.concatenate([prev, windows], axis=1)
         out, self._h, self._c = self._session.run(None, {"input": batch, "h": self._h, "c": self._c})
-        self._context = windows[-1, -self.CONTEXT:].copy()
+        self._context = windows[-1, -self.CONTEXT :].copy()
         return np.asarray(out, np.float32).reshape(-1)
 
 
@@ -129,8 +129,15 @@ class VadEvent:
 class Segmenter:
     """Online speech segmentation over window probabilities (see module doc)."""
 
-    def __init__(self, threshold: float = 0.5, min_silence_s: float = 0.3, pause_s: float = 0.12,
-                 min_speech_s: float = 0.25, max_segment_s: float = 20.0, rate: int = RATE):
+    def __init__(
+        self,
+        threshold: float = 0.5,
+        min_silence_s: float = 0.3,
+        pause_s: float = 0.12,
+        min_speech_s: float = 0.25,
+        max_segment_s: float = 20.0,
+        rate: int = RATE,
+    ):
         if not 0.0 < threshold < 1.0:
             raise ValueError("threshold must lie in (0, 1)")
         self.threshold = threshold
@@ -207,7 +214,7 @@ class Segmenter:
 
     def _quietest_cut(self) -> int:
         """Where to cut a too-long segment: the least speech-like window of its second half."""
-        half = self._probs[len(self._probs) // 2:]
+        half = self._probs[len(self._probs) // 2 :]
         idx, _ = min(half, key=lambda t: t[1])
         return idx
 

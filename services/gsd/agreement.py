@@ -5,6 +5,7 @@ references and with each other, and the classifier scored against each labeller.
 data/agreement_refs.tsv holds ``file, id, set, labeller, label``: the transcript sentence,
 which relabelled set it belongs to, who labelled it (A, B, ...) and the label. No text is
 committed; every (file, id) is also in eval_refs.tsv. Pure: no model, no transcripts."""
+
 from __future__ import annotations
 
 from itertools import combinations
@@ -45,12 +46,20 @@ def _score(name: str, gold: dict[Key, str], other: dict[Key, str]) -> dict:
         raise AgreementError(f"{name}: no sentence in common")
     g, p = [gold[k] for k in keys], [other[k] for k in keys]
     m = metrics(g, p)
-    return {"pair": name, "n": len(keys), "accuracy": m["accuracy"], "weighted_f1": m["weighted_f1"],
-            "macro_f1": m["macro_f1"], "disagree": sum(a != b for a, b in zip(g, p)), "ci95": bootstrap_ci(g, p)}
+    return {
+        "pair": name,
+        "n": len(keys),
+        "accuracy": m["accuracy"],
+        "weighted_f1": m["weighted_f1"],
+        "macro_f1": m["macro_f1"],
+        "disagree": sum(a != b for a, b in zip(g, p)),
+        "ci95": bootstrap_ci(g, p),
+    }
 
 
-def compare(refs: dict[Key, str], labellers: dict[str, dict[Key, str]],
-            system: dict[Key, str] | None = None) -> list[dict]:
+def compare(
+    refs: dict[Key, str], labellers: dict[str, dict[Key, str]], system: dict[Key, str] | None = None
+) -> list[dict]:
     """Every labeller against the references and against every other labeller (the first
     named is gold; each pair on the sentences both labelled), and, given the classifier's
     labels, the classifier against each of them and against the sentences where the

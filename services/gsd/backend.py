@@ -1,6 +1,7 @@
 """The one small interface every classifier implements, and the factory that picks
 one by name from Settings (style.md #1). Backends are imported late, so the embedded
 one never imports ollama and the ollama one never loads onnxruntime."""
+
 from __future__ import annotations
 
 import importlib
@@ -45,7 +46,7 @@ _FACTORIES = {
 }
 
 
-def make_backend(name: str, settings: "Settings") -> Backend:
+def make_backend(name: str, settings: Settings) -> Backend:
     try:
         target = _FACTORIES[name]
     except KeyError:

@@ -75,9 +75,11 @@ def coverage_curve(p: np.ndarray, y: np.ndarray, threshold: float, points: int =
     out = []
     for floor in np.linspace(0.0, 1.0, points):
         keep = conf >= floor
-        out.append({
-            "floor": round(float(floor), 3),
-            "coverage": float(keep.mean()),
-            "accuracy": float((k[keep] == y[keep]).mean()) if keep.any() else 1.0,
-        })
+        out.append(
+            {
+                "floor": round(float(floor), 3),
+                "coverage": float(keep.mean()),
+                "accuracy": float((k[keep] == y[keep]).mean()) if keep.any() else 1.0,
+            }
+        )
     return out

@@ -1,6 +1,7 @@
 """Embedded first; below ``cascade_threshold`` ask the LLM when one is reachable, else
 keep the embedded answer. Each Prediction says which backend decided. An LLM that
 fails is not asked again for ``cascade_recheck_s`` (no per-sentence timeouts)."""
+
 from __future__ import annotations
 
 import logging
@@ -14,8 +15,9 @@ log = logging.getLogger(__name__)
 class CascadeBackend:
     name = "cascade"
 
-    def __init__(self, first: Backend, llm: Backend, threshold: float = 0.75, recheck_s: float = 30.0,
-                 clock=time.monotonic):
+    def __init__(
+        self, first: Backend, llm: Backend, threshold: float = 0.75, recheck_s: float = 30.0, clock=time.monotonic
+    ):
         self.first, self.llm, self.threshold, self.recheck_s, self._clock = first, llm, threshold, recheck_s, clock
         self.model = f"{getattr(first, 'model', first.name)} | {getattr(llm, 'model', llm.name)}"
         self._llm_down_until = 0.0 if self._llm_ok() else clock() + recheck_s

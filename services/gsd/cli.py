@@ -19,7 +19,10 @@ PARTS = ("frozen", "open", "all")
 
 def register(sub: argparse._SubParsersAction) -> None:
     acts = add_service_parser(
-        sub, "gsd", help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER", run_help="run the gsd service on the bus"
+        sub,
+        "gsd",
+        help="gesture sentence detection: CONSENT / INSTRUCTION / NEITHER",
+        run_help="run the gsd service on the bus",
     )
     transcripts = str(shared_data("transcripts"))
 
@@ -29,10 +32,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--lr", type=float, default=5e-5, help="peak learning rate (default 5e-5)")
     t.add_argument("--seed", type=int, default=0, help="seed of the shuffles, dropout and validation split")
     t.add_argument("--context", action="store_true", help="let the model read the previous sentence")
-    t.add_argument("--real-weight", type=float, default=1.0,
-                   help="loss weight of a transcript sentence against one of our written ones (default 1)")
-    t.add_argument("--add", action="append", default=[], metavar="TSV",
-                   help="more labelled sentences to train on (text<TAB>label[<TAB>context]; repeatable)")
+    t.add_argument(
+        "--real-weight",
+        type=float,
+        default=1.0,
+        help="loss weight of a transcript sentence against one of our written ones (default 1)",
+    )
+    t.add_argument(
+        "--add",
+        action="append",
+        default=[],
+        metavar="TSV",
+        help="more labelled sentences to train on (text<TAB>label[<TAB>context]; repeatable)",
+    )
     t.add_argument("--threads", type=int, default=2, help="torch and onnxruntime threads (default 2)")
     t.add_argument("--transcripts", default=transcripts, help="shared transcripts folder")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -44,8 +56,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--json", required=True, dest="json_out", help="where to write the metrics JSON")
     e.add_argument("--plot", default=None, help="confusion-matrix PNG")
     e.add_argument("--predictions", default=None, help="also write each sentence's prediction (JSON lines)")
-    e.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                   help="a gsd setting for the backend, e.g. ollama_model=qwen3:0.6b (repeatable)")
+    e.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="a gsd setting for the backend, e.g. ollama_model=qwen3:0.6b (repeatable)",
+    )
     e.add_argument("--settings", default=None, help="TOML host file whose [gsd] table sets the backend")
     e.add_argument("--no-progress", action="store_true", help="no progress bar")
     e.set_defaults(func=_eval)
@@ -53,8 +71,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     s = acts.add_parser("eval-set", help="write the hand-labelled transcript sentences (with context) as a TSV")
     s.add_argument("--out", required=True, help="TSV to write (text<TAB>label<TAB>context); keep it out of git")
     s.add_argument("--transcripts", default=transcripts, help="shared transcripts folder")
-    s.add_argument("--part", default="frozen", choices=PARTS,
-                   help="frozen (the conversations no model trains on; default), open (the rest), all")
+    s.add_argument(
+        "--part",
+        default="frozen",
+        choices=PARTS,
+        help="frozen (the conversations no model trains on; default), open (the rest), all",
+    )
     s.add_argument("--corpus", default=None, help="only this corpus (aci_bench, fareez_osce, primock57)")
     s.set_defaults(func=_eval_set)
 
@@ -75,20 +97,35 @@ def _train(args: argparse.Namespace) -> int:
 
     if args.epochs < 1 or not 0 < args.lr < 1 or args.threads < 1 or args.real_weight <= 0:
         raise UsageError("--epochs and --threads must be >= 1, --lr in (0, 1) and --real-weight > 0")
-    cfg = TrainConfig(epochs=args.epochs, lr=args.lr, seed=args.seed, use_context=args.context, threads=args.threads,
-                      real_weight=args.real_weight)
+    cfg = TrainConfig(
+        epochs=args.epochs,
+        lr=args.lr,
+        seed=args.seed,
+        use_context=args.context,
+        threads=args.threads,
+        real_weight=args.real_weight,
+    )
     out = Path(args.out) if args.out else DEFAULT_BUNDLE
     try:
-        bundle = train_default(out, cfg, args.transcripts, extra=[Path(p) for p in args.add],
-                               progress=not args.no_progress)
+        bundle = train_default(
+            out, cfg, args.transcripts, extra=[Path(p) for p in args.add], progress=not args.no_progress
+        )
     except (CorpusError, TsvError, OSError) as exc:
         raise UsageError(str(exc)) from None
     r = bundle.record
-    print(json.dumps({
-        "out": str(out), "model": bundle.model_id, "temperature": bundle.temperature, "threshold": bundle.threshold,
-        "validation_gesture_f1": round(r["validation"]["score"]["gesture"]["f1"], 4),
-        "frozen_test_gesture_f1": round(r["frozen_test"]["score"]["gesture"]["f1"], 4),
-    }, indent=2))
+    print(
+        json.dumps(
+            {
+                "out": str(out),
+                "model": bundle.model_id,
+                "temperature": bundle.temperature,
+                "threshold": bundle.threshold,
+                "validation_gesture_f1": round(r["validation"]["score"]["gesture"]["f1"], 4),
+                "frozen_test_gesture_f1": round(r["frozen_test"]["score"]["gesture"]["f1"], 4),
+            },
+            indent=2,
+        )
+    )
     return 0
 
 

@@ -1,4 +1,5 @@
 """The pure core of the service: one utterance in, one Label out (no zenoh)."""
+
 from __future__ import annotations
 
 import logging
@@ -39,6 +40,17 @@ def label_for(backend: Backend, utt: Utterance, context: str = "") -> Label:
         label, conf, used, model = "UNKNOWN", 0.0, backend.name, getattr(backend, "model", "")
         reason = str(exc)
     latency_ms = (time.perf_counter() - start) * 1000.0
-    return Label(robot=utt.robot, utterance_id=utt.utterance_id, label=SpeechAct(label),
-                 confidence=min(max(conf, 0.0), 1.0), backend=used, model=model, latency_ms=latency_ms,
-                 t0=utt.t0, t1=utt.t1, text=utt.text, utterance_stamp=utt.stamp, reason=reason[:200])
+    return Label(
+        robot=utt.robot,
+        utterance_id=utt.utterance_id,
+        label=SpeechAct(label),
+        confidence=min(max(conf, 0.0), 1.0),
+        backend=used,
+        model=model,
+        latency_ms=latency_ms,
+        t0=utt.t0,
+        t1=utt.t1,
+        text=utt.text,
+        utterance_stamp=utt.stamp,
+        reason=reason[:200],
+    )

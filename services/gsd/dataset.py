@@ -11,15 +11,16 @@
    ``report.json``: the inter-model disagreement rate, pairwise agreement, and each
    model's agreement with the human on the disputed sentences and with the final labels.
 """
+
 from __future__ import annotations
 
 import csv
 import json
 import logging
 import subprocess
+from collections.abc import Callable
 from itertools import combinations
 from pathlib import Path
-from typing import Callable
 
 from services.gsd.backend import LABELS, Backend
 
@@ -66,8 +67,18 @@ def cut_clip(src: Path, t0: float, t1: float, dst: Path) -> None:
     import imageio_ffmpeg
 
     video = src.suffix.lower() in VIDEO_EXT
-    cmd = [imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-loglevel", "error", "-ss", f"{t0:.3f}", "-i", str(src),
-           "-t", f"{max(t1 - t0, 0.05):.3f}"]
+    cmd = [
+        imageio_ffmpeg.get_ffmpeg_exe(),
+        "-y",
+        "-loglevel",
+        "error",
+        "-ss",
+        f"{t0:.3f}",
+        "-i",
+        str(src),
+        "-t",
+        f"{max(t1 - t0, 0.05):.3f}",
+    ]
     cmd += ["-c:v", "libx264", "-preset", "ultrafast", "-c:a", "aac"] if video else ["-vn"]
     cmd.append(str(dst))
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -75,8 +86,14 @@ def cut_clip(src: Path, t0: float, t1: float, dst: Path) -> None:
         raise DatasetError(f"ffmpeg cannot cut {src.name} [{t0:.2f}, {t1:.2f}]: {r.stderr.strip()[:200]}")
 
 
-def build(folder: str | Path, out: str | Path, labellers: dict[str, Backend],
-          transcribe: Callable[[Path], list[dict]], clips: bool = True, progress: bool = True) -> dict:
+def build(
+    folder: str | Path,
+    out: str | Path,
+    labellers: dict[str, Backend],
+    transcribe: Callable[[Path], list[dict]],
+    clips: bool = True,
+    progress: bool = True,
+) -> dict:
     """Stage 1; returns the disagreement summary (also in ``out/build.json``)."""
     from tqdm import tqdm
 
@@ -93,8 +110,14 @@ def build(folder: str | Path, out: str | Path, labellers: dict[str, Backend],
                 dst = out / "clips" / f"{sid}{'.mp4' if media.suffix.lower() in VIDEO_EXT else '.wav'}"
                 cut_clip(media, float(s["t0"]), float(s["t1"]), dst)
                 clip = str(dst.relative_to(out))
-            row = {"id": sid, "file": media.name, "t0": f"{s['t0']:.3f}", "t1": f"{s['t1']:.3f}", "clip": clip,
-                   "text": " ".join(s["text"].split())}
+            row = {
+                "id": sid,
+                "file": media.name,
+                "t0": f"{s['t0']:.3f}",
+                "t1": f"{s['t1']:.3f}",
+                "clip": clip,
+                "text": " ".join(s["text"].split()),
+            }
             for name, b in labellers.items():
                 row[name] = b.classify(row["text"]).label
             rows.append(row)
@@ -102,9 +125,13 @@ def build(folder: str | Path, out: str | Path, labellers: dict[str, Backend],
     _write(out / "sentences.tsv", [*SENT_COLS, *names], rows)
     disputed = [r for r in rows if len({r[n] for n in names}) > 1]
     _write(out / "disagreements.tsv", ["id", "text", *names, "human"], [{**r, "human": ""} for r in disputed])
-    summary = {"sentences": len(rows), "disputed": len(disputed), "labellers": names,
-               "disagreement_rate": len(disputed) / len(rows) if rows else 0.0,
-               "pairwise_agreement": _pairwise(rows, names)}
+    summary = {
+        "sentences": len(rows),
+        "disputed": len(disputed),
+        "labellers": names,
+        "disagreement_rate": len(disputed) / len(rows) if rows else 0.0,
+        "pairwise_agreement": _pairwise(rows, names),
+    }
     (out / "build.json").write_text(json.dumps(summary, indent=2))
     return summary
 
@@ -122,7 +149,9 @@ def resolve(out: str | Path) -> dict:
         if not lab:
             missing.append(sid)
         elif lab not in LABELS:
-            raise DatasetError(f"disagreements.tsv, {sid}: human label {r['human']!r} is not one of {', '.join(LABELS)}")
+            raise DatasetError(
+                f"disagreements.tsv, {sid}: human label {r['human']!r} is not one of {', '.join(LABELS)}"
+            )
         human[sid] = lab
     if missing:
         raise DatasetError(f"disagreements.tsv: {len(missing)} sentence(s) still need a human label, e.g. {missing[0]}")
@@ -141,13 +170,17 @@ def resolve(out: str | Path) -> dict:
             f.write(f"{r['text']}\t{final[r['id']]}\n")
     n = len(rows)
     report = {
-        "sentences": n, "disputed": len(human), "labellers": names,
+        "sentences": n,
+        "disputed": len(human),
+        "labellers": names,
         "disagreement_rate": len(human) / n if n else 0.0,
         "pairwise_agreement": _pairwise(rows, names),
         "agreement_with_human_on_disputed": {
-            m: (sum(disputed[s][m] == human[s] for s in human) / len(human) if human else None) for m in names},
-        "agreement_with_final_labels": {m: (sum(r[m] == final[r["id"]] for r in rows) / n if n else None)
-                                        for m in names},
+            m: (sum(disputed[s][m] == human[s] for s in human) / len(human) if human else None) for m in names
+        },
+        "agreement_with_final_labels": {
+            m: (sum(r[m] == final[r["id"]] for r in rows) / n if n else None) for m in names
+        },
         "final_counts": {lab: sum(v == lab for v in final.values()) for lab in LABELS},
     }
     (out / "report.json").write_text(json.dumps(report, indent=2))

@@ -1,4 +1,5 @@
 """``medgest gsd dataset build|resolve`` (services/gsd/dataset.py); heavy imports inside."""
+
 from __future__ import annotations
 
 import argparse
@@ -15,12 +16,21 @@ def register_dataset(acts: argparse._SubParsersAction) -> None:
     b = steps.add_parser("build", help="transcribe, rebuild sentences, cut clips, label with several models")
     b.add_argument("--videos", required=True, help="folder of videos (or audio files)")
     b.add_argument("--out", required=True, help="output folder")
-    b.add_argument("--labellers", default="embedded,ollama:qwen3:8b",
-                   help="comma-separated backends, ollama:MODEL for an Ollama model (default embedded,ollama:qwen3:8b)")
+    b.add_argument(
+        "--labellers",
+        default="embedded,ollama:qwen3:8b",
+        help="comma-separated backends, ollama:MODEL for an Ollama model (default embedded,ollama:qwen3:8b)",
+    )
     b.add_argument("--asr-model", default="tiny.en", help="Whisper model for transcription (default tiny.en)")
     b.add_argument("--no-clips", action="store_true", help="do not cut a clip per sentence")
-    b.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                   help="a gsd setting for the labellers, e.g. ollama_host=http://gpu-pc:11434")
+    b.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="a gsd setting for the labellers, e.g. ollama_host=http://gpu-pc:11434",
+    )
     b.set_defaults(func=_build)
     r = steps.add_parser("resolve", help="read the human-resolved disagreements.tsv; write dataset.tsv + report.json")
     r.add_argument("--dir", required=True, help="the folder build wrote")
@@ -51,8 +61,9 @@ def _build(args: argparse.Namespace) -> int:
         return transcribe_file(path, asr)["sentences"]
 
     try:
-        summary = build(args.videos, args.out, labellers, transcribe, clips=not args.no_clips,
-                        progress=sys.stderr.isatty())
+        summary = build(
+            args.videos, args.out, labellers, transcribe, clips=not args.no_clips, progress=sys.stderr.isatty()
+        )
     except (DatasetError, AudioFileError, ModelError) as exc:
         raise UsageError(str(exc)) from None
     except BackendError as exc:

@@ -76,8 +76,9 @@ class EmbeddedBackend:
         k, conf = decide(p, self.bundle.threshold)
         label, confidence = LABELS[int(k[0])], float(conf[0])
         if confidence < self.unknown_below:
-            return self._unknown("unsure", f"confidence {confidence:.2f} under unknown_below {self.unknown_below:.2f}",
-                                 confidence)
+            return self._unknown(
+                "unsure", f"confidence {confidence:.2f} under unknown_below {self.unknown_below:.2f}", confidence
+            )
         return Prediction(label, confidence, self.name, self.model, note)
 
 

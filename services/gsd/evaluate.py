@@ -1,6 +1,7 @@
 """Scores a backend on a labelled TSV: the metrics the issue asks for, per-sentence
 latency and the process's peak RSS, plus a confusion-matrix PNG. Pure apart from
 the optional plot (matplotlib, Agg)."""
+
 from __future__ import annotations
 
 import logging
@@ -57,8 +58,9 @@ def metrics(gold: list[str], pred: list[str]) -> dict:
     }
 
 
-def bootstrap_ci(gold: list[str], pred: list[str], resamples: int = 2000, seed: int = 0,
-                 level: float = 0.95) -> dict[str, list[float]]:
+def bootstrap_ci(
+    gold: list[str], pred: list[str], resamples: int = 2000, seed: int = 0, level: float = 0.95
+) -> dict[str, list[float]]:
     """Percentile bootstrap interval of weighted, macro and gesture-decision F1 over
     sentences: how far the scores of a few hundred sentences can move by the luck of the
     draw (a split with 4 CONSENT moves macro F1 by ~0.1 per sentence). Deterministic for
@@ -85,8 +87,10 @@ def bootstrap_ci(gold: list[str], pred: list[str], resamples: int = 2000, seed: 
         # a resample with no gesture sentence, gold or predicted, has no gesture error to make
         gesture = np.where(gold_pos.sum(1) + pred_pos.sum(1) > 0, 2 * g_tp / (gold_pos.sum(1) + pred_pos.sum(1)), 1.0)
     lo, hi = (1 - level) / 2 * 100, (1 + level) / 2 * 100
-    return {name: [float(np.percentile(v, lo)), float(np.percentile(v, hi))]
-            for name, v in (("weighted_f1", weighted), ("macro_f1", macro), ("gesture_f1", gesture))}
+    return {
+        name: [float(np.percentile(v, lo)), float(np.percentile(v, hi))]
+        for name, v in (("weighted_f1", weighted), ("macro_f1", macro), ("gesture_f1", gesture))
+    }
 
 
 def run_eval(backend: Backend, rows: list[tuple[str, str, str]], progress: bool = True) -> tuple[dict, list[dict]]:
@@ -95,27 +99,52 @@ def run_eval(backend: Backend, rows: list[tuple[str, str, str]], progress: bool 
     from tqdm import tqdm
 
     preds, lat, records = [], [], []
-    for text, gold, context in tqdm(rows, desc=f"gsd eval ({backend.name})", unit="sent", disable=not progress,
-                           mininterval=0.5):
+    for text, gold, context in tqdm(
+        rows, desc=f"gsd eval ({backend.name})", unit="sent", disable=not progress, mininterval=0.5
+    ):
         t0 = time.perf_counter()
         p = backend.classify(text, context)
         ms = (time.perf_counter() - t0) * 1000.0
         preds.append(p.label)
         lat.append(ms)
-        records.append({"text": text, "gold": gold, "label": p.label, "confidence": round(p.confidence, 4),
-                        "backend": p.backend, "model": p.model, "reason": p.reason,
-                        "latency_ms": round(ms, 3)})
+        records.append(
+            {
+                "text": text,
+                "gold": gold,
+                "label": p.label,
+                "confidence": round(p.confidence, 4),
+                "backend": p.backend,
+                "model": p.model,
+                "reason": p.reason,
+                "latency_ms": round(ms, 3),
+            }
+        )
     out = metrics([g for _, g, _ in rows], preds)
-    out.update({
-        "backend": backend.name,
-        "model": getattr(backend, "model", ""),
-        "latency_ms_p50": float(np.percentile(lat, 50)),
-        "latency_ms_p95": float(np.percentile(lat, 95)),
-        "peak_rss_mb": peak_rss_mb(),
-        "decided_by": {b: sum(r["backend"] == b for r in records) for b in sorted({r["backend"] for r in records})},
-        "ci95": bootstrap_ci([g for _, g, _ in rows], preds),
-    })
+    out.update(
+        {
+            "backend": backend.name,
+            "model": getattr(backend, "model", ""),
+            "latency_ms_p50": float(np.percentile(lat, 50)),
+            "latency_ms_p95": float(np.percentile(lat, 95)),
+            "peak_rss_mb": peak_rss_mb(),
+            "decided_by": {b: sum(r["backend"] == b for r in records) for b in sorted({r["backend"] for r in records})},
+            "ci95": bootstrap_ci([g for _, g, _ in rows], preds),
+        }
+    )
     return out, records
+
+
+SCORE_HEADER = "| n | gesture F1 (95 % CI) | gesture P / R | macro F1 (95 % CI) | weighted F1 |"
+
+
+def score_cells(s: dict) -> str:
+    """The cells of SCORE_HEADER for one result of ``metrics`` + ``bootstrap_ci``."""
+    ci, g = s["ci95"], s["gesture"]
+    gci, mci = ci["gesture_f1"], ci["macro_f1"]
+    return (
+        f"| {s['n']} | {g['f1']:.3f} ({gci[0]:.3f}-{gci[1]:.3f}) | {g['precision']:.3f} / {g['recall']:.3f} "
+        f"| {s['macro_f1']:.3f} ({mci[0]:.3f}-{mci[1]:.3f}) | {s['weighted_f1']:.3f} |"
+    )
 
 
 def plot_confusion(result: dict, path: str | Path) -> None:
@@ -133,8 +162,7 @@ def plot_confusion(result: dict, path: str | Path) -> None:
     ax.set_ylabel("gold")
     for i in range(m.shape[0]):
         for j in range(m.shape[1]):
-            ax.text(j, i, str(m[i, j]), ha="center", va="center",
-                    color="white" if m[i, j] > m.max() / 2 else "black")
+            ax.text(j, i, str(m[i, j]), ha="center", va="center", color="white" if m[i, j] > m.max() / 2 else "black")
     ax.set_title(f"{result.get('backend', '')}: weighted F1 {result['weighted_f1']:.3f}, n={result['n']}")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)

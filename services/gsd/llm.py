@@ -2,6 +2,7 @@
 temperature 0.1, top_p 0.9, top_k 10, num_predict 1000, num_ctx 10000, no streaming,
 thinking off for reasoning models. Timeouts, retries with backoff, and one-line
 BackendErrors when the server is unreachable or lacks the model."""
+
 from __future__ import annotations
 
 import logging
@@ -24,8 +25,15 @@ def resolve_host(host: str | None) -> str:
 class OllamaBackend:
     name = "ollama"
 
-    def __init__(self, model: str = "qwen3:8b", host: str | None = None, timeout_s: float = 30.0,
-                 retries: int = 2, think: bool = False, backoff_s: float = 0.25):
+    def __init__(
+        self,
+        model: str = "qwen3:8b",
+        host: str | None = None,
+        timeout_s: float = 30.0,
+        retries: int = 2,
+        think: bool = False,
+        backoff_s: float = 0.25,
+    ):
         import ollama
 
         self._ollama = ollama
@@ -41,7 +49,7 @@ class OllamaBackend:
         """True when the server answers /api/tags and lists the model."""
         try:
             names = {m.model for m in self._client.list().models}
-        except Exception as exc:  # noqa: BLE001 - any failure means "not available"
+        except Exception as exc:
             log.debug("ollama at %s not available: %s", self.host, exc)
             return False
         return self.model in names or f"{self.model}:latest" in names
@@ -57,16 +65,16 @@ class OllamaBackend:
             attempt += 1
             try:
                 kwargs = {"think": self.think} if self._send_think else {}
-                resp = self._client.chat(model=self.model, messages=messages, stream=False,
-                                         options=OPTIONS, **kwargs)
+                resp = self._client.chat(model=self.model, messages=messages, stream=False, options=OPTIONS, **kwargs)
                 return resp.message.content or ""
             except ConnectionError:
                 last = f"Ollama server at {self.host} is unreachable (is `ollama serve` running there?)"
             except self._ollama.ResponseError as exc:
                 msg = str(exc.error).lower()
                 if exc.status_code == 404 or "not found" in msg:
-                    raise BackendError(f"model {self.model!r} is not on the Ollama server at {self.host} "
-                                       f"(ollama pull {self.model})") from None
+                    raise BackendError(
+                        f"model {self.model!r} is not on the Ollama server at {self.host} (ollama pull {self.model})"
+                    ) from None
                 if "think" in msg and self._send_think:
                     log.info("model %s does not take the think option; sending none", self.model)
                     self._send_think = False
@@ -75,7 +83,7 @@ class OllamaBackend:
                 last = f"Ollama server at {self.host} answered {exc.status_code}: {exc.error}"
                 if exc.status_code < 500:
                     break
-            except Exception as exc:  # noqa: BLE001 - httpx timeouts and transport errors
+            except Exception as exc:
                 last = f"Ollama request to {self.host} failed: {type(exc).__name__}: {exc}"
             log.warning("ollama attempt %d/%d: %s", attempt, self.retries + 1, last)
         raise BackendError(last)
@@ -89,5 +97,10 @@ class OllamaBackend:
 
 
 def from_settings(settings) -> OllamaBackend:
-    return OllamaBackend(model=settings.ollama_model, host=settings.ollama_host, timeout_s=settings.ollama_timeout_s,
-                         retries=settings.ollama_retries, think=settings.ollama_think)
+    return OllamaBackend(
+        model=settings.ollama_model,
+        host=settings.ollama_host,
+        timeout_s=settings.ollama_timeout_s,
+        retries=settings.ollama_retries,
+        think=settings.ollama_think,
+    )

@@ -31,6 +31,7 @@ Settings  services.gsd.config.Settings (table [gsd]): backend=embedded (embedded
 Privacy  sentence text is logged at DEBUG only.
 The backend (and its model) loads in ``run()``, never at import.
 """
+
 from __future__ import annotations
 
 import logging
@@ -79,8 +80,15 @@ class GsdNode:
         if label.label.value == "UNKNOWN" and label.confidence == 0.0:
             self.backend_errors += 1
         self.bus.publish(keys.LABEL, label, robot=utt.robot)
-        log.info("%s %s %.2f (%s, %.1f ms) %s", utt.utterance_id, label.label.value, label.confidence,
-                 label.backend, label.latency_ms, label.reason)
+        log.info(
+            "%s %s %.2f (%s, %.1f ms) %s",
+            utt.utterance_id,
+            label.label.value,
+            label.confidence,
+            label.backend,
+            label.latency_ms,
+            label.reason,
+        )
         log.debug("%s text: %s", utt.utterance_id, utt.text[:80])
 
     def work(self, stop: threading.Event) -> None:
@@ -91,13 +99,18 @@ class GsdNode:
                 continue
             try:
                 self.handle(utt)
-            except Exception:  # noqa: BLE001 - one bad sentence must not stop the service
+            except Exception:
                 log.exception("cannot label %s", utt.utterance_id)
 
     def info(self) -> dict:
-        return {"backend": self.backend.name, "backend_errors": self.backend_errors,
-                "model": getattr(self.backend, "model", ""), "unknown": dict(getattr(self.backend, "refused", {})),
-                "queue": self._queue.qsize(), "all_robots": self.settings.all_robots}
+        return {
+            "backend": self.backend.name,
+            "backend_errors": self.backend_errors,
+            "model": getattr(self.backend, "model", ""),
+            "unknown": dict(getattr(self.backend, "refused", {})),
+            "queue": self._queue.qsize(),
+            "all_robots": self.settings.all_robots,
+        }
 
 
 def run(settings: Settings, bus: Bus, stop: threading.Event, backend: Backend | None = None) -> None:

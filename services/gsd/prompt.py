@@ -2,6 +2,7 @@
 the answer format ``Classification: [INSTRUCTION/CONSENT/NEITHER]`` then
 ``Reasoning: [...]``. The examples are our own sentences (never the transcripts).
 ``parse`` turns any answer into a label, UNKNOWN when it is off-label."""
+
 from __future__ import annotations
 
 import re
@@ -22,27 +23,57 @@ Examples:"""
 
 #: (sentence, class, reasoning); 6 in the style of consultation speech, 5 made by hand
 EXAMPLES = (
-    ("Okay, so if you could just slide back on the couch for me.", "INSTRUCTION",
-     "A polite request that the patient moves into position."),
+    (
+        "Okay, so if you could just slide back on the couch for me.",
+        "INSTRUCTION",
+        "A polite request that the patient moves into position.",
+    ),
     ("Squeeze both my hands as hard as you can.", "INSTRUCTION", "The patient is told to perform a movement."),
-    ("Use the brown inhaler two puffs every morning and rinse your mouth after.", "INSTRUCTION",
-     "It tells the patient how to take a treatment."),
-    ("would you mind turning your head slowly towards the window", "INSTRUCTION",
-     "A polite directive asking for a movement, not a request for permission."),
-    ("Is it alright with you if I feel the glands under your jaw?", "CONSENT",
-     "The clinician asks permission before touching the patient."),
-    ("Would you be happy for me to send a copy of this letter to your practice nurse?", "CONSENT",
-     "It asks agreement before sharing information about the patient."),
-    ("um before we go on, are you okay with me recording today's appointment", "CONSENT",
-     "It asks permission to record the consultation."),
-    ("I'd like to examine your tummy now, if that's alright.", "CONSENT",
-     "The clinician seeks permission for an examination."),
-    ("Does the ache get worse when you lift your arm above your shoulder?", "NEITHER",
-     "A question about symptoms; it mentions a movement but asks the patient to do nothing."),
-    ("Could you give me your date of birth and your home postcode?", "NEITHER",
-     "A request for personal details, not an action or a permission."),
-    ("Next I'll listen to your heart, then your back.", "NEITHER",
-     "The clinician states what they will do; no permission is asked."),
+    (
+        "Use the brown inhaler two puffs every morning and rinse your mouth after.",
+        "INSTRUCTION",
+        "It tells the patient how to take a treatment.",
+    ),
+    (
+        "would you mind turning your head slowly towards the window",
+        "INSTRUCTION",
+        "A polite directive asking for a movement, not a request for permission.",
+    ),
+    (
+        "Is it alright with you if I feel the glands under your jaw?",
+        "CONSENT",
+        "The clinician asks permission before touching the patient.",
+    ),
+    (
+        "Would you be happy for me to send a copy of this letter to your practice nurse?",
+        "CONSENT",
+        "It asks agreement before sharing information about the patient.",
+    ),
+    (
+        "um before we go on, are you okay with me recording today's appointment",
+        "CONSENT",
+        "It asks permission to record the consultation.",
+    ),
+    (
+        "I'd like to examine your tummy now, if that's alright.",
+        "CONSENT",
+        "The clinician seeks permission for an examination.",
+    ),
+    (
+        "Does the ache get worse when you lift your arm above your shoulder?",
+        "NEITHER",
+        "A question about symptoms; it mentions a movement but asks the patient to do nothing.",
+    ),
+    (
+        "Could you give me your date of birth and your home postcode?",
+        "NEITHER",
+        "A request for personal details, not an action or a permission.",
+    ),
+    (
+        "Next I'll listen to your heart, then your back.",
+        "NEITHER",
+        "The clinician states what they will do; no permission is asked.",
+    ),
 )
 assert [c for _, c, _ in EXAMPLES].count("INSTRUCTION") == 4
 assert [c for _, c, _ in EXAMPLES].count("CONSENT") == 4

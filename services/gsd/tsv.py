@@ -1,6 +1,7 @@
 """The labelled-sentence TSV every gsd command reads (header ``text<TAB>label``, and an
 optional third column ``context``: the speaker's sentence before), and the plain reader
 of the committed reference tables (eval_refs, agreement_refs)."""
+
 from __future__ import annotations
 
 import csv
@@ -57,7 +58,7 @@ def read_table(path: str | Path, header: list[str], error: type[Exception]) -> l
             rows = list(csv.reader(f, delimiter="\t", quoting=csv.QUOTE_NONE))
     except FileNotFoundError:
         raise error(f"{path} does not exist") from None
-    if not rows or rows[0][:len(header)] != header:
+    if not rows or rows[0][: len(header)] != header:
         raise error(f"{path}: header must be {'<TAB>'.join(header)}")
     return rows[1:]
 

@@ -3,6 +3,7 @@
 The pose worker appends frames in time order; a label handler cuts [t0, t1] out of
 it, waiting (bounded) for the frames up to t1 when they have not arrived yet.
 """
+
 from __future__ import annotations
 
 import threading
@@ -79,5 +80,8 @@ class PoseBuffer:
             sel = [e for e in self._items if t0 <= e.t <= t1]
         if not sel:
             return Window(np.zeros(0), np.zeros((0, 12)), np.zeros(0, dtype=bool))
-        return Window(np.array([e.t for e in sel]), np.stack([e.angles for e in sel]),
-                      np.array([e.person for e in sel], dtype=bool))
+        return Window(
+            np.array([e.t for e in sel]),
+            np.stack([e.angles for e in sel]),
+            np.array([e.person for e in sel], dtype=bool),
+        )

@@ -5,6 +5,7 @@ Frame i of a file gets t = start + i / fps and is sent at that wall-clock time
 from a device get their capture time. --loop repeats a file (the index keeps
 counting, so t keeps increasing) until --duration or a signal.
 """
+
 from __future__ import annotations
 
 import logging
@@ -19,8 +20,16 @@ from services.mimic.frames import Source
 log = logging.getLogger(__name__)
 
 
-def publish(src: Source, bus: Bus, stop: threading.Event, fps: float | None = None, loop: bool = False,
-            start_at: float | None = None, width: int | None = None, duration: float | None = None) -> int:
+def publish(
+    src: Source,
+    bus: Bus,
+    stop: threading.Event,
+    fps: float | None = None,
+    loop: bool = False,
+    start_at: float | None = None,
+    width: int | None = None,
+    duration: float | None = None,
+) -> int:
     """Publish until the clip ends (or --duration / stop); returns frames sent."""
     rate = fps or src.fps
     start = time.time() if start_at is None else start_at

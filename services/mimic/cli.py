@@ -1,4 +1,5 @@
 """``medgest mimic run | video | picture`` and ``medgest camera`` (stdlib + common at the top)."""
+
 from __future__ import annotations
 
 import argparse
@@ -16,10 +17,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     from common.bus import add_transport_args
     from common.service import add_service_parser
 
-    acts = add_service_parser(sub, "mimic",
-                              help="re-enact the clinician's gesture from the camera (pose -> 12 Pepper angles)",
-                              run_help="run the mimic service")
-
+    acts = add_service_parser(
+        sub,
+        "mimic",
+        help="re-enact the clinician's gesture from the camera (pose -> 12 Pepper angles)",
+        run_help="run the mimic service",
+    )
 
     v = acts.add_parser("video", help="map a whole video file to a trajectory file (+ report, plot)")
     v.add_argument("file", metavar="FILE", help="video file")
@@ -29,8 +32,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     v.add_argument("--plot", metavar="PNG", help="plot the 12 angles over time")
     v.add_argument("--every", type=int, default=12, metavar="N", help="keep every Nth frame + the last (default 12)")
     v.add_argument("--picture", metavar="PNG", help="side-by-side image: frame + landmarks | robot in that pose")
-    v.add_argument("--picture-frame", type=int, default=None, metavar="K",
-                   help="frame for --picture (default: the one with the most visible landmarks)")
+    v.add_argument(
+        "--picture-frame",
+        type=int,
+        default=None,
+        metavar="K",
+        help="frame for --picture (default: the one with the most visible landmarks)",
+    )
     v.add_argument("--max-frames", type=int, default=None, metavar="N", help="stop after N frames")
     v.add_argument("--max-width", type=int, default=640, metavar="W", help="downscale wider frames before pose")
     v.add_argument("--no-best", action="store_true", help="skip the best-reachable search in the report (faster)")
@@ -40,8 +48,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument("source", metavar="FILE|DEVICE", help="video file, device index (0) or /dev/videoN")
     c.add_argument("--fps", type=float, default=None, help="frame rate (default: the file's; 30 for a device)")
     c.add_argument("--loop", action="store_true", help="repeat the file until --duration or a signal")
-    c.add_argument("--start-at", type=float, default=None, metavar="EPOCH",
-                   help="Unix time of frame 0 (default now); share it with the audio publisher")
+    c.add_argument(
+        "--start-at",
+        type=float,
+        default=None,
+        metavar="EPOCH",
+        help="Unix time of frame 0 (default now); share it with the audio publisher",
+    )
     c.add_argument("--width", type=int, default=None, metavar="W", help="resize frames to this width")
     c.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds of video")
     c.add_argument("--log-level", default=None)
@@ -68,8 +81,12 @@ def _video(args: argparse.Namespace) -> int:
         raise UsageError("--every must be >= 1")
     if args.max_frames is not None and args.max_frames < 1:
         raise UsageError("--max-frames must be >= 1")
-    for path, what in ((args.out, "--out"), (args.report, "--json"), (args.plot, "--plot"),
-                       (args.picture, "--picture")):
+    for path, what in (
+        (args.out, "--out"),
+        (args.report, "--json"),
+        (args.plot, "--plot"),
+        (args.picture, "--picture"),
+    ):
         _writable(path, what)
     src = _open(args.file)
     from common import trajfile
@@ -87,9 +104,19 @@ def _video(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.file}: no frames decoded")
     times, angles = trajectory(res, args.every)
     rep = report(res, args.method, args.every, with_best=not args.no_best)
-    trajfile.save(args.out, times, angles, {"source": "mimic", "method": args.method, "clip": str(args.file),
-                                            "keyframe_every": args.every, "frames": rep["frames"],
-                                            "frames_with_person": rep["frames_with_person"]})
+    trajfile.save(
+        args.out,
+        times,
+        angles,
+        {
+            "source": "mimic",
+            "method": args.method,
+            "clip": str(args.file),
+            "keyframe_every": args.every,
+            "frames": rep["frames"],
+            "frames_with_person": rep["frames_with_person"],
+        },
+    )
     if args.report:
         Path(args.report).write_text(json.dumps(rep, indent=2))
     if args.plot:
@@ -100,9 +127,11 @@ def _video(args: argparse.Namespace) -> int:
         _picture(args, res)
     fid = rep["fidelity_deg"]
     best = (fid.get("best_reachable") or {}).get("mean")
-    print(f"{rep['frames']} frames ({rep['frames_with_person']} with a person) at {rep['fps']} frames/s; "
-          f"{len(times)} keyframes over {times[-1]:.2f} s -> {args.out}; limb error mean {fid['mean']} deg "
-          f"(p90 {fid['p90']})" + (f", best reachable {best} deg" if best is not None else ""))
+    print(
+        f"{rep['frames']} frames ({rep['frames_with_person']} with a person) at {rep['fps']} frames/s; "
+        f"{len(times)} keyframes over {times[-1]:.2f} s -> {args.out}; limb error mean {fid['mean']} deg "
+        f"(p90 {fid['p90']})" + (f", best reachable {best} deg" if best is not None else "")
+    )
     return 0
 
 
@@ -121,8 +150,13 @@ def _picture(args: argparse.Namespace, res) -> None:
                     break
     if k not in res.frames_rgb or k >= len(res.steps):
         raise UsageError(f"--picture-frame {k}: the clip has {len(res.steps)} frames")
-    side_by_side(args.picture, res.frames_rgb[k], res.obs[k], res.steps[k].angles,
-                 f"{Path(args.file).name} frame {k} ({args.method})")
+    side_by_side(
+        args.picture,
+        res.frames_rgb[k],
+        res.obs[k],
+        res.steps[k].angles,
+        f"{Path(args.file).name} frame {k} ({args.method})",
+    )
 
 
 def _camera(args: argparse.Namespace) -> int:
@@ -152,8 +186,16 @@ def _camera(args: argparse.Namespace) -> int:
     install_stop_handlers(stop)
     with src:
         try:
-            n = run_camera(src, transport, stop, fps=args.fps, loop=args.loop, start_at=args.start_at,
-                           width=int(args.width) if args.width else None, duration=args.duration)
+            n = run_camera(
+                src,
+                transport,
+                stop,
+                fps=args.fps,
+                loop=args.loop,
+                start_at=args.start_at,
+                width=int(args.width) if args.width else None,
+                duration=args.duration,
+            )
         except ConnectionError as exc:
             print(f"medgest camera: {exc}", file=sys.stderr)
             return 1

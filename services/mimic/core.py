@@ -1,5 +1,6 @@
 """The mimic service's core, free of zenoh: frames in (pose -> mapping -> ring
 buffer), labels in (trajectory of [t0, t1] out). The node only moves messages."""
+
 from __future__ import annotations
 
 import logging
@@ -69,17 +70,35 @@ class MimicCore:
         complete = self.buffer.wait_until(label.t1 - s.frame_slack_s, wait)
         waited_ms = (time.perf_counter() - t_wait) * 1000
         win = self.buffer.window(label.t0, label.t1)
-        times, angles, info = window_trajectory(win.times, win.angles, win.person, label.t0, label.t1,
-                                                s.keyframe_every, self.neutral)
-        info.update({"method": s.method, "complete": complete, "wait_ms": round(waited_ms, 1),
-                     "window_s": round(label.t1 - label.t0, 3)})
+        times, angles, info = window_trajectory(
+            win.times, win.angles, win.person, label.t0, label.t1, s.keyframe_every, self.neutral
+        )
+        info.update(
+            {
+                "method": s.method,
+                "complete": complete,
+                "wait_ms": round(waited_ms, 1),
+                "window_s": round(label.t1 - label.t0, 3),
+            }
+        )
         if info["frames_with_person"] == 0:
             info["reason"] = "no frames in the window" if info["frames"] == 0 else "no person in the window"
-        return Trajectory(robot=label.robot, utterance_id=label.utterance_id, source="mimic",
-                          times=times, angles=clamp(angles), info=info)
+        return Trajectory(
+            robot=label.robot,
+            utterance_id=label.utterance_id,
+            source="mimic",
+            times=times,
+            angles=clamp(angles),
+            info=info,
+        )
 
     def stats(self) -> dict[str, Any]:
         fps = self.frames / self.pose_s if self.pose_s > 0 else 0.0
-        return {"method": self.settings.method, "frames": self.frames,
-                "frames_with_person": self.frames_with_person, "pose_fps": round(fps, 1),
-                "buffer_frames": len(self.buffer), "buffer_latest_t": self.buffer.latest_t}
+        return {
+            "method": self.settings.method,
+            "frames": self.frames,
+            "frames_with_person": self.frames_with_person,
+            "pose_fps": round(fps, 1),
+            "buffer_frames": len(self.buffer),
+            "buffer_latest_t": self.buffer.latest_t,
+        }

@@ -6,6 +6,7 @@ Next to it: the best any pose inside Pepper's joint ranges can do for that frame
 (a bounded damped Gauss-Newton search on the 4 arm joints from the IK solutions and
 a few seeds), so the mapping's error is separated from what the robot cannot reach.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -33,8 +34,14 @@ def limb_errors(angles: np.ndarray, limbs: dict[str, tuple[np.ndarray, np.ndarra
 
 #: extra starting poses (pitch, roll, yaw, elbow roll for the left arm; mirrored for
 #: the right) so the local search also explores the other branches of the chain
-_SEEDS = ((0.0, 0.3, -1.5, -0.5), (1.5, 0.2, -1.2, -1.0), (-1.2, 0.5, -0.5, -0.8),
-          (0.5, 1.2, 0.5, -1.2), (1.0, 0.05, 1.5, -1.3), (-0.5, 0.8, -2.0, -0.3))
+_SEEDS = (
+    (0.0, 0.3, -1.5, -0.5),
+    (1.5, 0.2, -1.2, -1.0),
+    (-1.2, 0.5, -0.5, -0.8),
+    (0.5, 1.2, 0.5, -1.2),
+    (1.0, 0.05, 1.5, -1.3),
+    (-0.5, 0.8, -2.0, -0.3),
+)
 
 
 def best_reachable(side: str, u: np.ndarray, f: np.ndarray) -> tuple[float, float]:
@@ -65,10 +72,17 @@ def summarize(per_frame: list[dict[str, float]]) -> dict[str, Any]:
     for limb in LIMBS:
         vals = [d[limb] for d in per_frame if limb in d]
         if vals:
-            per[limb] = {"mean": round(float(np.mean(vals)), 2), "p90": round(float(np.percentile(vals, 90)), 2),
-                         "n": len(vals)}
-    return {"mean": round(float(np.mean(allv)), 2), "p90": round(float(np.percentile(allv, 90)), 2),
-            "per_limb": per, "samples": len(allv)}
+            per[limb] = {
+                "mean": round(float(np.mean(vals)), 2),
+                "p90": round(float(np.percentile(vals, 90)), 2),
+                "n": len(vals),
+            }
+    return {
+        "mean": round(float(np.mean(allv)), 2),
+        "p90": round(float(np.percentile(allv, 90)), 2),
+        "per_limb": per,
+        "samples": len(allv),
+    }
 
 
 def best_errors(limbs: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, float]:

@@ -7,6 +7,7 @@ the angles to use. An unseen joint holds its last value for ``hold_s``, then
 relaxes towards the neutral pose with time constant ``relax_tau_s``; every joint's
 change per frame is bounded by ``speed_fraction`` x its maximum velocity.
 """
+
 from __future__ import annotations
 
 import math

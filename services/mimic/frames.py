@@ -1,4 +1,5 @@
 """Reading frames from a video file or a camera device (OpenCV), as RGB uint8."""
+
 from __future__ import annotations
 
 from collections.abc import Iterator
@@ -41,7 +42,7 @@ class Source:
     def close(self) -> None:
         self.cap.release()
 
-    def __enter__(self) -> "Source":
+    def __enter__(self) -> Source:
         return self
 
     def __exit__(self, *exc: Any) -> None:

@@ -1,5 +1,6 @@
 """The paper's time handling: keep every Nth frame (plus the last) and play them so
 the gesture lasts as long as the clip or window it came from."""
+
 from __future__ import annotations
 
 from typing import Any
@@ -26,8 +27,9 @@ def clip_keyframes(angles: np.ndarray, fps: float, every: int) -> tuple[np.ndarr
     return idx / float(fps), np.asarray(angles)[idx]
 
 
-def window_trajectory(times: np.ndarray, angles: np.ndarray, person: np.ndarray, t0: float, t1: float,
-                      every: int, neutral: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+def window_trajectory(
+    times: np.ndarray, angles: np.ndarray, person: np.ndarray, t0: float, t1: float, every: int, neutral: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     """Keyframes of the buffered frames of [t0, t1] with times from 0 to t1 - t0.
 
     Frame times are kept relative to t0 and the first/last keyframes are pinned to 0

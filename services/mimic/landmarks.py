@@ -4,6 +4,7 @@
 right, y DOWN, z away from the camera. ``image`` holds normalised image
 coordinates (x, y in [0, 1] of width / height, y down; z relative depth).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -24,8 +25,22 @@ ARM = {"L": (L_SHOULDER, L_ELBOW, L_WRIST), "R": (R_SHOULDER, R_ELBOW, R_WRIST)}
 HEAD = (NOSE, L_EAR, R_EAR)
 HIPS = (L_HIP, R_HIP)
 #: bones drawn in pictures: pairs of landmark indices
-BONES = ((11, 12), (11, 13), (13, 15), (12, 14), (14, 16), (11, 23), (12, 24), (23, 24),
-         (0, 7), (0, 8), (23, 25), (25, 27), (24, 26), (26, 28))
+BONES = (
+    (11, 12),
+    (11, 13),
+    (13, 15),
+    (12, 14),
+    (14, 16),
+    (11, 23),
+    (12, 24),
+    (23, 24),
+    (0, 7),
+    (0, 8),
+    (23, 25),
+    (25, 27),
+    (24, 26),
+    (26, 28),
+)
 
 #: MediaPipe world (x right, y down, z away) -> a frame like Pepper's torso frame for
 #: a person facing the camera: x towards the camera, y the person's left, z up.
@@ -43,8 +58,7 @@ class PoseObs:
     height: int = 0
 
     def __post_init__(self) -> None:
-        for name, shape in (("world", (N_LANDMARKS, 3)), ("image", (N_LANDMARKS, 3)),
-                            ("visibility", (N_LANDMARKS,))):
+        for name, shape in (("world", (N_LANDMARKS, 3)), ("image", (N_LANDMARKS, 3)), ("visibility", (N_LANDMARKS,))):
             a = np.asarray(getattr(self, name), dtype=float)
             if a.shape != shape or not np.all(np.isfinite(a)):
                 raise ValueError(f"{name} must be a finite array of shape {shape}, got {a.shape}")

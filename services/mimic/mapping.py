@@ -8,6 +8,7 @@ drives the robot's LEFT arm (it looks mirrored to the person, like a mirror woul
 Head yaw/pitch come from nose vs. ears in the torso frame; hip roll/pitch from the
 torso's lean against the camera's vertical. Unseen groups are reported, not guessed.
 """
+
 from __future__ import annotations
 
 import math
@@ -98,8 +99,9 @@ def _arm_cost(side: str, q: np.ndarray, u: np.ndarray, f: np.ndarray) -> tuple[f
     return float(r @ r), r
 
 
-def refine_arm(side: str, q0: tuple[float, ...], u: np.ndarray, f: np.ndarray,
-               iters: int = 12, tol: float = 2e-4) -> np.ndarray:
+def refine_arm(
+    side: str, q0: tuple[float, ...], u: np.ndarray, f: np.ndarray, iters: int = 12, tol: float = 2e-4
+) -> np.ndarray:
     """Damped Gauss-Newton on the 4 arm joints inside their limits, from the clipped IK
     solution: where a limit cuts the analytic solution (e.g. arms straight out, when
     the elbow yaw it wants is out of range), this finds the closest reachable pose."""
@@ -129,8 +131,9 @@ def refine_arm(side: str, q0: tuple[float, ...], u: np.ndarray, f: np.ndarray,
     return q
 
 
-def best_arm(side: str, u: np.ndarray, f: np.ndarray, hint: float | None,
-             refine_above: float = 0.004) -> tuple[float, ...]:
+def best_arm(
+    side: str, u: np.ndarray, f: np.ndarray, hint: float | None, refine_above: float = 0.004
+) -> tuple[float, ...]:
     """solve_arm with the tracking hint and with a mid-range hint (solve_arm wraps the
     elbow yaw next to its hint, which can land out of range and get clipped when the
     hint is far from the answer), the better one refined when a limit still bites."""
@@ -160,8 +163,7 @@ def lean_angles(rot: np.ndarray, gain: float) -> tuple[float, float]:
     return gain * math.atan2(-z[1], z[2]), gain * math.atan2(z[0], z[2])
 
 
-def map_pose(obs: PoseObs, opts: MapOptions, base: np.ndarray,
-             yaw_hints: dict[str, float] | None = None) -> Mapped:
+def map_pose(obs: PoseObs, opts: MapOptions, base: np.ndarray, yaw_hints: dict[str, float] | None = None) -> Mapped:
     """Map one observation; joints of unseen groups keep ``base`` and seen=False."""
     thr, mg = opts.visibility_threshold, opts.frame_margin
     angles = np.array(base, dtype=float, copy=True)

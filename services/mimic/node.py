@@ -17,6 +17,7 @@ gives a hold-the-neutral-pose trajectory with frames_with_person=0. NEITHER and
 UNKNOWN labels are ignored. Frames whose time is not after the last one are rejected
 and counted; undecodable or malformed messages are rejected by the bus.
 """
+
 from __future__ import annotations
 
 import logging
@@ -64,7 +65,7 @@ def _pose_loop(core: MimicCore, slot: _Latest, bus: Bus, stop: threading.Event) 
             core.process_frame(frame)
         except FrameRejected as exc:
             bus.reject(keys.CAMERA, str(exc))
-        except Exception:  # noqa: BLE001 - one bad frame must not stop the service
+        except Exception:
             bus.counters["pose_errors"] += 1
             log.exception("pose on frame %d failed", frame.seq)
 
@@ -80,16 +81,27 @@ def _label_loop(core: MimicCore, labels: queue.Queue, bus: Bus, stop: threading.
             if traj is None:
                 continue
             bus.publish(keys.MIMIC_TRAJECTORY, traj)
-            log.info("trajectory for %s (%s): %d keyframes over %.2f s, %d/%d frames with a person",
-                     label.utterance_id, label.label.value, len(traj.times), float(traj.times[-1]),
-                     traj.info["frames_with_person"], traj.info["frames"])
-        except Exception:  # noqa: BLE001
+            log.info(
+                "trajectory for %s (%s): %d keyframes over %.2f s, %d/%d frames with a person",
+                label.utterance_id,
+                label.label.value,
+                len(traj.times),
+                float(traj.times[-1]),
+                traj.info["frames_with_person"],
+                traj.info["frames"],
+            )
+        except Exception:
             bus.counters["trajectory_errors"] += 1
             log.exception("trajectory for %s failed", label.utterance_id)
 
 
-def serve(settings: Settings, bus: Bus, stop: threading.Event, estimator: Estimator | None = None,
-          core: MimicCore | None = None) -> MimicCore:
+def serve(
+    settings: Settings,
+    bus: Bus,
+    stop: threading.Event,
+    estimator: Estimator | None = None,
+    core: MimicCore | None = None,
+) -> MimicCore:
     """Subscribe and run until ``stop``, around ``core`` (or a new one on ``estimator``)."""
     if core is None:
         if estimator is None:
@@ -104,8 +116,10 @@ def serve(settings: Settings, bus: Bus, stop: threading.Event, estimator: Estima
         else:
             bus.counters["labels_ignored"] += 1
 
-    workers = [threading.Thread(target=_pose_loop, args=(core, slot, bus, stop), name="mimic-pose", daemon=True),
-               threading.Thread(target=_label_loop, args=(core, labels, bus, stop), name="mimic-label", daemon=True)]
+    workers = [
+        threading.Thread(target=_pose_loop, args=(core, slot, bus, stop), name="mimic-pose", daemon=True),
+        threading.Thread(target=_label_loop, args=(core, labels, bus, stop), name="mimic-label", daemon=True),
+    ]
     for w in workers:
         w.start()
     bus.subscribe(keys.CAMERA, CameraFrame, slot.put)

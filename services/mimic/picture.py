@@ -1,5 +1,6 @@
 """A side-by-side picture: a frame with its landmarks, and Pepper in the mapped pose
 (a 3-D stick figure from common.pepper's forward kinematics)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -58,8 +59,16 @@ def side_by_side(path: str, rgb: np.ndarray, obs: PoseObs | None, angles: np.nda
     ax3 = fig.add_subplot(1, 2, 2, projection="3d")
     colors = {"arm_L": "C0", "arm_R": "C3"}
     for name, pts in robot_points(angles).items():
-        ax3.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-o", ms=3, lw=3, color=colors.get(name, "0.3"),
-                 label={"arm_L": "left arm", "arm_R": "right arm"}.get(name))
+        ax3.plot(
+            pts[:, 0],
+            pts[:, 1],
+            pts[:, 2],
+            "-o",
+            ms=3,
+            lw=3,
+            color=colors.get(name, "0.3"),
+            label={"arm_L": "left arm", "arm_R": "right arm"}.get(name),
+        )
     ax3.set_xlim(-0.4, 0.4)
     ax3.set_ylim(-0.4, 0.4)
     ax3.set_zlim(-0.9, 0.5)

@@ -5,6 +5,7 @@ whether a person was there, and the person's limb directions (for fidelity). The
 world-3d method runs the geometric mapping then the tracker (smoothing, hold/relax,
 speed limit); reference-2d reproduces the reference package's behaviour.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -31,8 +32,13 @@ class Step:
 
 
 class Mimic:
-    def __init__(self, method: str, neutral: np.ndarray, map_opts: MapOptions | None = None,
-                 track_opts: TrackOptions | None = None):
+    def __init__(
+        self,
+        method: str,
+        neutral: np.ndarray,
+        map_opts: MapOptions | None = None,
+        track_opts: TrackOptions | None = None,
+    ):
         if method not in METHODS:
             raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
         self.method = method

@@ -5,6 +5,7 @@ mediapipe 0.10.21 ships the full model, so ``model_complexity=1`` works offline
 at import. Frames wider than ``max_width`` are downscaled first (the network sees
 256x256 anyway; the resize keeps the per-frame conversion cheap).
 """
+
 from __future__ import annotations
 
 import logging
@@ -18,17 +19,21 @@ log = logging.getLogger(__name__)
 
 
 class PoseEstimator:
-    def __init__(self, max_width: int = 640, min_detection_confidence: float = 0.5,
-                 min_tracking_confidence: float = 0.5):
+    def __init__(
+        self, max_width: int = 640, min_detection_confidence: float = 0.5, min_tracking_confidence: float = 0.5
+    ):
         import mediapipe as mp  # heavy: only when a service or command runs
 
         self.max_width = max_width
         self._pose: Any = mp.solutions.pose.Pose(
-            model_complexity=1, static_image_mode=False, smooth_landmarks=True,
+            model_complexity=1,
+            static_image_mode=False,
+            smooth_landmarks=True,
             min_detection_confidence=min_detection_confidence,
-            min_tracking_confidence=min_tracking_confidence)
+            min_tracking_confidence=min_tracking_confidence,
+        )
 
-    def __enter__(self) -> "PoseEstimator":
+    def __enter__(self) -> PoseEstimator:
         return self
 
     def __exit__(self, *exc: Any) -> None:

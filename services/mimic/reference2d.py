@@ -10,6 +10,7 @@ of three fixed values picked by rules; head and hip angles are ratios against th
 first frame. Like the original it has no visibility check and no smoothing; a frame
 without a person repeats the previous output (the original would fail).
 """
+
 from __future__ import annotations
 
 import math
@@ -52,7 +53,7 @@ class Reference2D:
         """Robot-frame vector a->b from pixels: lateral = image x (the person's left is
         the image right), up = -image y, forward = orthographic depth (>= 0)."""
         lat, up = b[0] - a[0], -(b[1] - a[1])
-        depth = math.sqrt(max(0.0, length ** 2 - lat ** 2 - up ** 2))
+        depth = math.sqrt(max(0.0, length**2 - lat**2 - up**2))
         return np.array([depth, lat, up])
 
     def map(self, obs: PoseObs | None) -> np.ndarray:
@@ -60,8 +61,10 @@ class Reference2D:
             return self.last.copy()
         px = obs.pixels()
         if self.lengths is None:
-            self.lengths = {s: (float(np.linalg.norm(px[e] - px[sh])), float(np.linalg.norm(px[w] - px[e])))
-                            for s, (sh, e, w) in ARM.items()}
+            self.lengths = {
+                s: (float(np.linalg.norm(px[e] - px[sh])), float(np.linalg.norm(px[w] - px[e])))
+                for s, (sh, e, w) in ARM.items()
+            }
             self.ref = _ratios(px)
         out = self.neutral.copy()
         for side, (sh, el, wr) in ARM.items():
@@ -82,8 +85,12 @@ class Reference2D:
                 yaw = 0.0
             else:
                 yaw = -m * math.pi
-            for name, v in (("ShoulderPitch", pitch), ("ShoulderRoll", roll), ("ElbowYaw", yaw),
-                            ("ElbowRoll", -m * bend)):
+            for name, v in (
+                ("ShoulderPitch", pitch),
+                ("ShoulderRoll", roll),
+                ("ElbowYaw", yaw),
+                ("ElbowRoll", -m * bend),
+            ):
                 out[INDEX[side + name]] = v
         r, r0 = _ratios(px), self.ref or {}
         out[INDEX["HeadYaw"]] = math.asin(float(np.clip(2 * (r["nose_x"] - r0["nose_x"]), -1, 1)))

@@ -7,6 +7,7 @@ report holds frames, frames_with_person, fps (frames processed per second of pos
 against the person's own world-landmark directions (mean, p90, per limb), next to
 the best Pepper's joint ranges allow on the same frames.
 """
+
 from __future__ import annotations
 
 import logging
@@ -38,8 +39,9 @@ class ClipResult:
         return np.stack([s.angles for s in self.steps])
 
 
-def run_clip(src: Source, mimic: Mimic, estimator: Any, max_frames: int | None = None,
-             keep_frames: tuple[int, ...] = ()) -> ClipResult:
+def run_clip(
+    src: Source, mimic: Mimic, estimator: Any, max_frames: int | None = None, keep_frames: tuple[int, ...] = ()
+) -> ClipResult:
     steps, obs_list, spent, kept = [], [], 0.0, {}
     for i, rgb in enumerate(src.frames()):
         if max_frames is not None and i >= max_frames:

@@ -11,12 +11,14 @@ As for ALMotion, the SDK is described by the methods called (``ALAudioDeviceLike
 ``ALVideoDeviceLike``); every call runs under a deadline, a silent robot is
 reconnected, and a malformed image or buffer is counted and skipped.
 """
+
 from __future__ import annotations
 
 import logging
 import threading
 import time
-from typing import Any, Callable, Protocol
+from collections.abc import Callable
+from typing import Any, Protocol
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -80,8 +82,14 @@ class AudioBridge:
                 raise ValueError(f"{raw.size} samples for {nbOfChannels} x {nbOfSamplesByChannel}")
             mono = raw.reshape(nbOfSamplesByChannel, nbOfChannels)[:, 0].copy()
             t0 = float(timeStamp[0]) + float(timeStamp[1]) / 1e6
-            chunk = AudioChunk(robot=self.robot, seq=self.seq, t0=t0, sample_rate=self.sample_rate,
-                               samples=mono, source="pepper-front-mic")
+            chunk = AudioChunk(
+                robot=self.robot,
+                seq=self.seq,
+                t0=t0,
+                sample_rate=self.sample_rate,
+                samples=mono,
+                source="pepper-front-mic",
+            )
         except (ValueError, TypeError, IndexError, ValidationError) as exc:
             self.rejected += 1
             log.warning("audio block rejected: %s", str(exc).splitlines()[0])
@@ -118,9 +126,14 @@ def qi_services(url: str) -> dict[str, Any]:
 class Bridge:
     """Publishes the robot's microphone and camera until ``stop``; reconnects on silence."""
 
-    def __init__(self, settings: BridgeSettings, robot: str, publish_audio: Callable[[AudioChunk], None],
-                 publish_frame: Callable[[CameraFrame], None],
-                 factory: Callable[[str], dict[str, Any]] = qi_services):
+    def __init__(
+        self,
+        settings: BridgeSettings,
+        robot: str,
+        publish_audio: Callable[[AudioChunk], None],
+        publish_frame: Callable[[CameraFrame], None],
+        factory: Callable[[str], dict[str, Any]] = qi_services,
+    ):
         self.s, self.robot = settings, robot
         self.publish_frame = publish_frame
         self.audio = AudioBridge(robot, publish_audio, settings.sample_rate)
@@ -133,24 +146,43 @@ class Bridge:
         return call_with_deadline(fn, *args, timeout=self.s.call_timeout_s, what=what)
 
     def _open(self) -> tuple[dict[str, Any], str | None]:
-        svc = call_with_deadline(self.factory, self.s.naoqi_url, timeout=self.s.connect_timeout_s,
-                                 what=f"NAOqi connect to {self.s.naoqi_url}")
+        svc = call_with_deadline(
+            self.factory,
+            self.s.naoqi_url,
+            timeout=self.s.connect_timeout_s,
+            what=f"NAOqi connect to {self.s.naoqi_url}",
+        )
         handle = None
         if self.s.audio:
             session = svc.get("session")
             if session is not None:
                 self._call(session.registerService, AudioBridge.NAME, self.audio, what="registerService")
-            self._call(svc["audio"].setClientPreferences, AudioBridge.NAME, self.s.sample_rate, FRONT_MIC, 0,
-                       what="ALAudioDevice.setClientPreferences")
+            self._call(
+                svc["audio"].setClientPreferences,
+                AudioBridge.NAME,
+                self.s.sample_rate,
+                FRONT_MIC,
+                0,
+                what="ALAudioDevice.setClientPreferences",
+            )
             self._call(svc["audio"].subscribe, AudioBridge.NAME, what="ALAudioDevice.subscribe")
         if self.s.camera:
-            handle = self._call(svc["video"].subscribeCamera, "medgest", TOP_CAMERA, RESOLUTIONS[self.s.resolution],
-                                RGB, self.s.fps, what="ALVideoDevice.subscribeCamera")
+            handle = self._call(
+                svc["video"].subscribeCamera,
+                "medgest",
+                TOP_CAMERA,
+                RESOLUTIONS[self.s.resolution],
+                RGB,
+                self.s.fps,
+                what="ALVideoDevice.subscribeCamera",
+            )
         return svc, handle
 
     def _close(self, svc: dict[str, Any], handle: str | None) -> None:
-        for fn, args, what in ((svc["audio"].unsubscribe, (AudioBridge.NAME,), "audio unsubscribe"),
-                               (svc["video"].unsubscribe, (handle,), "video unsubscribe")):
+        for fn, args, what in (
+            (svc["audio"].unsubscribe, (AudioBridge.NAME,), "audio unsubscribe"),
+            (svc["video"].unsubscribe, (handle,), "video unsubscribe"),
+        ):
             if (what.startswith("audio") and self.s.audio) or (what.startswith("video") and handle):
                 try:
                     self._call(fn, *args, what=what)
@@ -199,7 +231,14 @@ def run_bridge(settings: BridgeSettings, bus: Any, stop: threading.Event) -> Non
     from common.service import StatePublisher
 
     bridge = Bridge(settings, bus.robot, lambda m: bus.publish(keys.AUDIO, m), lambda m: bus.publish(keys.CAMERA, m))
-    StatePublisher(bus, extra=lambda: {"frames": bridge.frames, "audio_chunks": bridge.audio.seq,
-                                       "rejected_frames": bridge.rejected_frames,
-                                       "rejected_audio": bridge.audio.rejected, "faults": bridge.faults}).start(stop)
+    StatePublisher(
+        bus,
+        extra=lambda: {
+            "frames": bridge.frames,
+            "audio_chunks": bridge.audio.seq,
+            "rejected_frames": bridge.rejected_frames,
+            "rejected_audio": bridge.audio.rejected,
+            "faults": bridge.faults,
+        },
+    ).start(stop)
     bridge.run(stop)

@@ -3,6 +3,7 @@
 ``command`` and its one-word forms (``medgest motion activate``...) join the bus like
 every tool: transport flags, or ``--settings HOST.toml`` whose [transport] table sets
 them (deploy/hosts/robot.toml on the robot host), flags overriding the file."""
+
 from __future__ import annotations
 
 import argparse
@@ -23,9 +24,12 @@ COMMANDS = {
 def register(sub: argparse._SubParsersAction) -> None:
     from common.service import add_service_args, add_service_parser
 
-    acts = add_service_parser(sub, "motion", help="the motion arbiter: safety stage, backends, simulated Pepper",
-                              run_help="run the arbiter service")
-
+    acts = add_service_parser(
+        sub,
+        "motion",
+        help="the motion arbiter: safety stage, backends, simulated Pepper",
+        run_help="run the arbiter service",
+    )
 
     c = acts.add_parser("check", help="run the safety stage offline on a trajectory file")
     c.add_argument("traj", metavar="TRAJ.json")
@@ -103,16 +107,19 @@ def check_report(traj_path: str, times, angles, cfg, from_rest: bool, to_rest: b
     from services.motion.safety import SafetyError, make_safe, violations
 
     try:
-        safe = make_safe(times, angles, cfg, start_pose=REST_POSE if from_rest else None,
-                         end_pose=REST_POSE if to_rest else None)
+        safe = make_safe(
+            times, angles, cfg, start_pose=REST_POSE if from_rest else None, end_pose=REST_POSE if to_rest else None
+        )
     except SafetyError as exc:
         raise UsageError(f"{traj_path}: rejected: {exc}") from None
     report = {
         "input": traj_path,
         "input_violations": violations(times, angles, amax=cfg.amax),
         "output_violations": violations(safe.times, safe.angles, amax=cfg.amax * (1 + 1e-4)),
-        "repairs": {k: safe.report[k] for k in ("nonfinite_repaired", "times_repaired", "clamped_values",
-                                                 "segments_shortened", "frames_merged")},
+        "repairs": {
+            k: safe.report[k]
+            for k in ("nonfinite_repaired", "times_repaired", "clamped_values", "segments_shortened", "frames_merged")
+        },
         "input_frames": safe.report["input_frames"],
         "output_frames": safe.report["output_frames"],
         "input_duration_s": safe.report["input_duration_s"],
@@ -121,8 +128,13 @@ def check_report(traj_path: str, times, angles, cfg, from_rest: bool, to_rest: b
         "blend_in_s": safe.report["blend_in_s"],
         "blend_out_s": safe.report["blend_out_s"],
         "uniform_slowdown": safe.report.get("uniform_slowdown", 1.0),
-        "options": {"margin": cfg.margin, "vel_scale": cfg.vel_scale, "accel_per_s": cfg.accel_per_s,
-                    "from_rest": from_rest, "to_rest": to_rest},
+        "options": {
+            "margin": cfg.margin,
+            "vel_scale": cfg.vel_scale,
+            "accel_per_s": cfg.accel_per_s,
+            "from_rest": from_rest,
+            "to_rest": to_rest,
+        },
     }
     return safe, report
 
@@ -140,10 +152,12 @@ def _check(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise UsageError(f"cannot write output: {exc}") from None
     iv, ov = report["input_violations"], report["output_violations"]
-    print(f"{args.traj}: input violations position={iv['position']} velocity={iv['velocity']} "
-          f"acceleration={iv['acceleration']} nonfinite={iv['nonfinite']}; output violations "
-          f"{sum(ov.values())}; played {report['played_duration_s']:.2f} s "
-          f"(input {report['input_duration_s']:.2f} s) -> {args.out}")
+    print(
+        f"{args.traj}: input violations position={iv['position']} velocity={iv['velocity']} "
+        f"acceleration={iv['acceleration']} nonfinite={iv['nonfinite']}; output violations "
+        f"{sum(ov.values())}; played {report['played_duration_s']:.2f} s "
+        f"(input {report['input_duration_s']:.2f} s) -> {args.out}"
+    )
     return 0
 
 
@@ -189,7 +203,9 @@ def _command(args: argparse.Namespace) -> int:
                 deadline.wait(0.01)
             matched = pub.matching_status.matching
             pub.undeclare()
-            bus.publish(keys.MOTION_COMMAND, MotionCommand(robot=robot, command=args.motion_command, reason=args.reason))
+            bus.publish(
+                keys.MOTION_COMMAND, MotionCommand(robot=robot, command=args.motion_command, reason=args.reason)
+            )
     except ConnectionError as exc:
         print(f"medgest motion: {exc}", file=sys.stderr)
         return 1

@@ -10,6 +10,7 @@ from there, and gestures are taken again (a stall of the machine, not of the rob
 must not end gesturing for the rest of the consultation). Inputs from the bus go
 through ``on_label`` / ``on_trajectory`` / ``on_command`` under one lock.
 """
+
 from __future__ import annotations
 
 import logging
@@ -17,7 +18,7 @@ import os
 import threading
 import time
 from collections import deque
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -29,9 +30,17 @@ log = logging.getLogger(__name__)
 
 
 class Controller:
-    def __init__(self, engine: Engine, backend: Backend, sink: Callable[[TickOut], None],
-                 connect_timeout_s: float = 3.0, watchdog_s: float = 0.3, reconnect_s: float = 2.0,
-                 clock: Callable[[], float] = time.monotonic, rt_priority: int = 0):
+    def __init__(
+        self,
+        engine: Engine,
+        backend: Backend,
+        sink: Callable[[TickOut], None],
+        connect_timeout_s: float = 3.0,
+        watchdog_s: float = 0.3,
+        reconnect_s: float = 2.0,
+        clock: Callable[[], float] = time.monotonic,
+        rt_priority: int = 0,
+    ):
         self.engine, self.backend, self.sink = engine, backend, sink
         engine.connected = False  # set on the first successful connect
         self.dt = engine.cfg.dt
@@ -49,7 +58,7 @@ class Controller:
         self._connect_late = False
         self._wake = threading.Event()
         self._stall: str | None = None  # the watchdog's fault, while the loop is not yet back on time
-        self._on_time = 0               # ticks on time since that fault
+        self._on_time = 0  # ticks on time since that fault
 
     # -- inputs (bus threads) -----------------------------------------------------
     def on_utterance(self, msg: Utterance) -> None:
@@ -95,7 +104,8 @@ class Controller:
                 self._connect_late = True
                 with self.lock:
                     self.engine.on_backend_fault(
-                        f"{self.backend.name} connect did not answer within {self.connect_timeout_s:g} s", now)
+                        f"{self.backend.name} connect did not answer within {self.connect_timeout_s:g} s", now
+                    )
             return
         box, self._connect_worker, self._connect_late = self._connect_box, None, False
         self._next_connect = now + self.reconnect_s
@@ -114,7 +124,7 @@ class Controller:
         try:
             self.backend.connect()
             box["measured"] = self.backend.read()
-        except Exception as exc:  # noqa: BLE001 - any SDK error is a failed connect
+        except Exception as exc:
             box["error"] = exc
 
     def _apply(self, out: TickOut) -> None:
@@ -236,8 +246,10 @@ class Controller:
                 self.engine.on_backend_ok(measured, self.clock())
 
     def start(self, stop: threading.Event) -> list[threading.Thread]:
-        threads = [threading.Thread(target=self.loop, args=(stop,), name="motion-control", daemon=True),
-                   threading.Thread(target=self.watchdog, args=(stop,), name="motion-watchdog", daemon=True)]
+        threads = [
+            threading.Thread(target=self.loop, args=(stop,), name="motion-control", daemon=True),
+            threading.Thread(target=self.watchdog, args=(stop,), name="motion-watchdog", daemon=True),
+        ]
         for t in threads:
             t.start()
         return threads

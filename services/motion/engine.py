@@ -12,6 +12,7 @@ a reason (inactive, estop, timed out, rejected, superseded, stale, backend fault
 A gesture that would start more than ``max_lateness_s`` after its sentence was heard
 (``on_utterance``, else its first label or trajectory) is dropped as stale.
 """
+
 from __future__ import annotations
 
 import logging
@@ -28,6 +29,7 @@ from services.motion.jobs import Heard, Job, Pending, Playing, Source, TickOut, 
 from services.motion.safety import SafetyConfig, SafetyError, make_safe, min_jerk, track
 
 log = logging.getLogger(__name__)
+
 
 @dataclass(frozen=True)
 class EngineConfig:
@@ -47,8 +49,14 @@ class EngineConfig:
 
 
 class Engine:
-    def __init__(self, cfg: EngineConfig, active: bool = False, pose: np.ndarray | None = None,
-                 wall_offset: float | None = None, connected: bool = True):
+    def __init__(
+        self,
+        cfg: EngineConfig,
+        active: bool = False,
+        pose: np.ndarray | None = None,
+        wall_offset: float | None = None,
+        connected: bool = True,
+    ):
         self.cfg = cfg
         self.active = active
         self.connected = connected  #: jobs wait in the queue until the backend is connected
@@ -210,8 +218,15 @@ class Engine:
     def _ready(self, job: Job, now: float) -> None:
         self._out.changed = True
         if self.estop or not self.active or self.fault or self.upstream_lost:
-            reason = ("estop active" if self.estop else "inactive" if not self.active
-                      else f"backend fault: {self.fault}" if self.fault else f"upstream lost: {self.upstream_lost}")
+            reason = (
+                "estop active"
+                if self.estop
+                else "inactive"
+                if not self.active
+                else f"backend fault: {self.fault}"
+                if self.fault
+                else f"upstream lost: {self.upstream_lost}"
+            )
             self._drop_label(job.label, job.source, reason)
             return
         if self._drop_stale(job, now):
@@ -234,8 +249,12 @@ class Engine:
         self._expire(now)
         self._expire_queue(now)
         cur = self.current
-        if cur is not None and cur.job is not None and self.cfg.heartbeat_timeout_s > 0 \
-                and now - self.last_upstream > self.cfg.heartbeat_timeout_s:
+        if (
+            cur is not None
+            and cur.job is not None
+            and self.cfg.heartbeat_timeout_s > 0
+            and now - self.last_upstream > self.cfg.heartbeat_timeout_s
+        ):
             self._stop_all("upstream silent", now, keep_pose=False, target=SAFE_POSE)
         if self.estop or self.fault:  # halt: nothing is sent, the robot holds
             self.last_tick = now
@@ -299,8 +318,9 @@ class Engine:
         return q
 
     def _settled(self) -> bool:
-        return self._target_prev is None or (float(np.max(np.abs(self._target_prev - self.pose))) < 1e-6
-                                             and float(np.max(np.abs(self._vel))) < 1e-4)
+        return self._target_prev is None or (
+            float(np.max(np.abs(self._target_prev - self.pose))) < 1e-6 and float(np.max(np.abs(self._vel))) < 1e-4
+        )
 
     def _track(self, target: np.ndarray, dt: float) -> np.ndarray:
         v_ref = np.zeros_like(target) if self._target_prev is None else (target - self._target_prev) / dt
@@ -317,13 +337,19 @@ class Engine:
             self._drop_label(job.label, job.source, f"rejected input: {exc}")
             return
         if plan.duration > self.cfg.max_duration_s:
-            self._drop_label(job.label, job.source,
-                             f"rejected input: {plan.duration:.1f} s after safety > max_duration_s")
+            self._drop_label(
+                job.label, job.source, f"rejected input: {plan.duration:.1f} s after safety > max_duration_s"
+            )
             return
         self.current = Playing(job, plan, now, now + self._wall)
         self.counters["started"] += 1
-        log.info("start %s (%s, %.2f s planned, %.2f s after its sentence was heard)", job.label.utterance_id,
-                 job.source, plan.duration, now - job.heard)
+        log.info(
+            "start %s (%s, %.2f s planned, %.2f s after its sentence was heard)",
+            job.label.utterance_id,
+            job.source,
+            plan.duration,
+            now - job.heard,
+        )
         self._out.changed = True
 
     def _start_internal(self, target: np.ndarray, now: float) -> None:
@@ -384,15 +410,22 @@ class Engine:
 
     def _drop_label(self, label: Label, source: Source | None, reason: str) -> None:
         log.warning("drop %s (%s): %s", label.utterance_id, label.label.value, reason)
-        self._emit(Outcome(robot=self.cfg.robot, utterance_id=label.utterance_id, status="dropped",
-                           reason=reason, label=label.label, source=source))
+        self._emit(
+            Outcome(
+                robot=self.cfg.robot,
+                utterance_id=label.utterance_id,
+                status="dropped",
+                reason=reason,
+                label=label.label,
+                source=source,
+            )
+        )
 
     def _finish(self, p: Playing, status: str, reason: str, now: float) -> None:
         sent, outcome = p.result(self.cfg.robot, status, reason, now, self.cfg.overlap)
         if sent is not None:
             self._out.sent.append(sent)
-        log.info("%s %s (%s) after %.2f s %s", status, outcome.utterance_id, outcome.source, outcome.duration_s,
-                 reason)
+        log.info("%s %s (%s) after %.2f s %s", status, outcome.utterance_id, outcome.source, outcome.duration_s, reason)
         self._emit(outcome)
 
     def _emit(self, o: Outcome) -> None:

@@ -1,4 +1,5 @@
 """The arbiter's bookkeeping types: what waits, what plays, what a tick returns."""
+
 from __future__ import annotations
 
 from collections import OrderedDict
@@ -64,8 +65,9 @@ class Playing:
     sent_t: list[float] = field(default_factory=list)
     sent_q: list[np.ndarray] = field(default_factory=list)
 
-    def result(self, robot: str, status: str, reason: str, now: float,
-               overlap: str) -> tuple[Trajectory | None, Outcome]:
+    def result(
+        self, robot: str, status: str, reason: str, now: float, overlap: str
+    ) -> tuple[Trajectory | None, Outcome]:
         """How this gesture ended: the angles actually sent (None if nothing was) and its Outcome."""
         job = self.job
         assert job is not None
@@ -74,13 +76,33 @@ class Playing:
         if self.sent_t:
             t = np.array(self.sent_t)
             keep = np.concatenate([[True], np.diff(t) > 0])
-            info = {"t_start": self.t_start_wall, "status": status, "reason": reason, "label": lab.label.value,
-                    "safety": self.plan.report, "overlap": overlap}
-            sent = Trajectory(robot=robot, utterance_id=lab.utterance_id, source=job.source, times=t[keep] - t[0],
-                              angles=np.array(self.sent_q)[keep], info=info)
+            info = {
+                "t_start": self.t_start_wall,
+                "status": status,
+                "reason": reason,
+                "label": lab.label.value,
+                "safety": self.plan.report,
+                "overlap": overlap,
+            }
+            sent = Trajectory(
+                robot=robot,
+                utterance_id=lab.utterance_id,
+                source=job.source,
+                times=t[keep] - t[0],
+                angles=np.array(self.sent_q)[keep],
+                info=info,
+            )
         lat = (self.t_start_wall - lab.utterance_stamp) * 1000.0 if lab.utterance_stamp > 0 else None
-        return sent, Outcome(robot=robot, utterance_id=lab.utterance_id, status=status, reason=reason,
-                             label=lab.label, source=job.source, latency_ms=lat, duration_s=max(0.0, now - self.t0))
+        return sent, Outcome(
+            robot=robot,
+            utterance_id=lab.utterance_id,
+            status=status,
+            reason=reason,
+            label=lab.label,
+            source=job.source,
+            latency_ms=lat,
+            duration_s=max(0.0, now - self.t0),
+        )
 
 
 @dataclass

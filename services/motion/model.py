@@ -9,6 +9,7 @@ inverse of the URDF's torso-rooted chain. KneePitch is fixed at 0.
 ``python -m services.motion.model`` rewrites services/motion/pepper.urdf; a test
 checks that the committed file matches ``urdf_text()``.
 """
+
 from __future__ import annotations
 
 import math
@@ -23,8 +24,12 @@ HIP_PITCH_DROP = 0.079  # Hip -> Pelvis
 KNEE_DROP = 0.268  # Pelvis -> Tibia
 FOOT_DROP = 0.334  # Tibia -> base_footprint
 
-_COLORS = {"white": "0.95 0.95 0.95 1", "grey": "0.35 0.35 0.38 1", "black": "0.05 0.05 0.08 1",
-           "blue": "0.25 0.45 0.85 1"}
+_COLORS = {
+    "white": "0.95 0.95 0.95 1",
+    "grey": "0.35 0.35 0.38 1",
+    "black": "0.05 0.05 0.08 1",
+    "blue": "0.25 0.45 0.85 1",
+}
 
 
 def _f(*v: float) -> str:
@@ -39,13 +44,17 @@ def _shape(kind: str, xyz=(0, 0, 0), rpy=(0, 0, 0), color="white", **dims: float
     else:  # cylinder / capsule drawn as cylinder (TinyRenderer draws cylinders well)
         geom = f'<cylinder radius="{dims["radius"]:.6g}" length="{dims["length"]:.6g}"/>'
     origin = f'<origin xyz="{_f(*xyz)}" rpy="{_f(*rpy)}"/>'
-    return (f'    <visual>{origin}<geometry>{geom}</geometry><material name="{color}"/></visual>\n'
-            f'    <collision>{origin}<geometry>{geom}</geometry></collision>\n')
+    return (
+        f'    <visual>{origin}<geometry>{geom}</geometry><material name="{color}"/></visual>\n'
+        f"    <collision>{origin}<geometry>{geom}</geometry></collision>\n"
+    )
 
 
 def _link(name: str, shapes: str = "", mass: float = 0.5) -> str:
-    inertial = (f'    <inertial><mass value="{mass}"/><origin xyz="0 0 0"/>'
-                f'<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial>\n')
+    inertial = (
+        f'    <inertial><mass value="{mass}"/><origin xyz="0 0 0"/>'
+        f'<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial>\n'
+    )
     return f'  <link name="{name}">\n{inertial}{shapes}  </link>\n'
 
 
@@ -55,8 +64,10 @@ def _joint(name: str, parent: str, child: str, xyz=(0, 0, 0), rpy=(0, 0, 0), axi
         return f'  <joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/>{origin}</joint>\n'
     i = JOINT_NAMES.index(name)
     lim = f'<limit lower="{LOWER[i]:.6g}" upper="{UPPER[i]:.6g}" velocity="{VMAX[i]:.6g}" effort="20"/>'
-    return (f'  <joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
-            f'{origin}<axis xyz="{_f(*axis)}"/>{lim}</joint>\n')
+    return (
+        f'  <joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+        f'{origin}<axis xyz="{_f(*axis)}"/>{lim}</joint>\n'
+    )
 
 
 def _arm(side: str) -> str:
@@ -67,16 +78,23 @@ def _arm(side: str) -> str:
     along_x = (0, math.pi / 2, 0)
     s = ""
     s += _link(f"{side}Shoulder", _shape("sphere", radius=0.055, color="white"))
-    s += _link(f"{side}Bicep", _shape("cylinder", xyz=(upper_len / 2, el[1] / 2, 0), rpy=along_x,
-                                       radius=0.04, length=upper_len))
+    s += _link(
+        f"{side}Bicep",
+        _shape("cylinder", xyz=(upper_len / 2, el[1] / 2, 0), rpy=along_x, radius=0.04, length=upper_len),
+    )
     s += _link(f"{side}Elbow", _shape("sphere", radius=0.042, color="grey"))
     s += _link(f"{side}ForeArm", _shape("cylinder", xyz=(0.075, 0, 0), rpy=along_x, radius=0.034, length=0.15))
-    s += _link(f"{side}Hand", _shape("sphere", xyz=(0.035, 0, 0), radius=0.038, color="white")
-               + _shape("box", xyz=(0.07, 0, 0), size=(0.05, 0.015, 0.04), color="grey"), mass=0.2)
+    s += _link(
+        f"{side}Hand",
+        _shape("sphere", xyz=(0.035, 0, 0), radius=0.038, color="white")
+        + _shape("box", xyz=(0.07, 0, 0), size=(0.05, 0.015, 0.04), color="grey"),
+        mass=0.2,
+    )
     s += _joint(f"{side}ShoulderPitch", "torso", f"{side}Shoulder", xyz=tuple(sh), axis=(0, 1, 0))
     s += _joint(f"{side}ShoulderRoll", f"{side}Shoulder", f"{side}Bicep", axis=(0, 0, 1))
-    s += _joint(f"{side}ElbowYaw", f"{side}Bicep", f"{side}Elbow", xyz=tuple(el), rpy=(0, ELBOW_FIXED_PITCH, 0),
-                axis=(1, 0, 0))
+    s += _joint(
+        f"{side}ElbowYaw", f"{side}Bicep", f"{side}Elbow", xyz=tuple(el), rpy=(0, ELBOW_FIXED_PITCH, 0), axis=(1, 0, 0)
+    )
     s += _joint(f"{side}ElbowRoll", f"{side}Elbow", f"{side}ForeArm", axis=(0, 0, 1))
     s += _joint(f"{side}WristFixed", f"{side}ForeArm", f"{side}Hand", xyz=(0.15, 0, 0))
     return s
@@ -88,24 +106,41 @@ def urdf_text() -> str:
     for name, rgba in _COLORS.items():
         s += f'  <material name="{name}"><color rgba="{rgba}"/></material>\n'
     # wheeled base and the cone-shaped leg, in base_footprint / Tibia frames
-    s += _link("base_footprint", _shape("cylinder", xyz=(0, 0, 0.06), radius=0.24, length=0.12)
-               + _shape("cylinder", xyz=(0, 0, 0.005), radius=0.245, length=0.01, color="grey"), mass=10.0)
-    s += _link("Tibia", _shape("cylinder", xyz=(0, 0, -0.17), radius=0.15, length=0.14)
-               + _shape("cylinder", xyz=(0, 0, -0.05), radius=0.11, length=0.12), mass=5.0)
-    s += _link("Pelvis", _shape("cylinder", xyz=(0, 0, -0.13), radius=0.085, length=0.26)
-               + _shape("sphere", radius=0.07, color="grey"), mass=3.0)
+    s += _link(
+        "base_footprint",
+        _shape("cylinder", xyz=(0, 0, 0.06), radius=0.24, length=0.12)
+        + _shape("cylinder", xyz=(0, 0, 0.005), radius=0.245, length=0.01, color="grey"),
+        mass=10.0,
+    )
+    s += _link(
+        "Tibia",
+        _shape("cylinder", xyz=(0, 0, -0.17), radius=0.15, length=0.14)
+        + _shape("cylinder", xyz=(0, 0, -0.05), radius=0.11, length=0.12),
+        mass=5.0,
+    )
+    s += _link(
+        "Pelvis",
+        _shape("cylinder", xyz=(0, 0, -0.13), radius=0.085, length=0.26) + _shape("sphere", radius=0.07, color="grey"),
+        mass=3.0,
+    )
     s += _link("HipLink", _shape("sphere", xyz=(0, 0, 0.06), radius=0.075, color="grey"))
-    s += _link("torso", _shape("box", xyz=(-0.03, 0, 0.01), size=(0.2, 0.24, 0.3))
-               + _shape("box", xyz=(0.075, 0, 0.03), size=(0.01, 0.11, 0.08), color="black")
-               + _shape("cylinder", xyz=(-0.038, 0, 0.15), radius=0.035, length=0.05, color="grey"), mass=5.0)
+    s += _link(
+        "torso",
+        _shape("box", xyz=(-0.03, 0, 0.01), size=(0.2, 0.24, 0.3))
+        + _shape("box", xyz=(0.075, 0, 0.03), size=(0.01, 0.11, 0.08), color="black")
+        + _shape("cylinder", xyz=(-0.038, 0, 0.15), radius=0.035, length=0.05, color="grey"),
+        mass=5.0,
+    )
     s += _link("Neck", _shape("cylinder", xyz=(0, 0, 0.02), radius=0.03, length=0.04, color="grey"))
-    s += _link("Head", _shape("sphere", xyz=(0.0, 0, 0.11), radius=0.11)
-               + _shape("sphere", xyz=(0.093, 0.038, 0.13), radius=0.02, color="black")
-               + _shape("sphere", xyz=(0.093, -0.038, 0.13), radius=0.02, color="black")
-               + _shape("cylinder", xyz=(0, 0.1, 0.12), rpy=(math.pi / 2, 0, 0), radius=0.035, length=0.04,
-                        color="blue")
-               + _shape("cylinder", xyz=(0, -0.1, 0.12), rpy=(math.pi / 2, 0, 0), radius=0.035, length=0.04,
-                        color="blue"), mass=1.0)
+    s += _link(
+        "Head",
+        _shape("sphere", xyz=(0.0, 0, 0.11), radius=0.11)
+        + _shape("sphere", xyz=(0.093, 0.038, 0.13), radius=0.02, color="black")
+        + _shape("sphere", xyz=(0.093, -0.038, 0.13), radius=0.02, color="black")
+        + _shape("cylinder", xyz=(0, 0.1, 0.12), rpy=(math.pi / 2, 0, 0), radius=0.035, length=0.04, color="blue")
+        + _shape("cylinder", xyz=(0, -0.1, 0.12), rpy=(math.pi / 2, 0, 0), radius=0.035, length=0.04, color="blue"),
+        mass=1.0,
+    )
     s += _joint("FootFixed", "base_footprint", "Tibia", xyz=(0, 0, FOOT_DROP))
     s += _joint("KneeFixed", "Tibia", "Pelvis", xyz=(0, 0, KNEE_DROP))
     s += _joint("HipPitch", "Pelvis", "HipLink", axis=(0, -1, 0))

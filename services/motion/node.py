@@ -34,6 +34,7 @@ Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts
 once and needs ``release`` then ``activate``. A trajectory whose source does not match
 its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
 """
+
 from __future__ import annotations
 
 import logging
@@ -57,9 +58,17 @@ log = logging.getLogger(__name__)
 def state_message(engine: Engine, backend: str, extra: dict[str, int]) -> MotionState:
     counters = {k: int(v) for k, v in engine.counters.items()}
     counters.update(extra)
-    return MotionState(robot=engine.cfg.robot, active=engine.active, estop=engine.estop, backend=backend,
-                       pose=engine.pose.copy(), executing=engine.executing, queued=engine.queued,
-                       counters=counters, last_outcomes=list(engine.last_outcomes))
+    return MotionState(
+        robot=engine.cfg.robot,
+        active=engine.active,
+        estop=engine.estop,
+        backend=backend,
+        pose=engine.pose.copy(),
+        executing=engine.executing,
+        queued=engine.queued,
+        counters=counters,
+        last_outcomes=list(engine.last_outcomes),
+    )
 
 
 def watch_upstream(bus: Bus, services: list[str], ctl: Controller) -> Presence | None:
@@ -88,9 +97,15 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
     engine = Engine(settings.engine_config(robot), active=settings.auto_activate)
     backend = backends.create(settings.backend, settings)
     outq: queue.Queue[TickOut] = queue.Queue()
-    ctl = Controller(engine, backend, outq.put, connect_timeout_s=settings.connect_timeout_s,
-                     watchdog_s=settings.watchdog_s, reconnect_s=settings.reconnect_s,
-                     rt_priority=settings.rt_priority)
+    ctl = Controller(
+        engine,
+        backend,
+        outq.put,
+        connect_timeout_s=settings.connect_timeout_s,
+        watchdog_s=settings.watchdog_s,
+        reconnect_s=settings.reconnect_s,
+        rt_priority=settings.rt_priority,
+    )
 
     def on_traj(stream: str, expected: str):
         def handler(msg: Trajectory) -> None:
@@ -100,6 +115,7 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
             reason = ctl.on_trajectory(msg)
             if reason:
                 bus.reject(stream, reason)
+
         return handler
 
     bus.subscribe(keys.UTTERANCE, Utterance, ctl.on_utterance)
@@ -110,8 +126,14 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
 
     def extra() -> dict:
         with ctl.lock:
-            return {"backend": backend.name, "active": engine.active, "estop": engine.estop,
-                    "fault": engine.fault or "", "executing": engine.executing or "", **dict(engine.counters)}
+            return {
+                "backend": backend.name,
+                "active": engine.active,
+                "estop": engine.estop,
+                "fault": engine.fault or "",
+                "executing": engine.executing or "",
+                **dict(engine.counters),
+            }
 
     StatePublisher(bus, extra=extra).start(stop)
     presence = watch_upstream(bus, settings.watch_services, ctl)

@@ -24,6 +24,7 @@ by ``medgest motion check`` offline. Steps, in order:
 The player (services.motion.engine) adds one more guard on what it streams: an
 acceleration- and limit-aware tracker that follows a smooth plan exactly.
 """
+
 from __future__ import annotations
 
 import math
@@ -95,7 +96,7 @@ class SafeTrajectory:
 
 def min_jerk(s: np.ndarray) -> np.ndarray:
     s = np.clip(s, 0.0, 1.0)
-    return s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s)
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
 
 
 def blend_frames(q0: np.ndarray, q1: np.ndarray, cfg: SafetyConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -236,8 +237,13 @@ def _pose(pose: Any, fill: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(q), q, fill)
 
 
-def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
-              start_pose: np.ndarray | None = None, end_pose: np.ndarray | None = None) -> SafeTrajectory:
+def make_safe(
+    times: Any,
+    angles: Any,
+    cfg: SafetyConfig = SafetyConfig(),
+    start_pose: np.ndarray | None = None,
+    end_pose: np.ndarray | None = None,
+) -> SafeTrajectory:
     """The trajectory to send for (times, angles); see the module docstring."""
     t, a = _as_arrays(times, angles)
     n_in = len(t)
@@ -274,7 +280,7 @@ def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
     keep = moving | (seg >= _MIN_SEG)  # motionless instants carry nothing: merge them
     seg = np.where(keep, np.maximum(seg, _MIN_SEG), seg)
     main_idx = np.zeros(len(q), dtype=bool)
-    main_idx[n_pre:n_pre + n_in] = True
+    main_idx[n_pre : n_pre + n_in] = True
     frame_keep = np.concatenate([[True], keep])
     q, main_idx = q[frame_keep], main_idx[frame_keep]
     seg = seg[keep]
@@ -292,15 +298,29 @@ def make_safe(times: Any, angles: Any, cfg: SafetyConfig = SafetyConfig(),
     report["main_duration_s"] = main_end - main_start
     report["blend_in_s"] = main_start
     report["blend_out_s"] = float(out_t[-1]) - main_end
-    bad = violations(out_t, q, limit_lower=cfg.lower - 1e-9, limit_upper=cfg.upper + 1e-9, vmax=VMAX,
-                     amax=cfg.amax * (1.0 + 1e-4), dt=cfg.blend_dt)
+    bad = violations(
+        out_t,
+        q,
+        limit_lower=cfg.lower - 1e-9,
+        limit_upper=cfg.upper + 1e-9,
+        vmax=VMAX,
+        amax=cfg.amax * (1.0 + 1e-4),
+        dt=cfg.blend_dt,
+    )
     if any(bad.values()):
         raise SafetyError(f"internal: output still violates limits {bad}")
     return SafeTrajectory(out_t, q, main_start, main_end, report)
 
 
-def violations(times: Any, angles: Any, limit_lower: np.ndarray = LOWER, limit_upper: np.ndarray = UPPER,
-               vmax: np.ndarray = VMAX, amax: np.ndarray | None = None, dt: float = 0.02) -> dict[str, int]:
+def violations(
+    times: Any,
+    angles: Any,
+    limit_lower: np.ndarray = LOWER,
+    limit_upper: np.ndarray = UPPER,
+    vmax: np.ndarray = VMAX,
+    amax: np.ndarray | None = None,
+    dt: float = 0.02,
+) -> dict[str, int]:
     """Counts of (frame, joint) positions outside the limits, and of (segment, joint)
     velocities / (waypoint, joint) accelerations above them, over the finite parts.
 
@@ -334,8 +354,9 @@ def violations(times: Any, angles: Any, limit_lower: np.ndarray = LOWER, limit_u
     return out
 
 
-def track(pose: np.ndarray, vel: np.ndarray, target: np.ndarray, v_ref: np.ndarray, dt: float,
-          cfg: SafetyConfig) -> np.ndarray:
+def track(
+    pose: np.ndarray, vel: np.ndarray, target: np.ndarray, v_ref: np.ndarray, dt: float, cfg: SafetyConfig
+) -> np.ndarray:
     """The last guard on the 50 Hz stream: the next position from ``pose`` (moving at
     ``vel``) towards ``target`` (moving at ``v_ref``, the plan's own velocity) with
     |v| <= vmax and |dv/dt| <= amax. A smooth plan is followed exactly (the feed-forward

@@ -8,6 +8,7 @@ down the hierarchy to world-space rotations and positions for all frames at once
 Position channels on a non-root joint replace its offset (Bandai writes them).
 Anything malformed raises :class:`BVHError` with a one-line reason.
 """
+
 from __future__ import annotations
 
 import logging

@@ -5,6 +5,7 @@ that arrives first waits ``pending_label_s`` for its utterance. Each NEITHER or
 UNKNOWN pair becomes one job (once per utterance); CONSENT and INSTRUCTION are
 mimic's and ignored here.
 """
+
 from __future__ import annotations
 
 import logging
@@ -82,14 +83,29 @@ class SgenCore:
 
     def request(self, job: Job) -> GestureRequest:
         u = job.utterance
-        return GestureRequest(u.utterance_id, u.text, u.audio, u.sample_rate, float(u.t1 - u.t0),
-                              seed_for(u.utterance_id, self.settings.seed), u.robot, u.t0, u.t1)
+        return GestureRequest(
+            u.utterance_id,
+            u.text,
+            u.audio,
+            u.sample_rate,
+            float(u.t1 - u.t0),
+            seed_for(u.utterance_id, self.settings.seed),
+            u.robot,
+            u.t0,
+            u.t1,
+        )
 
     def trajectory(self, job: Job, generator: Generator) -> Trajectory:
         g = generator.generate(self.request(job))
         info = {**g.info, "label": job.label.label.value}
-        return Trajectory(robot=job.utterance.robot, utterance_id=job.utterance.utterance_id, source="sgen",
-                          times=g.times, angles=g.angles, info=info)
+        return Trajectory(
+            robot=job.utterance.robot,
+            utterance_id=job.utterance.utterance_id,
+            source="sgen",
+            times=g.times,
+            angles=g.angles,
+            info=info,
+        )
 
     def stats(self) -> dict[str, int]:
         return {"cached": len(self._utts), "pending_labels": len(self._pending), **self.counters}

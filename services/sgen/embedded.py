@@ -14,6 +14,7 @@
    the motion starts and ends at the calm rest pose.
 5. Sampled at ``rate_hz``, clamped inside the limits and velocity-limited (VMAX).
 """
+
 from __future__ import annotations
 
 import logging
@@ -92,8 +93,14 @@ def _hermite(kt: np.ndarray, kp: np.ndarray, kv: np.ndarray, t: np.ndarray) -> n
     return h00 * kp[i] + h10 * h * kv[i] + h01 * kp[i + 1] + h11 * h * kv[i + 1]
 
 
-def generate(samples: np.ndarray, sample_rate: int, text: str = "", seed: int = 0,
-             duration: float | None = None, opts: EmbeddedOptions = EmbeddedOptions()) -> Generated:
+def generate(
+    samples: np.ndarray,
+    sample_rate: int,
+    text: str = "",
+    seed: int = 0,
+    duration: float | None = None,
+    opts: EmbeddedOptions = EmbeddedOptions(),
+) -> Generated:
     """A gesture trajectory for one sentence: times 0..duration (default: the audio's)."""
     t_start = time.perf_counter()
     p = analyse(samples, sample_rate)
@@ -109,7 +116,7 @@ def generate(samples: np.ndarray, sample_rate: int, text: str = "", seed: int = 
     used: list[str] = []
     yaw = 0.0
     prev_apex_t, prev_pose = 0.0, REST_POSE.copy()
-    for k, t in enumerate(apexes):
+    for t in apexes:
         near = [s for ct, s in cues if abs(ct - t) < 0.4]
         shape = SHAPES[near[0]] if near else SHAPES[rng.choice(["beat"] * 7 + ["open_palms", "deictic", "rest"])]
         used.append(shape.name)
@@ -164,8 +171,15 @@ def generate(samples: np.ndarray, sample_rate: int, text: str = "", seed: int = 
     times = np.linspace(0.0, dur, n)
     angles = _hermite(kt, kp, kv, times)
     angles, limited = finish(times, angles)
-    info = {"generator": "embedded", "version": VERSION, "seed": int(seed), "strokes": len(apexes),
-            "gestures": used, "apex_times": [round(float(a), 3) for a in apexes],
-            "onsets": len(p.onsets), "velocity_limited_frames": limited,
-            "compute_ms": round(1000 * (time.perf_counter() - t_start), 2)}
+    info = {
+        "generator": "embedded",
+        "version": VERSION,
+        "seed": int(seed),
+        "strokes": len(apexes),
+        "gestures": used,
+        "apex_times": [round(float(a), 3) for a in apexes],
+        "onsets": len(p.onsets),
+        "velocity_limited_frames": limited,
+        "compute_ms": round(1000 * (time.perf_counter() - t_start), 2),
+    }
     return Generated(times, angles, info, p)

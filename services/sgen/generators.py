@@ -8,13 +8,15 @@ waits for its BVH, retargets it (services.sgen.retarget) and fits it to the
 sentence; on timeout or a bad BVH it falls back to the embedded gesture (setting
 ``fallback_embedded``) and says so in ``info``.
 """
+
 from __future__ import annotations
 
 import logging
 import threading
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, Protocol
+from typing import Protocol
 
 import numpy as np
 
@@ -58,12 +60,10 @@ class EmbeddedGenerator:
 
     def generate(self, req: GestureRequest) -> Generated:
         try:
-            return generate(req.audio, req.sample_rate, req.text, seed=req.seed, duration=req.duration,
-                            opts=self.opts)
+            return generate(req.audio, req.sample_rate, req.text, seed=req.seed, duration=req.duration, opts=self.opts)
         except AudioError as exc:  # unusable audio: a calm rest over the sentence, and say why
             log.warning("%s: %s; resting through the sentence", req.utterance_id, exc)
-            g = generate(np.zeros(0, np.int16), 16000, req.text, seed=req.seed, duration=req.duration,
-                         opts=self.opts)
+            g = generate(np.zeros(0, np.int16), 16000, req.text, seed=req.seed, duration=req.duration, opts=self.opts)
             g.info["audio_error"] = str(exc)
             return g
 
@@ -94,8 +94,9 @@ class BVHFolderGenerator:
 
         s = self.settings
         if s.write_requests:
-            write_request(s.handoff_dir, req.utterance_id, req.text, req.audio, req.sample_rate,
-                          req.t0, req.t1, req.robot)
+            write_request(
+                s.handoff_dir, req.utterance_id, req.text, req.audio, req.sample_rate, req.t0, req.t1, req.robot
+            )
         try:
             got = self.inbox.wait(req.utterance_id, s.bvh_timeout_s, s.poll_s, self.stop, robot=req.robot)
             if got is None:
@@ -103,14 +104,21 @@ class BVHFolderGenerator:
             text, origin = got
             try:
                 motion = parse_bvh(text)
-                r = retarget_motion(motion, RetargetOptions(skeleton=s.skeleton, rate_hz=None if s.every else s.rate_hz,
-                                                            every=s.every))
+                r = retarget_motion(
+                    motion, RetargetOptions(skeleton=s.skeleton, rate_hz=None if s.every else s.rate_hz, every=s.every)
+                )
             except BVHError as exc:
                 return self._fallback(req, f"bad BVH from {origin}: {exc}")
             times, angles = fit_to_duration(r.times, r.angles, req.duration, s.rate_hz)
             angles, limited = finish(times, angles)
-            info = {"generator": self.name, "seed": req.seed, "origin": origin, **r.info,
-                    "bvh_duration_s": round(motion.duration, 3), "velocity_limited_frames": limited}
+            info = {
+                "generator": self.name,
+                "seed": req.seed,
+                "origin": origin,
+                **r.info,
+                "bvh_duration_s": round(motion.duration, 3),
+                "velocity_limited_frames": limited,
+            }
             return Generated(times, angles, info)
         finally:
             self.inbox.clean(req.utterance_id)

@@ -8,6 +8,7 @@ so the library ships with the product. Angles in radians; common.joints signs:
 ShoulderPitch 0 forward / +pi/2 down, right ShoulderRoll negative outward, right
 ElbowRoll positive bent, right ElbowYaw +pi/2 neutral.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -34,26 +35,65 @@ SHAPES: dict[str, Shape] = {
     # a small downward baton in front of the body
     "beat": Shape("beat", home=(0.80, -0.20, 1.30, 1.05), apex=(1.05, -0.16, 1.20, 0.70), hands="one"),
     # both hands spread, forearms turned palm-up
-    "open_palms": Shape("open_palms", home=(0.95, -0.28, 1.35, 0.90), apex=(0.72, -0.62, 1.80, 0.50),
-                        hands="both", head_pitch=-0.03),
+    "open_palms": Shape(
+        "open_palms", home=(0.95, -0.28, 1.35, 0.90), apex=(0.72, -0.62, 1.80, 0.50), hands="both", head_pitch=-0.03
+    ),
     # point forward at the listener
-    "deictic": Shape("deictic", home=(0.80, -0.22, 1.25, 0.75), apex=(0.30, -0.12, 1.05, 0.12),
-                     hands="one", head_pitch=0.02, loop=(0.0, -0.4, 0.3, 0.0)),
+    "deictic": Shape(
+        "deictic",
+        home=(0.80, -0.22, 1.25, 0.75),
+        apex=(0.30, -0.12, 1.05, 0.12),
+        hands="one",
+        head_pitch=0.02,
+        loop=(0.0, -0.4, 0.3, 0.0),
+    ),
     # elbows out, forearms rolled outward, head tilted up a little
-    "shrug": Shape("shrug", home=(1.25, -0.20, 1.50, 0.70), apex=(1.10, -0.50, 2.00, 1.05),
-                   hands="both", head_pitch=-0.07, loop=(0.0, -0.3, 0.3, 0.0)),
+    "shrug": Shape(
+        "shrug",
+        home=(1.25, -0.20, 1.50, 0.70),
+        apex=(1.10, -0.50, 2.00, 1.05),
+        hands="both",
+        head_pitch=-0.07,
+        loop=(0.0, -0.3, 0.3, 0.0),
+    ),
     # a calm hold near the rest pose (used when the voice is soft)
-    "rest": Shape("rest", home=(1.35, -0.15, 1.25, 0.50), apex=(1.40, -0.13, 1.22, 0.42), hands="both",
-                  head_pitch=0.0, loop=(0.0, -0.1, 0.1, 0.0)),
+    "rest": Shape(
+        "rest",
+        home=(1.35, -0.15, 1.25, 0.50),
+        apex=(1.40, -0.13, 1.22, 0.42),
+        hands="both",
+        head_pitch=0.0,
+        loop=(0.0, -0.1, 0.1, 0.0),
+    ),
 }
 
 #: words that call for a shape other than the beat (lower case)
 CUES: dict[str, frozenset[str]] = {
     "deictic": frozenset({"you", "your", "yours", "yourself", "this", "that", "these", "those", "here", "there"}),
-    "shrug": frozenset({"maybe", "perhaps", "might", "possibly", "probably", "unsure", "whatever", "sometimes",
-                        "guess", "depends"}),
-    "open_palms": frozenset({"all", "every", "everything", "everyone", "anything", "any", "whole", "many",
-                             "welcome", "together", "always", "both", "lot", "nothing", "never", "no", "none"}),
+    "shrug": frozenset(
+        {"maybe", "perhaps", "might", "possibly", "probably", "unsure", "whatever", "sometimes", "guess", "depends"}
+    ),
+    "open_palms": frozenset(
+        {
+            "all",
+            "every",
+            "everything",
+            "everyone",
+            "anything",
+            "any",
+            "whole",
+            "many",
+            "welcome",
+            "together",
+            "always",
+            "both",
+            "lot",
+            "nothing",
+            "never",
+            "no",
+            "none",
+        }
+    ),
 }
 
 

@@ -8,6 +8,7 @@ t0, t1, robot``), each atomically (temp file + rename); the generator answers wi
 ``<dir>/<id>.bvh`` (also written to a temp name and renamed), or puts the BVH text
 on ``medgest/<robot>/sgen/bvh/<id>``.
 """
+
 from __future__ import annotations
 
 import json
@@ -60,16 +61,25 @@ def wav_bytes(samples: np.ndarray, sample_rate: int) -> bytes:
     return buf.getvalue()
 
 
-def write_request(folder: Path, utterance_id: str, text: str, samples: np.ndarray, sample_rate: int,
-                  t0: float, t1: float, robot: str) -> tuple[Path, Path]:
+def write_request(
+    folder: Path, utterance_id: str, text: str, samples: np.ndarray, sample_rate: int, t0: float, t1: float, robot: str
+) -> tuple[Path, Path]:
     """Write ``<id>.wav`` then ``<id>.json`` (the json last: its presence means ready)."""
     folder.mkdir(parents=True, exist_ok=True)
     stem = file_stem(utterance_id)
     wav, meta = folder / f"{stem}.wav", folder / f"{stem}.json"
     _atomic_write(wav, wav_bytes(samples, sample_rate))
-    req = {"utterance_id": utterance_id, "text": text, "duration_s": round(t1 - t0, 6),
-           "sample_rate": int(sample_rate), "t0": t0, "t1": t1, "robot": robot, "wav": wav.name,
-           "answer": f"{stem}.bvh"}
+    req = {
+        "utterance_id": utterance_id,
+        "text": text,
+        "duration_s": round(t1 - t0, 6),
+        "sample_rate": int(sample_rate),
+        "t0": t0,
+        "t1": t1,
+        "robot": robot,
+        "wav": wav.name,
+        "answer": f"{stem}.bvh",
+    }
     _atomic_write(meta, json.dumps(req, indent=1).encode())
     return wav, meta
 
@@ -108,8 +118,14 @@ class BVHInbox:
             return None
         return text, str(path)
 
-    def wait(self, utterance_id: str, timeout: float, poll_s: float = 0.05,
-             stop: threading.Event | None = None, robot: str = "pepper1") -> tuple[str, str] | None:
+    def wait(
+        self,
+        utterance_id: str,
+        timeout: float,
+        poll_s: float = 0.05,
+        stop: threading.Event | None = None,
+        robot: str = "pepper1",
+    ) -> tuple[str, str] | None:
         """(BVH text, origin) once it is there (bus: under inbox_key(robot, id); folder:
         <id>.bvh), or None after ``timeout`` s."""
         deadline = time.monotonic() + timeout

@@ -9,6 +9,7 @@
 - the fraction of frames with any joint within ``at_limit_tol`` of a limit,
 - the peak speed of each joint and its ratio to VMAX.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -50,8 +51,9 @@ def align_score(beats: np.ndarray, onsets: np.ndarray, sigma: float = SIGMA_S) -
     return float(np.mean(np.exp(-(d**2) / (2 * sigma**2))))
 
 
-def random_baseline(n_beats: int, t0: float, t1: float, onsets: np.ndarray, draws: int = 500,
-                    seed: int = 0, sigma: float = SIGMA_S) -> float | None:
+def random_baseline(
+    n_beats: int, t0: float, t1: float, onsets: np.ndarray, draws: int = 500, seed: int = 0, sigma: float = SIGMA_S
+) -> float | None:
     if n_beats == 0 or not len(onsets) or t1 <= t0:
         return None
     rng = np.random.default_rng(seed)
@@ -96,6 +98,8 @@ def report(times: np.ndarray, angles: np.ndarray, onsets: np.ndarray | None = No
         out["beat_alignment"] = {
             "score": None if score is None else round(score, 4),
             "random_baseline": None if base is None else round(base, 4),
-            "sigma_s": SIGMA_S, "onsets": int(len(onsets)), "motion_beats": int(len(beats)),
+            "sigma_s": SIGMA_S,
+            "onsets": int(len(onsets)),
+            "motion_beats": int(len(beats)),
         }
     return out

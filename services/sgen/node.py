@@ -26,6 +26,7 @@ never blocks the bus callbacks. Undecodable or malformed messages are rejected a
 counted by the bus; a BVH on the bus that is empty, too big or not UTF-8 is rejected
 and counted here (a bad BVH *file* is the generator's fault: fallback + logged).
 """
+
 from __future__ import annotations
 
 import logging
@@ -49,8 +50,9 @@ def bvh_key(robot: str, utterance_id: str = "*") -> str:
     return f"{keys.PREFIX}/{keys.check_robot(robot, allow_any=True)}/{BVH_STREAM}/{utterance_id}"
 
 
-def _worker(core: SgenCore, gen: Generator, jobs: queue.Queue, bus: Bus, lock: threading.Lock,
-            stop: threading.Event) -> None:
+def _worker(
+    core: SgenCore, gen: Generator, jobs: queue.Queue, bus: Bus, lock: threading.Lock, stop: threading.Event
+) -> None:
     while not stop.is_set():
         try:
             job: Job = jobs.get(timeout=0.1)
@@ -60,9 +62,15 @@ def _worker(core: SgenCore, gen: Generator, jobs: queue.Queue, bus: Bus, lock: t
         try:
             traj = core.trajectory(job, gen)
             bus.publish(keys.SGEN_TRAJECTORY, traj)
-            log.info("gesture for %s (%s, %s): %d frames over %.2f s", uid, job.label.label.value,
-                     traj.info.get("generator"), len(traj.times), float(traj.times[-1]))
-        except Exception:  # noqa: BLE001 - one sentence must not stop the service
+            log.info(
+                "gesture for %s (%s, %s): %d frames over %.2f s",
+                uid,
+                job.label.label.value,
+                traj.info.get("generator"),
+                len(traj.times),
+                float(traj.times[-1]),
+            )
+        except Exception:
             with lock:
                 core.counters["generate_failed"] += 1
             log.exception("gesture for %s failed", uid)
@@ -73,8 +81,11 @@ def serve(settings: Settings, bus: Bus, stop: threading.Event) -> SgenCore:
     core = SgenCore(settings)
     lock = threading.Lock()
     jobs: queue.Queue = queue.Queue()
-    inbox = BVHInbox(settings.handoff_dir if settings.generator == "bvh-folder" else None,
-                     max_items=settings.max_cached_utterances, keep_files=settings.keep_files)
+    inbox = BVHInbox(
+        settings.handoff_dir if settings.generator == "bvh-folder" else None,
+        max_items=settings.max_cached_utterances,
+        keep_files=settings.keep_files,
+    )
     gen = make_generator(settings, inbox, stop)
 
     def on_utterance(msg: Utterance) -> None:

@@ -5,6 +5,7 @@ autocorrelation, 70-400 Hz) and an onset strength (half-wave rectified rise of
 log energy in the 250-4000 Hz speech band, smoothed). Onsets are its peaks above
 an adaptive threshold, at least ``min_gap_s`` apart: syllable nuclei starting.
 """
+
 from __future__ import annotations
 
 import logging
@@ -107,8 +108,9 @@ def _pitch(spec: np.ndarray, sr: int, nfft: int, energy_db: np.ndarray) -> np.nd
     return np.where(voiced, sr / lag, 0.0)
 
 
-def _pick(strength: np.ndarray, energy_db: np.ndarray, pitch: np.ndarray,
-          min_gap_s: float) -> tuple[np.ndarray, np.ndarray]:
+def _pick(
+    strength: np.ndarray, energy_db: np.ndarray, pitch: np.ndarray, min_gap_s: float
+) -> tuple[np.ndarray, np.ndarray]:
     if not len(strength) or strength.max() <= 0:
         return np.zeros(0), np.zeros(0)
     # adaptive threshold: local median + a share of the clip's range
@@ -118,10 +120,10 @@ def _pick(strength: np.ndarray, energy_db: np.ndarray, pitch: np.ndarray,
     if not len(peaks):
         return np.zeros(0), np.zeros(0)
     # weight: onset strength, the energy just after it and a raised pitch (stress cues)
-    after = np.array([energy_db[p:p + 10].max() for p in peaks])
+    after = np.array([energy_db[p : p + 10].max() for p in peaks])
     e = (after - energy_db.max() + 30.0) / 30.0
     voiced = pitch[pitch > 0]
-    f0 = np.array([pitch[p:p + 15].max() for p in peaks])
+    f0 = np.array([pitch[p : p + 15].max() for p in peaks])
     pr = np.clip((f0 - np.median(voiced)) / (np.std(voiced) + 1e-6), -1, 2) / 2 if len(voiced) > 5 else 0.0
     s = strength[peaks] / strength.max()
     w = np.clip(0.5 * s + 0.3 * np.clip(e, 0, 1) + 0.2 * (0.5 + np.asarray(pr)), 0.0, 1.0)

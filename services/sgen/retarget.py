@@ -10,6 +10,7 @@ chest; hip roll/pitch from the lean of the torso against the world vertical.
 Then: clamp to the limits, resample (``rate_hz``) or keep every Nth frame (the
 paper's N = 12 at 60 Hz), and limit velocity to VMAX.
 """
+
 from __future__ import annotations
 
 import logging
@@ -100,8 +101,7 @@ def _arm_error(side: str, sol: np.ndarray, u: np.ndarray, f: np.ndarray) -> floa
     return float(2.0 - p.upper_dir @ u - p.fore_dir @ f)
 
 
-def refine_arm(side: str, sol: tuple[float, ...], u: np.ndarray, f: np.ndarray,
-               cols: list[int]) -> tuple[float, ...]:
+def refine_arm(side: str, sol: tuple[float, ...], u: np.ndarray, f: np.ndarray, cols: list[int]) -> tuple[float, ...]:
     """Bounded local search from ``sol`` and from the other shoulder-pitch choices.
 
     solve_arm's closed form is exact away from the shoulder-pitch axis, but with the
@@ -114,8 +114,12 @@ def refine_arm(side: str, sol: tuple[float, ...], u: np.ndarray, f: np.ndarray,
     best = (_arm_error(side, np.asarray(sol), u, f), tuple(sol))
     m = 1.0 if side == "L" else -1.0
     for start in (sol, (0.0, sol[1], m * np.pi / 2, sol[3]), (0.0, sol[1], -m * np.pi / 2, sol[3])):
-        res = minimize(lambda x: _arm_error(side, x, u, f), np.clip(start, LOWER[cols], UPPER[cols]),
-                       method="L-BFGS-B", bounds=bounds)
+        res = minimize(
+            lambda x: _arm_error(side, x, u, f),
+            np.clip(start, LOWER[cols], UPPER[cols]),
+            method="L-BFGS-B",
+            bounds=bounds,
+        )
         if res.fun < best[0] - 1e-9:
             best = (float(res.fun), tuple(float(v) for v in res.x))
     return best[1]
@@ -135,8 +139,11 @@ def arm_angles(upper: dict[str, np.ndarray], fore: dict[str, np.ndarray]) -> tup
             u, f = upper[side][k], fore[side][k]
             sol = solve_arm(side, u, f, hint)
             near_axis = abs(u[1]) > SINGULAR_COS * np.linalg.norm(u)
-            if near_axis and np.linalg.norm(f) > 1e-9 and _arm_error(side, np.asarray(sol), u / np.linalg.norm(u),
-                                                       f / np.linalg.norm(f)) > limit:
+            if (
+                near_axis
+                and np.linalg.norm(f) > 1e-9
+                and _arm_error(side, np.asarray(sol), u / np.linalg.norm(u), f / np.linalg.norm(f)) > limit
+            ):
                 sol = refine_arm(side, sol, u, f, cols)
                 refined += 1
             out[k, cols] = sol
@@ -184,8 +191,14 @@ def retarget_motion(motion: Motion, opts: RetargetOptions = RetargetOptions()) -
         times, out = src_times, angles
     out, limited = finish(times, out)
     assert out.shape == (len(times), N_JOINTS)
-    info = {"skeleton": name, "source_fps": round(motion.fps, 3), "source_frames": motion.n_frames,
-            "rate_hz": None if opts.every else opts.rate_hz, "every": opts.every,
-            "velocity_limited_frames": limited, "refined_arm_solutions": refined}
+    info = {
+        "skeleton": name,
+        "source_fps": round(motion.fps, 3),
+        "source_frames": motion.n_frames,
+        "rate_hz": None if opts.every else opts.rate_hz,
+        "every": opts.every,
+        "velocity_limited_frames": limited,
+        "refined_arm_solutions": refined,
+    }
     log.debug("retargeted %d frames (%s) to %d", motion.n_frames, name, len(times))
     return Retargeted(times, out, info)

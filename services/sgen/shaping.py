@@ -1,5 +1,6 @@
 """Trajectory shaping shared by the retargeter and the generators: resampling,
 velocity limiting, clamping and calm blends to the rest pose (pure numpy)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -33,8 +34,7 @@ def moving_average(angles: np.ndarray, width: int) -> np.ndarray:
     return np.stack([np.convolve(padded[:, j], kernel, mode="valid") for j in range(angles.shape[1])], axis=1)
 
 
-def limit_velocity(times: np.ndarray, angles: np.ndarray,
-                   fraction: float = VMAX_FRACTION) -> tuple[np.ndarray, int]:
+def limit_velocity(times: np.ndarray, angles: np.ndarray, fraction: float = VMAX_FRACTION) -> tuple[np.ndarray, int]:
     """Clip each step so no joint moves faster than ``fraction`` x VMAX; returns
     the limited angles and how many frames had to be slowed."""
     out = np.array(angles, dtype=float, copy=True)
@@ -58,8 +58,9 @@ def finish(times: np.ndarray, angles: np.ndarray, margin: float = LIMIT_MARGIN) 
     return np.clip(a, LOWER, UPPER), limited
 
 
-def blend_to_rest(times: np.ndarray, angles: np.ndarray, t_in: float, t_out: float,
-                  rest: np.ndarray = REST_POSE) -> np.ndarray:
+def blend_to_rest(
+    times: np.ndarray, angles: np.ndarray, t_in: float, t_out: float, rest: np.ndarray = REST_POSE
+) -> np.ndarray:
     """Start at ``rest`` and ease into the motion over ``t_in`` s, ease back to
     ``rest`` over the last ``t_out`` s (smoothstep weights)."""
     t = np.asarray(times, dtype=float)
@@ -70,8 +71,9 @@ def blend_to_rest(times: np.ndarray, angles: np.ndarray, t_in: float, t_out: flo
     return rest[None, :] + w * (np.asarray(angles, dtype=float) - rest[None, :])
 
 
-def fit_to_duration(times: np.ndarray, angles: np.ndarray, duration: float, rate_hz: float,
-                    ease_s: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
+def fit_to_duration(
+    times: np.ndarray, angles: np.ndarray, duration: float, rate_hz: float, ease_s: float = 0.4
+) -> tuple[np.ndarray, np.ndarray]:
     """Put a clip on the grid [0, duration] at ``rate_hz``: cut what runs past the
     end, hold the last pose if it is shorter, and ease in from / out to the rest pose."""
     duration = max(float(duration), 1.0 / rate_hz)

@@ -7,6 +7,7 @@ upper arm), ``*_forearm`` (elbow) and ``*_hand`` (wrist). Names are matched
 after stripping a namespace prefix such as ``mixamorig:``. A user table is a JSON
 object with the same keys (``--skeleton FILE.json``).
 """
+
 from __future__ import annotations
 
 import json
@@ -18,27 +19,58 @@ ROLES = ("hips", "chest", "neck", "head", "l_arm", "l_forearm", "l_hand", "r_arm
 
 
 def _lr(left: str, right: str, arm: str, fore: str, hand: str) -> dict[str, str]:
-    return {"l_arm": arm.format(left), "l_forearm": fore.format(left), "l_hand": hand.format(left),
-            "r_arm": arm.format(right), "r_forearm": fore.format(right), "r_hand": hand.format(right)}
+    return {
+        "l_arm": arm.format(left),
+        "l_forearm": fore.format(left),
+        "l_hand": hand.format(left),
+        "r_arm": arm.format(right),
+        "r_forearm": fore.format(right),
+        "r_hand": hand.format(right),
+    }
 
 
 #: most specific first: auto-detection takes the first table whose names all exist
 TABLES: dict[str, dict[str, str]] = {
     # Trinity / GENEA 2020 (57 joints with fingers): Spine..Spine3, Neck, Neck1, Head
-    "trinity": {"hips": "Hips", "chest": "Spine3", "neck": "Neck", "head": "Head",
-                **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand")},
+    "trinity": {
+        "hips": "Hips",
+        "chest": "Spine3",
+        "neck": "Neck",
+        "head": "Head",
+        **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand"),
+    },
     # Semantic Gesticulator (72 joints): Spine, Spine1, Spine2, Neck, Neck1, Head; *Shoulder = clavicle
-    "sg72": {"hips": "Hips", "chest": "Spine2", "neck": "Neck", "head": "Head",
-             **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand")},
+    "sg72": {
+        "hips": "Hips",
+        "chest": "Spine2",
+        "neck": "Neck",
+        "head": "Head",
+        **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand"),
+    },
     # CMU mocap (31 joints): Hips, LowerBack, Spine, Spine1, Neck, Neck1, Head
-    "cmu": {"hips": "Hips", "chest": "Spine1", "neck": "Neck", "head": "Head",
-            **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand")},
+    "cmu": {
+        "hips": "Hips",
+        "chest": "Spine1",
+        "neck": "Neck",
+        "head": "Head",
+        **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand"),
+    },
     # Bandai-Namco research motion dataset (22 joints)
-    "bandai": {"hips": "Hips", "chest": "Chest", "neck": "Neck", "head": "Head",
-               **_lr("L", "R", "UpperArm_{}", "LowerArm_{}", "Hand_{}")},
+    "bandai": {
+        "hips": "Hips",
+        "chest": "Chest",
+        "neck": "Neck",
+        "head": "Head",
+        **_lr("L", "R", "UpperArm_{}", "LowerArm_{}", "Hand_{}"),
+    },
     # Mixamo-style and other rigs with a single Spine above the hips
-    "generic": {"hips": "Hips", "chest": "Spine", "neck": "Neck", "head": "Head",
-                **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand")},
+    "generic": {
+        "hips": "Hips",
+        "chest": "Spine",
+        "neck": "Neck",
+        "head": "Head",
+        **_lr("Left", "Right", "{}Arm", "{}ForeArm", "{}Hand"),
+    },
 }
 #: names that must also exist for a table to be chosen automatically (tell rigs apart)
 MARKERS: dict[str, tuple[str, ...]] = {
@@ -82,9 +114,11 @@ def detect(motion: Motion) -> str:
     for name, table in TABLES.items():
         if all(table[r] in names for r in ROLES) and all(m in names for m in MARKERS[name]):
             return name
-    raise BVHError(f"unknown skeleton (none of {', '.join(TABLES)} fits; "
-                   "pass --skeleton NAME or a JSON table mapping "
-                   f"{', '.join(ROLES)} to joint names)")
+    raise BVHError(
+        f"unknown skeleton (none of {', '.join(TABLES)} fits; "
+        "pass --skeleton NAME or a JSON table mapping "
+        f"{', '.join(ROLES)} to joint names)"
+    )
 
 
 def resolve_skeleton(motion: Motion, skeleton: str = "auto") -> tuple[str, dict[str, int]]:

@@ -1,4 +1,5 @@
 """Fixtures for the asr tests: one tiny.en model per session, espeak-ng speech we make."""
+
 from __future__ import annotations
 
 import difflib
@@ -51,8 +52,9 @@ def espeak(text: str, out: Path, rate_wpm: int = 150) -> np.ndarray:
     """float32 16 kHz samples of ``text`` spoken by espeak-ng (en-us)."""
     from services.asr.audio import load_file
 
-    subprocess.run(["espeak-ng", "-v", "en-us", "-s", str(rate_wpm), "-w", str(out), text],
-                   check=True, capture_output=True)
+    subprocess.run(
+        ["espeak-ng", "-v", "en-us", "-s", str(rate_wpm), "-w", str(out), text], check=True, capture_output=True
+    )
     return load_file(out)
 
 

@@ -1,4 +1,5 @@
 """File decoding, stream resampling, chunk vetting, bridge blocks."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -35,14 +36,25 @@ def test_load_file_reads_mp3_and_a_video_audio_track(tmp_path):
 
     t = np.arange(R) / R
     sf.write(tmp_path / "a.wav", 0.4 * np.sin(2 * np.pi * 500 * t), R)
-    subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-loglevel", "error", "-y", "-i", str(tmp_path / "a.wav"), str(tmp_path / "a.mp3")],
-                   check=True)
+    subprocess.run(
+        [
+            imageio_ffmpeg.get_ffmpeg_exe(),
+            "-loglevel",
+            "error",
+            "-y",
+            "-i",
+            str(tmp_path / "a.wav"),
+            str(tmp_path / "a.mp3"),
+        ],
+        check=True,
+    )
     x = load_file(tmp_path / "a.mp3")
     assert 0.9 * R < len(x) < 1.2 * R and np.abs(x).max() > 0.2
 
 
-@pytest.mark.parametrize("content,match", [(None, "no such file"), (b"", "empty"),
-                                           (b"RIFF\x00\x00garbage" * 10, "not a readable")])
+@pytest.mark.parametrize(
+    "content,match", [(None, "no such file"), (b"", "empty"), (b"RIFF\x00\x00garbage" * 10, "not a readable")]
+)
 def test_bad_files_raise_one_line_errors(tmp_path, content, match):
     p = tmp_path / "x.wav"
     if content is not None:
@@ -67,13 +79,13 @@ def test_stream_resampler_chunked_matches_whole_signal():
     t = np.arange(48000) / 48000
     x = (0.5 * np.sin(2 * np.pi * 300 * t)).astype(np.float32)
     rs = StreamResampler()
-    chunks = [rs(x[i:i + 4800], 48000) for i in range(0, len(x), 4800)]
+    chunks = [rs(x[i : i + 4800], 48000) for i in range(0, len(x), 4800)]
     y = np.concatenate(chunks)
     assert abs(len(y) - R) < 64  # filter delay only
     ref = resample(x, 48000)
     core = slice(200, len(y) - 200)
     # the stateful filter may delay the output by a few samples: best alignment
-    err = min(np.abs(y[core] - ref[lag:lag + len(y)][core]).max() for lag in range(0, 40))
+    err = min(np.abs(y[core] - ref[lag : lag + len(y)][core]).max() for lag in range(0, 40))
     assert err < 0.02
     assert rs(x[:1600], R) is not None and len(rs(x[:1600], R)) == 1600  # 16 kHz passes through
 

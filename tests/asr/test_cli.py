@@ -1,4 +1,5 @@
 """The medgest asr commands: exit codes, one-line errors, JSON output, model set-up."""
+
 from __future__ import annotations
 
 import argparse
@@ -109,8 +110,9 @@ def test_cuda_without_a_gpu_is_a_one_line_error(tmp_path, capsys):
         WhisperTranscriber("tiny.en", device="cuda", compute_type="float16")
     assert "\n" not in str(e.value)
     out_json = tmp_path / "o.json"
-    assert medgest("transcribe", str(JFK), "--json", str(out_json), "--device", "cuda",
-                   "--compute-type", "float16") == 2
+    assert (
+        medgest("transcribe", str(JFK), "--json", str(out_json), "--device", "cuda", "--compute-type", "float16") == 2
+    )
     out = capsys.readouterr().out.strip()
     assert out.startswith("medgest asr: device cuda requested") and "\n" not in out
     assert not out_json.exists()
@@ -129,8 +131,9 @@ def test_a_compute_type_the_cpu_lacks_is_a_one_line_error():
     from services.asr.models import DeviceError
     from services.asr.transcriber import WhisperTranscriber
 
-    lacking = [c for c in ("float16", "bfloat16", "int8_float16")
-               if c not in ctranslate2.get_supported_compute_types("cpu")]
+    lacking = [
+        c for c in ("float16", "bfloat16", "int8_float16") if c not in ctranslate2.get_supported_compute_types("cpu")
+    ]
     if not lacking:
         pytest.skip("this CPU supports every half-precision compute type")
     with pytest.raises(DeviceError, match=f"compute_type {lacking[0]}") as e:

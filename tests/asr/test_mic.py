@@ -1,6 +1,7 @@
 """The live microphone source (`medgest asr publish --mic`): sounddevice is optional.
 
 A fake sounddevice module stands in for the sound card (hardware) in sys.modules."""
+
 from __future__ import annotations
 
 import sys

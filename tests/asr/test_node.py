@@ -1,4 +1,5 @@
 """Bus tests with two real zenoh peers: AudioChunks in, Utterances out; bad chunks counted."""
+
 from __future__ import annotations
 
 import re
@@ -28,8 +29,14 @@ def chunks_48k(x16: np.ndarray, start: float, chunk_s: float = 0.1):
     x = resample(x16, 16000, 48000)
     step = int(48000 * chunk_s)
     for seq, i in enumerate(range(0, len(x), step)):
-        yield AudioChunk(robot="pepper1", seq=seq, t0=start + i / 48000, sample_rate=48000,
-                         samples=to_int16(x[i:i + step]), source="mic")
+        yield AudioChunk(
+            robot="pepper1",
+            seq=seq,
+            t0=start + i / 48000,
+            sample_rate=48000,
+            samples=to_int16(x[i : i + step]),
+            source="mic",
+        )
 
 
 @pytest.mark.slow
@@ -41,15 +48,23 @@ def test_chunks_in_utterances_out_and_bad_chunks_rejected(bus_pair, collector, c
     worker.start()
     b.subscribe(keys.UTTERANCE, Utterance, collector)
     states: list[ServiceState] = []
-    b.subscribe_raw(keys.state_key("pepper1", a.service), lambda smp: states.append(
-        decode(smp.payload.to_bytes(), ServiceState)))
+    b.subscribe_raw(
+        keys.state_key("pepper1", a.service), lambda smp: states.append(decode(smp.payload.to_bytes(), ServiceState))
+    )
     try:
         wait_matched(b, keys.key("pepper1", keys.AUDIO), timeout=30)
         # three bad ones first: undecodable bytes, NaN floats, a clipped block
         b.publish_raw(keys.key("pepper1", keys.AUDIO), b"\x93not a message")
-        nan = AudioChunk.model_construct(robot="pepper1", seq=0, t0=T0 - 1, sample_rate=16000,
-                                         samples=np.full(1600, np.nan, np.float32), source="mic",
-                                         schema_version=1, stamp=time.time())
+        nan = AudioChunk.model_construct(
+            robot="pepper1",
+            seq=0,
+            t0=T0 - 1,
+            sample_rate=16000,
+            samples=np.full(1600, np.nan, np.float32),
+            source="mic",
+            schema_version=1,
+            stamp=time.time(),
+        )
         b.publish_raw(keys.key("pepper1", keys.AUDIO), encode(nan))
         loud = np.where(np.arange(1600) % 2, 32767, -32768).astype(np.int16)
         b.publish(keys.AUDIO, AudioChunk(robot="pepper1", seq=0, t0=T0 - 1, sample_rate=16000, samples=loud))
@@ -59,7 +74,8 @@ def test_chunks_in_utterances_out_and_bad_chunks_rejected(bus_pair, collector, c
         got = collector.wait_for(5, timeout=60)
         deadline = time.monotonic() + 5  # a state published after the fifth sentence
         while time.monotonic() < deadline and not (
-                states and states[-1].counters.get("published.asr/utterance", 0) >= 5):
+            states and states[-1].counters.get("published.asr/utterance", 0) >= 5
+        ):
             stop.wait(0.05)
     finally:
         stop.set()
@@ -90,8 +106,9 @@ def test_bridge_publishes_a_file_on_the_given_clock(bus_pair, collector, tmp_pat
     x = 0.2 * np.sin(2 * np.pi * 200 * np.arange(8000 + 300) / 16000)
     sf.write(tmp_path / "x.wav", x, 16000, subtype="PCM_16")
     a.subscribe(keys.AUDIO, AudioChunk, collector)
-    r = publish_file(b, tmp_path / "x.wav", "pepper1", start_at=T0, realtime=False, chunk_ms=100,
-                     tail_silence_s=0.2, wait_s=5)
+    r = publish_file(
+        b, tmp_path / "x.wav", "pepper1", start_at=T0, realtime=False, chunk_ms=100, tail_silence_s=0.2, wait_s=5
+    )
     got = collector.wait_for(r["chunks"], timeout=10)
     assert r["chunks"] == 8 and len(got) == 8
     assert [c.seq for c in got] == list(range(8))
@@ -118,8 +135,11 @@ def test_sentence_in_progress_is_finished_when_the_source_stops(bus_pair, collec
     s0, s1 = clinic_speech.spans[0]
     x = clinic_speech.samples[: int((s1 - 0.05) * 16000)]  # the source stops inside the sentence
     for seq, i in enumerate(range(0, len(x), 1600)):
-        node.process(AudioChunk(robot="pepper1", seq=seq, t0=T0 + i / 16000, sample_rate=16000,
-                                samples=to_int16(x[i:i + 1600])))
+        node.process(
+            AudioChunk(
+                robot="pepper1", seq=seq, t0=T0 + i / 16000, sample_rate=16000, samples=to_int16(x[i : i + 1600])
+            )
+        )
     assert collector.items == []
     node.streams["pepper1"].last_audio -= IDLE_FLUSH_S + 0.1
     node.flush_idle()

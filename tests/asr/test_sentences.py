@@ -1,4 +1,5 @@
 """Sentence reconstruction on synthetic word lists (no model)."""
+
 from __future__ import annotations
 
 from services.asr.sentences import Word, ends_sentence, normalise_text, split_sentences

@@ -1,5 +1,6 @@
 """The streaming core with a scripted transcriber and a level VAD (no model, deterministic):
 politeness tails, the early end, deferred speculation."""
+
 from __future__ import annotations
 
 import threading
@@ -22,7 +23,7 @@ class LevelVad:
 
     def probs(self, windows: np.ndarray) -> np.ndarray:
         w = np.asarray(windows, np.float32).reshape(-1, WINDOW)
-        return np.where(np.sqrt(np.mean(w ** 2, axis=1)) > 0.01, 0.9, 0.0)
+        return np.where(np.sqrt(np.mean(w**2, axis=1)) > 0.01, 0.9, 0.0)
 
     def reset(self) -> None:
         pass
@@ -58,12 +59,12 @@ def audio_for(script, total_s: float) -> np.ndarray:
     x = np.zeros(int(total_s * R), np.float32)
     for _, a, b in script:
         n = int(b * R) - int(a * R)
-        x[int(a * R):int(b * R)] = 0.3 * np.sin(2 * np.pi * 200 * np.arange(n) / R)
+        x[int(a * R) : int(b * R)] = 0.3 * np.sin(2 * np.pi * 200 * np.arange(n) / R)
     # words of one phrase are 50 ms apart: bridge those gaps as one voice would
     for (_, _, b0), (_, a1, _) in zip(script, script[1:]):
         if a1 - b0 <= 0.06:
             n = int(a1 * R) - int(b0 * R)
-            x[int(b0 * R):int(a1 * R)] = 0.3 * np.sin(2 * np.pi * 200 * np.arange(n) / R)
+            x[int(b0 * R) : int(a1 * R)] = 0.3 * np.sin(2 * np.pi * 200 * np.arange(n) / R)
     return x
 
 
@@ -75,7 +76,7 @@ def run(script, total_s: float, chunk: int = 512, **opts):
     x = audio_for(script, total_s)
     out = []
     for i in range(0, len(x), chunk):
-        out += [(h, (i + chunk) / R) for h in core.feed(x[i:i + chunk], i / R)]
+        out += [(h, (i + chunk) / R) for h in core.feed(x[i : i + chunk], i / R)]
     out += [(h, len(x) / R) for h in core.flush()]
     core.close()
     return out, core, tr
@@ -150,7 +151,7 @@ def test_a_pause_behind_a_stale_speculation_is_started_when_the_worker_is_free()
     x = audio_for(script, 3.5)
     out, released = [], False
     for i in range(0, len(x), 512):
-        out += core.feed(x[i:i + 512], i / R)
+        out += core.feed(x[i : i + 512], i / R)
         if core.stats.speculations_deferred and not released:
             gate.set()  # the stale speculation finishes now
             core._running.result(timeout=10)

@@ -1,4 +1,5 @@
 """The streaming core with real Whisper tiny.en (slow: a model load per session)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -48,7 +49,7 @@ def test_five_spoken_sentences_come_out_as_five_sentences(tiny, clinic_speech):
     # the audio of each sentence is exactly the input samples of [t0, t1)
     h = heard[2]
     i0 = round((h.t0 - T0) * R)
-    ref = (clinic_speech.samples[i0:i0 + len(h.audio)] * 32768).round().clip(-32768, 32767)
+    ref = (clinic_speech.samples[i0 : i0 + len(h.audio)] * 32768).round().clip(-32768, 32767)
     assert np.abs(h.audio.astype(np.int32) - ref.astype(np.int32)).max() <= 1
 
 
@@ -80,7 +81,7 @@ def test_sentences_follow_each_chunks_own_clock(tiny, clinic_speech):
     heard = []
     for i in range(0, len(x), 1600):
         t0 = T0 + i / R + (2.0 if i >= cut else 0.0)
-        heard += c.feed(x[i:i + 1600], t0)
+        heard += c.feed(x[i : i + 1600], t0)
     heard += c.flush()
     assert len(heard) == 5 and c.stats.gaps == 1
     for h, (a, _b) in zip(heard, clinic_speech.spans):
@@ -121,7 +122,7 @@ def test_the_short_whisper_window_gives_the_same_sentences(tiny_fast, clinic_spe
     heard = run_samples(c, clinic_speech.samples, chunk_ms=64, start=T0)
     check_five(heard, clinic_speech, T0)
     c.close()
-    assert tiny_fast.transcribe(clinic_speech.samples[:3 * R], 0).window_s == 10.0
+    assert tiny_fast.transcribe(clinic_speech.samples[: 3 * R], 0).window_s == 10.0
     assert tiny_fast.fallbacks == fallbacks  # clear speech never needs the 30 s window
     # real speech: a clip the short window gets wrong is redone with 30 s
     jfk = run_samples(core(tiny_fast, speculate=False), load_file(JFK))
@@ -140,7 +141,7 @@ def test_a_please_after_a_pause_stays_with_its_sentence(tiny_fast, tmp_path, pau
 
     def voiced(x):  # espeak pads its output with silence: keep the voice only
         loud = np.nonzero(np.abs(x) > 0.01)[0]
-        return x[loud[0]:loud[-1] + 1]
+        return x[loud[0] : loud[-1] + 1]
 
     a = voiced(espeak("Could you roll up your sleeve for me", tmp_path / "a.wav"))
     b = voiced(espeak("please", tmp_path / "b.wav"))

@@ -1,4 +1,5 @@
 """Pure helpers of the Whisper wrapper (no model)."""
+
 from __future__ import annotations
 
 from services.asr.transcriber import repeats

@@ -1,4 +1,5 @@
 """Segmenter on synthetic probabilities; Silero streaming equals faster-whisper's pass."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -17,7 +18,7 @@ def probs(pattern: list[tuple[float, float]]) -> np.ndarray:
 def run(seg: Segmenter, p: np.ndarray, step: int = 3):
     events = []
     for i in range(0, len(p), step):
-        events += seg.process(p[i:i + step], i * WINDOW)
+        events += seg.process(p[i : i + step], i * WINDOW)
     return events
 
 
@@ -84,7 +85,7 @@ def test_silero_streaming_matches_faster_whisper_offline():
     rng = np.random.default_rng(0)
     while i < n:  # uneven chunk sizes, whole windows each
         k = int(rng.integers(1, 8)) * WINDOW
-        got.append(vad.probs(x[i:min(n, i + k)]))
+        got.append(vad.probs(x[i : min(n, i + k)]))
         i += k
     streamed = np.concatenate(got)
     assert streamed.shape == offline.shape
@@ -108,9 +109,9 @@ def test_energy_vad_follows_a_tone_over_noise():
     x = np.concatenate([0.002 * rng.standard_normal(R), tone, 0.002 * rng.standard_normal(R)]).astype(np.float32)
     p = EnergyVad().probs(x[: len(x) // WINDOW * WINDOW])
     w = R // WINDOW
-    assert p[:w - 1].max() < 0.5
-    assert p[w + 2:2 * w - 2].min() > 0.9
-    assert p[2 * w + 2:].max() < 0.5
+    assert p[: w - 1].max() < 0.5
+    assert p[w + 2 : 2 * w - 2].min() > 0.9
+    assert p[2 * w + 2 :].max() < 0.5
 
 
 def test_unknown_vad_name_lists_accepted():

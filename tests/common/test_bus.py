@@ -11,8 +11,16 @@ from tests.conftest import wait_matched
 
 
 def label(uid="u1", robot="pepper1"):
-    return Label(robot=robot, utterance_id=uid, label=SpeechAct.CONSENT, confidence=0.9,
-                 backend="test", latency_ms=1.0, t0=0.0, t1=1.0)
+    return Label(
+        robot=robot,
+        utterance_id=uid,
+        label=SpeechAct.CONSENT,
+        confidence=0.9,
+        backend="test",
+        latency_ms=1.0,
+        t0=0.0,
+        t1=1.0,
+    )
 
 
 def test_typed_messages_flow_and_malformed_are_counted(bus_pair, collector):

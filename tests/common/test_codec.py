@@ -20,8 +20,9 @@ from common.messages import (
 
 
 def traj(n=3, **kw):
-    return Trajectory(robot="pepper1", utterance_id="u1", source="mimic",
-                      times=np.arange(n) * 0.1, angles=np.zeros((n, 12)), **kw)
+    return Trajectory(
+        robot="pepper1", utterance_id="u1", source="mimic", times=np.arange(n) * 0.1, angles=np.zeros((n, 12)), **kw
+    )
 
 
 def test_arrays_travel_as_typed_binary_not_lists():
@@ -38,13 +39,28 @@ def test_every_message_round_trips():
     msgs = [
         AudioChunk(robot="r1", seq=0, t0=1.0, sample_rate=16000, samples=np.arange(160, dtype=np.int16)),
         CameraFrame(robot="r1", seq=2, t=3.0, image=np.zeros((8, 9, 3), np.uint8)),
-        Utterance(robot="r1", utterance_id="u", seq=0, text="hello", t0=1, t1=2, confidence=0.5,
-                  audio=np.ones(10, np.int16)),
-        Label(robot="r1", utterance_id="u", label=SpeechAct.INSTRUCTION, confidence=0.9, backend="embedded",
-              latency_ms=2.0, t0=1, t1=2),
+        Utterance(
+            robot="r1", utterance_id="u", seq=0, text="hello", t0=1, t1=2, confidence=0.5, audio=np.ones(10, np.int16)
+        ),
+        Label(
+            robot="r1",
+            utterance_id="u",
+            label=SpeechAct.INSTRUCTION,
+            confidence=0.9,
+            backend="embedded",
+            latency_ms=2.0,
+            t0=1,
+            t1=2,
+        ),
         traj(),
-        MotionState(robot="r1", active=True, estop=False, backend="pybullet", pose=np.zeros(12),
-                    last_outcomes=[Outcome(robot="r1", utterance_id="u", status="executed")]),
+        MotionState(
+            robot="r1",
+            active=True,
+            estop=False,
+            backend="pybullet",
+            pose=np.zeros(12),
+            last_outcomes=[Outcome(robot="r1", utterance_id="u", status="executed")],
+        ),
     ]
     for m in msgs:
         back = decode(encode(m), type(m))
@@ -59,13 +75,16 @@ def test_every_message_round_trips():
     assert decode(encode(msgs[-1])).last_outcomes[0].utterance_id == "u"
 
 
-@pytest.mark.parametrize("payload,reason", [
-    (b"", "undecodable"),
-    (b"\xc1", "undecodable"),
-    (msgpack.packb([1, 2]), "expected a map"),
-    (msgpack.packb({"_type": "Nope"}), "unknown message type"),
-    (msgpack.packb({"_type": "Label", "robot": "r"}), "invalid Label"),
-])
+@pytest.mark.parametrize(
+    "payload,reason",
+    [
+        (b"", "undecodable"),
+        (b"\xc1", "undecodable"),
+        (msgpack.packb([1, 2]), "expected a map"),
+        (msgpack.packb({"_type": "Nope"}), "unknown message type"),
+        (msgpack.packb({"_type": "Label", "robot": "r"}), "invalid Label"),
+    ],
+)
 def test_malformed_payloads_say_why(payload, reason):
     with pytest.raises(DecodeError, match=reason):
         decode(payload)

@@ -62,16 +62,19 @@ def test_trajectory_file_round_trip_and_reorder(tmp_path):
     np.testing.assert_allclose(trajfile.parse(obj).angles, angles)
 
 
-@pytest.mark.parametrize("obj,msg", [
-    ([], "top level"),
-    ({"joint_names": JOINT_NAMES[:3], "times": [0], "angles": [[0] * 12]}, "joint_names"),
-    ({"joint_names": list(JOINT_NAMES), "times": [0, 1], "angles": [[0] * 12]}, "2 times but 1"),
-    ({"joint_names": list(JOINT_NAMES), "times": [0], "angles": [[0] * 11]}, "12 numbers"),
-    ({"joint_names": list(JOINT_NAMES), "times": [1, 1], "angles": [[0] * 12] * 2}, "strictly increase"),
-    ({"joint_names": list(JOINT_NAMES), "times": [0], "angles": [[math.nan] * 12]}, "NaN"),
-    ({"joint_names": list(JOINT_NAMES), "times": ["a"], "angles": [[0] * 12]}, "non-numeric"),
-    ({"joint_names": ["X"] * 12, "times": [0], "angles": [[0] * 12]}, "unknown joint names"),
-])
+@pytest.mark.parametrize(
+    "obj,msg",
+    [
+        ([], "top level"),
+        ({"joint_names": JOINT_NAMES[:3], "times": [0], "angles": [[0] * 12]}, "joint_names"),
+        ({"joint_names": list(JOINT_NAMES), "times": [0, 1], "angles": [[0] * 12]}, "2 times but 1"),
+        ({"joint_names": list(JOINT_NAMES), "times": [0], "angles": [[0] * 11]}, "12 numbers"),
+        ({"joint_names": list(JOINT_NAMES), "times": [1, 1], "angles": [[0] * 12] * 2}, "strictly increase"),
+        ({"joint_names": list(JOINT_NAMES), "times": [0], "angles": [[math.nan] * 12]}, "NaN"),
+        ({"joint_names": list(JOINT_NAMES), "times": ["a"], "angles": [[0] * 12]}, "non-numeric"),
+        ({"joint_names": ["X"] * 12, "times": [0], "angles": [[0] * 12]}, "unknown joint names"),
+    ],
+)
 def test_bad_trajectory_files_are_explained(obj, msg):
     with pytest.raises(trajfile.TrajectoryFileError, match=msg):
         trajfile.parse(obj)

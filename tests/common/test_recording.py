@@ -10,8 +10,16 @@ from common.recording import McapRecorder, RecordingError, message_type, read, r
 
 
 def _label(i):
-    return Label(robot="pepper1", utterance_id=f"u{i}", label=SpeechAct.NEITHER, confidence=1.0,
-                 backend="t", latency_ms=0.0, t0=0.0, t1=1.0)
+    return Label(
+        robot="pepper1",
+        utterance_id=f"u{i}",
+        label=SpeechAct.NEITHER,
+        confidence=1.0,
+        backend="t",
+        latency_ms=0.0,
+        t0=0.0,
+        t1=1.0,
+    )
 
 
 def test_record_then_read_back_in_order(tmp_path):

@@ -18,6 +18,7 @@ Events (``ev``): ready, error, recv {stream, id, stamp}, recv_plain {stream}, se
 series_done, matched {ok}, alive {robots}, announced, presence {service, up}, counters {counters},
 links {routers, peers}. Every event has ``t``, the agent's wall time when it happened.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -41,10 +42,18 @@ from common.messages import (
 from common.settings import add_settings_args, read_host_file
 from tests.deploy import helpers as h
 
-MODELS = {keys.UTTERANCE: Utterance, keys.LABEL: Label, keys.MIMIC_TRAJECTORY: Trajectory,
-          keys.SGEN_TRAJECTORY: Trajectory, keys.MOTION_COMMAND: MotionCommand, keys.AUDIO: AudioChunk,
-          keys.CAMERA: CameraFrame, keys.MOTION_OUTCOME: Outcome, keys.MOTION_STATE: MotionState,
-          keys.MOTION_SENT: Trajectory}
+MODELS = {
+    keys.UTTERANCE: Utterance,
+    keys.LABEL: Label,
+    keys.MIMIC_TRAJECTORY: Trajectory,
+    keys.SGEN_TRAJECTORY: Trajectory,
+    keys.MOTION_COMMAND: MotionCommand,
+    keys.AUDIO: AudioChunk,
+    keys.CAMERA: CameraFrame,
+    keys.MOTION_OUTCOME: Outcome,
+    keys.MOTION_STATE: MotionState,
+    keys.MOTION_SENT: Trajectory,
+}
 _out = threading.Lock()
 _presence = None  #: kept alive while the agent runs
 
@@ -58,11 +67,15 @@ def emit(**ev) -> None:
 
 def make(stream: str, i: int, robot: str):
     uid = f"{robot}-u{i:04d}"
-    return {keys.UTTERANCE: lambda: h.utterance(i, robot), keys.LABEL: lambda: h.label(uid, robot),
-            keys.MIMIC_TRAJECTORY: lambda: h.trajectory(uid, "mimic", robot),
-            keys.SGEN_TRAJECTORY: lambda: h.trajectory(uid, "sgen", robot),
-            keys.MOTION_COMMAND: lambda: h.command("activate", robot),
-            keys.AUDIO: lambda: h.audio(i, robot), keys.CAMERA: lambda: h.frame(i, robot)}[stream]()
+    return {
+        keys.UTTERANCE: lambda: h.utterance(i, robot),
+        keys.LABEL: lambda: h.label(uid, robot),
+        keys.MIMIC_TRAJECTORY: lambda: h.trajectory(uid, "mimic", robot),
+        keys.SGEN_TRAJECTORY: lambda: h.trajectory(uid, "sgen", robot),
+        keys.MOTION_COMMAND: lambda: h.command("activate", robot),
+        keys.AUDIO: lambda: h.audio(i, robot),
+        keys.CAMERA: lambda: h.frame(i, robot),
+    }[stream]()
 
 
 def ident(msg) -> str | int:
@@ -76,9 +89,12 @@ def details(msg) -> dict:
     if isinstance(msg, Outcome):
         return {"status": msg.status, "reason": msg.reason, "source": msg.source}
     if isinstance(msg, MotionState):
-        return {"rejected": int(msg.counters.get("rejected", 0)), "executing": msg.executing,
-                "upstream_lost": int(msg.counters.get("upstream_lost", 0)),
-                "pose": [round(float(a), 5) for a in msg.pose]}
+        return {
+            "rejected": int(msg.counters.get("rejected", 0)),
+            "executing": msg.executing,
+            "upstream_lost": int(msg.counters.get("upstream_lost", 0)),
+            "pose": [round(float(a), 5) for a in msg.pose],
+        }
     if isinstance(msg, Utterance):
         return {"seq": msg.seq, "text": msg.text}
     return {}
@@ -88,24 +104,29 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
     op = cmd["op"]
     if op == "sub":
         stream = cmd["stream"]
-        bus.subscribe(stream, MODELS[stream],
-                      lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m), robot=m.robot, stamp=m.stamp,
-                                               **details(m)),
-                      robot=cmd.get("robot"))
+        bus.subscribe(
+            stream,
+            MODELS[stream],
+            lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m), robot=m.robot, stamp=m.stamp, **details(m)),
+            robot=cmd.get("robot"),
+        )
     elif op == "sub_plain":  # a plain zenoh subscriber beside the Bus's: no history, no recovery
         stream = cmd["stream"]
-        bus.subscribe_raw(keys.key(cmd.get("robot") or robot, stream),
-                          lambda s, st=stream: emit(ev="recv_plain", stream=st))
+        bus.subscribe_raw(
+            keys.key(cmd.get("robot") or robot, stream), lambda s, st=stream: emit(ev="recv_plain", stream=st)
+        )
     elif op == "pub":
         bus.publish(cmd["stream"], make(cmd["stream"], cmd.get("i", 0), robot))
         emit(ev="sent", stream=cmd["stream"], i=cmd.get("i", 0))
     elif op == "series":
+
         def series() -> None:
             for i in range(cmd.get("start", 0), cmd.get("start", 0) + cmd["n"]):
                 bus.publish(cmd["stream"], make(cmd["stream"], i, robot))
                 emit(ev="sent", stream=cmd["stream"], i=i, t=time.time())
                 time.sleep(cmd.get("period", 0.1))
             emit(ev="series_done")
+
         threading.Thread(target=series, daemon=True).start()
     elif op == "say":
         i, seconds = cmd["i"], cmd.get("seconds", 2.0)
@@ -135,13 +156,15 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
         from common.presence import Presence
 
         global _presence
-        _presence = Presence(bus, cmd["services"], on_change=lambda svc, up: emit(ev="presence", service=svc,
-                                                                                  up=up)).start()
+        _presence = Presence(
+            bus, cmd["services"], on_change=lambda svc, up: emit(ev="presence", service=svc, up=up)
+        ).start()
     elif op == "counters":
         emit(ev="counters", counters=bus.snapshot())
     elif op == "links":
-        emit(ev="links", routers=len(list(bus.session.info.routers_zid())),
-             peers=len(list(bus.session.info.peers_zid())))
+        emit(
+            ev="links", routers=len(list(bus.session.info.routers_zid())), peers=len(list(bus.session.info.peers_zid()))
+        )
     elif op == "quit":
         return False
     return True
@@ -156,7 +179,7 @@ def main() -> int:
     try:
         t = transport_from_args(args, read_host_file(args.settings).get("transport"))
         bus = Bus(t, args.name).__enter__()
-    except Exception as exc:  # noqa: BLE001 - reported to the test as an event
+    except Exception as exc:
         emit(ev="error", msg=str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
         return 1
     robot = t.robot if t.robot != keys.ANY_ROBOT else "pepper1"

@@ -1,5 +1,6 @@
 """Fixtures for the deploy tests: certificates made by deploy/make-certs.sh, and a
 TLS router with access control on loopback, with one client Bus per host."""
+
 from __future__ import annotations
 
 import subprocess
@@ -24,23 +25,29 @@ SITE_ACL = {
 
 
 def make_certs(out: Path, *hosts: str, ca_cn: str = "medgest site CA") -> Path:
-    subprocess.run([str(MAKE_CERTS), "-o", str(out), "--ca-cn", ca_cn, *hosts],
-                   check=True, capture_output=True, text=True)
+    subprocess.run(
+        [str(MAKE_CERTS), "-o", str(out), "--ca-cn", ca_cn, *hosts], check=True, capture_output=True, text=True
+    )
     return out
 
 
 @pytest.fixture(scope="session")
 def certs(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Site CA + router (127.0.0.1 and the netns addresses), two robot hosts, gpu-pc, intruder."""
-    return make_certs(tmp_path_factory.mktemp("certs"), "router:127.0.0.1,10.77.1.1,10.77.2.1,10.77.3.1",
-                      "robot-pepper1", "robot-pepper2", "gpu-pc", "intruder")
+    return make_certs(
+        tmp_path_factory.mktemp("certs"),
+        "router:127.0.0.1,10.77.1.1,10.77.2.1,10.77.3.1",
+        "robot-pepper1",
+        "robot-pepper2",
+        "gpu-pc",
+        "intruder",
+    )
 
 
 @pytest.fixture(scope="session")
 def rogue_certs(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Another CA, with certificates that copy the site's names."""
-    return make_certs(tmp_path_factory.mktemp("rogue"), "router:127.0.0.1", "robot-pepper1",
-                      ca_cn="rogue CA")
+    return make_certs(tmp_path_factory.mktemp("rogue"), "router:127.0.0.1", "robot-pepper1", ca_cn="rogue CA")
 
 
 def tls_for(certs: Path, name: str, ca: Path | None = None) -> TlsFiles:
@@ -55,8 +62,7 @@ class Site:
         self._buses: list[Bus] = []
 
     def host(self, name: str, service: str = "test", robot: str = "pepper1", **kw) -> Bus:
-        t = TransportConfig(mode="client", connect=[self.endpoint], tls=tls_for(self.certs, name),
-                            robot=robot, **kw)
+        t = TransportConfig(mode="client", connect=[self.endpoint], tls=tls_for(self.certs, name), robot=robot, **kw)
         bus = Bus(t, service).__enter__()
         self._buses.append(bus)
         return bus
@@ -76,4 +82,3 @@ def site(certs: Path) -> Iterator[Site]:
             yield s
         finally:
             s.close()
-

@@ -10,6 +10,7 @@ then when (seconds after the link's return) the GPU PC's services were back in t
 robot host's view and a new sentence's gesture started. Used by
 tests/deploy/test_cut.py (once, 30 s) and benchmarks/net_cut.py (repeated).
 """
+
 from __future__ import annotations
 
 import json
@@ -31,9 +32,11 @@ from services.motion.config import Settings as MotionSettings
 from services.motion.engine import Engine
 from tests.deploy.harness import Agent, SecureLan, deployed, deployed_link
 
-ACL = {"robot-pepper1": {"role": "robot", "robots": ["pepper1"]},
-       "robot-pepper2": {"role": "robot", "robots": ["pepper2"]},
-       "gpu-pc": {"role": "gpu", "robots": ["*"]}}
+ACL = {
+    "robot-pepper1": {"role": "robot", "robots": ["pepper1"]},
+    "robot-pepper2": {"role": "robot", "robots": ["pepper2"]},
+    "gpu-pc": {"role": "gpu", "robots": ["*"]},
+}
 _margin = MotionSettings().margin
 #: where the arbiter takes the arm: the safe pose inside its margins
 SAFE = np.clip(SAFE_POSE, LOWER + _margin, UPPER - _margin)
@@ -44,8 +47,11 @@ FORWARD[[INDEX["LShoulderPitch"], INDEX["RShoulderPitch"]]] = 0.2
 FORWARD[INDEX["LElbowRoll"]], FORWARD[INDEX["RElbowRoll"]] = -0.4, 0.4
 #: our own sentences (the cut lands in the first one's gesture)
 CUT_SENTENCE = "Please hold both of your arms out in front of you for a moment."
-RESUME_SENTENCES = ("Thank you, that was very helpful.", "We can talk about the results next time.",
-                    "The nurse will bring you some water.")
+RESUME_SENTENCES = (
+    "Thank you, that was very helpful.",
+    "We can talk about the results next time.",
+    "The nurse will bring you some water.",
+)
 GESTURE_S, CUT_AFTER_S = 8.0, 2.0
 
 
@@ -65,8 +71,19 @@ def safe_move(traj: Trajectory, lost_at: float, settings: MotionSettings | None 
     traj = traj.model_copy(update={"utterance_id": "u1", "robot": "pepper1"})
     now = 0.0
     e.on_trajectory(traj, now)
-    e.on_label(Label(robot="pepper1", utterance_id="u1", label=label, confidence=1.0, backend="sim",
-                     latency_ms=0.0, t0=0.0, t1=float(traj.times[-1])), now)
+    e.on_label(
+        Label(
+            robot="pepper1",
+            utterance_id="u1",
+            label=label,
+            confidence=1.0,
+            backend="sim",
+            latency_ms=0.0,
+            t0=0.0,
+            t1=float(traj.times[-1]),
+        ),
+        now,
+    )
     while now < lost_at:
         e.tick(now)
         now += cfg.dt
@@ -89,8 +106,9 @@ def safe_move(traj: Trajectory, lost_at: float, settings: MotionSettings | None 
 
 def hold_pose(pose, seconds: float = 6.0) -> Trajectory:
     q = np.asarray(pose, float)
-    return Trajectory(robot="pepper1", utterance_id="p", source="mimic", times=np.array([0.0, seconds]),
-                      angles=np.stack([q, q]))
+    return Trajectory(
+        robot="pepper1", utterance_id="p", source="mimic", times=np.array([0.0, seconds]), angles=np.stack([q, q])
+    )
 
 
 class CutRig:
@@ -111,7 +129,8 @@ class CutRig:
     # -- set-up -------------------------------------------------------------------
     def start(self, timeout: float = 180.0) -> CutRig:
         robots = [("robot", "robot-pepper1", "pepper1")] + (
-            [("robot2", "robot-pepper2", "pepper2")] if self.second_robot else [])
+            [("robot2", "robot-pepper2", "pepper2")] if self.second_robot else []
+        )
         for name, _, _ in [*robots, ("gpu", "", "")]:
             self.lan.add_host(name)
         net = self.net
@@ -131,18 +150,30 @@ class CutRig:
                 w.send("sub", stream=stream)
         deadline = time.monotonic() + timeout
         for robot, w in self.watch.items():  # the GPU PC's services are up and seen from each robot host
-            assert w.wait(lambda evs: set(self.watched) <= self._up(evs), max(1.0, deadline - time.monotonic())), \
+            assert w.wait(lambda evs: set(self.watched) <= self._up(evs), max(1.0, deadline - time.monotonic())), (
                 f"{robot} does not see {self.watched}; logs in {self.logs}"
+            )
         for name, _, robot in robots:
             self.records[robot] = self.folder / f"motion-{robot}.jsonl"
             # the deployed [motion] table, with the record backend for the real Pepper and
             # MotionState at 50 Hz so the test sees each control period
             self.procs[f"motion-{robot}"] = net.service(
-                name, "motion", self.logs, "--set", "backend=record", "--set", "auto_activate=true",
-                "--set", f"record_path={self.records[robot]}", "--set", "state_hz=50")
+                name,
+                "motion",
+                self.logs,
+                "--set",
+                "backend=record",
+                "--set",
+                "auto_activate=true",
+                "--set",
+                f"record_path={self.records[robot]}",
+                "--set",
+                "state_hz=50",
+            )
         for robot, w in self.watch.items():
-            assert w.wait(lambda evs, r=robot: self.states(r), max(1.0, deadline - time.monotonic())), \
+            assert w.wait(lambda evs, r=robot: self.states(r), max(1.0, deadline - time.monotonic())), (
                 f"no motion state from {robot}; logs in {self.logs}"
+            )
         return self
 
     def close(self) -> None:
@@ -164,12 +195,16 @@ class CutRig:
         return {s for s, up in state.items() if up}
 
     def states(self, robot: str = "pepper1", since: float = 0.0) -> list[dict]:
-        return [e for e in self.watch[robot].events if e["ev"] == "recv" and e["stream"] == keys.MOTION_STATE
-                and e["stamp"] >= since]
+        return [
+            e
+            for e in self.watch[robot].events
+            if e["ev"] == "recv" and e["stream"] == keys.MOTION_STATE and e["stamp"] >= since
+        ]
 
     def outcomes(self, robot: str = "pepper1") -> dict[str, dict]:
-        return {e["id"]: e for e in self.watch[robot].events
-                if e["ev"] == "recv" and e["stream"] == keys.MOTION_OUTCOME}
+        return {
+            e["id"]: e for e in self.watch[robot].events if e["ev"] == "recv" and e["stream"] == keys.MOTION_OUTCOME
+        }
 
     def commands(self, robot: str = "pepper1") -> list[tuple[float, list[float]]]:
         """(wall time, angles) of every command the arbiter sent to its backend."""
@@ -183,16 +218,23 @@ class CutRig:
     def say(self, text: str, seconds: float, pose=FORWARD, robot: str = "pepper1") -> str:
         self._i += 1
         w = self.watch[robot]
-        ev = w.ask("say", "said", i=self._i, text=text, seconds=seconds,
-                   pose=None if pose is None else [float(a) for a in pose])
+        ev = w.ask(
+            "say",
+            "said",
+            i=self._i,
+            text=text,
+            seconds=seconds,
+            pose=None if pose is None else [float(a) for a in pose],
+        )
         assert ev, f"the agent did not say it: {w.tail()}"
         return ev["id"]
 
     def wait_idle(self, robot: str = "pepper1", timeout: float = 60.0) -> None:
         """Until the arbiter plays nothing and nothing is queued."""
         w = self.watch[robot]
-        assert w.wait(lambda evs: (s := self.states(robot)) and s[-1]["executing"] is None, timeout), \
+        assert w.wait(lambda evs: (s := self.states(robot)) and s[-1]["executing"] is None, timeout), (
             f"{robot} still busy; logs in {self.logs}"
+        )
 
     # -- the measurement -------------------------------------------------------------
     def outages(self, robot: str, since: float = 0.0) -> list[float]:
@@ -207,8 +249,12 @@ class CutRig:
 
     def lost_lines(self) -> str:
         """The services' log lines that say a link or a service was lost (for a failure message)."""
-        lines = [f"{f.name}: {line}" for f in sorted(self.logs.glob("*.log"))
-                 for line in f.read_text(errors="replace").splitlines() if " lost" in line]
+        lines = [
+            f"{f.name}: {line}"
+            for f in sorted(self.logs.glob("*.log"))
+            for line in f.read_text(errors="replace").splitlines()
+            if " lost" in line
+        ]
         return "\n".join(lines[-20:])
 
     def measure(self, cut_s: float, during_cut: Callable[[], Any] | None = None) -> dict[str, Any]:
@@ -234,8 +280,9 @@ class CutRig:
 
         drop = w.wait(dropped, 10)
         assert drop, f"the gesture was not dropped after the cut: {self.outcomes().get(uid)}"
-        safe = w.wait(lambda evs: next((s for s in self.states(since=drop["stamp"])
-                                        if distance(s["pose"]) < SAFE_TOL), None), 10)
+        safe = w.wait(
+            lambda evs: next((s for s in self.states(since=drop["stamp"]) if distance(s["pose"]) < SAFE_TOL), None), 10
+        )
         assert safe, f"the safe pose was not reached: {self.states()[-1]['pose']}"
         first_safe_cmd = next(t for t, _ in self.commands() if t > drop["stamp"])
         during = during_cut() if during_cut is not None else None
@@ -250,22 +297,32 @@ class CutRig:
         while resumed is None and time.time() - t_back < 15.0:
             self.check_alive()
             said.append(self.say(RESUME_SENTENCES[len(said) % len(RESUME_SENTENCES)], 1.5))
-            resumed = w.wait(lambda evs: next((s for s in self.states(since=t_back) if s["executing"] in said),
-                                              None), 0.3)  # a sentence every 0.3 s until one plays
+            resumed = w.wait(
+                lambda evs: next((s for s in self.states(since=t_back) if s["executing"] in said), None), 0.3
+            )  # a sentence every 0.3 s until one plays
         assert resumed, f"no gesture after the return; logs in {self.logs}"
-        back = w.wait(lambda evs: set(self.watched) <= self._up(evs, since=t_back) and
-                      [e for e in evs if e["ev"] == "presence" and e["up"] and e["t"] >= t_back], 10)
+        back = w.wait(
+            lambda evs: (
+                set(self.watched) <= self._up(evs, since=t_back)
+                and [e for e in evs if e["ev"] == "presence" and e["up"] and e["t"] >= t_back]
+            ),
+            10,
+        )
         assert back, "the robot host did not see the GPU PC's services come back"
         t_seen = max(e["t"] for e in w.events if e["ev"] == "presence" and e["up"] and e["t"] >= t_back)
         # every sentence said after the return ends, executed or dropped with a reason
         assert w.wait(lambda evs: set(said) <= set(self.outcomes()), 60), (said, list(self.outcomes()))
         outs = self.outcomes()
         return {
-            "t_cut": t_cut, "t_restore": t_restore, "during_cut": during,
+            "t_cut": t_cut,
+            "t_restore": t_restore,
+            "during_cut": during,
             "cut_s": round(t_back - t_cut, 2),
             # how long the ip commands took (the kernel's lock on links can make them wait)
-            "ip_cut_s": round(cut_call, 3), "ip_restore_s": round(t_back - t_restore, 3),
-            "source": drop["source"], "distance_at_cut_rad": round(distance(at_cut["pose"]), 3),
+            "ip_cut_s": round(cut_call, 3),
+            "ip_restore_s": round(t_back - t_restore, 3),
+            "source": drop["source"],
+            "distance_at_cut_rad": round(distance(at_cut["pose"]), 3),
             "drop_reason": drop["reason"],
             "detect_s": round(drop["stamp"] - t_cut, 3),
             "safe_move_start_s": round(first_safe_cmd - t_cut, 3),

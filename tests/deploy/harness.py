@@ -1,5 +1,6 @@
 """Test side of the multi-host tests: a Lan of namespaces with a TLS router and
 agents (tests/deploy/agent.py) or real services in the host namespaces."""
+
 from __future__ import annotations
 
 import json
@@ -7,8 +8,9 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from common.netns import Lan
 from common.settings import read_host_file
@@ -118,8 +120,15 @@ class SecureLan:
     ACL), and per host a router of its own (loopback for the host's processes, TLS
     to the site router, with the host's certificate), as in deploy/hosts/."""
 
-    def __init__(self, lan: Lan, certs: Path, folder: Path, acl: dict[str, dict], lease_ms: int = 3000,
-                 reconnect_max_ms: int = 200):
+    def __init__(
+        self,
+        lan: Lan,
+        certs: Path,
+        folder: Path,
+        acl: dict[str, dict],
+        lease_ms: int = 3000,
+        reconnect_max_ms: int = 200,
+    ):
         self.lan, self.certs, self.folder, self.lease_ms = lan, certs, folder, lease_ms
         self.reconnect_max_ms = reconnect_max_ms
         self.acl = acl
@@ -128,16 +137,26 @@ class SecureLan:
         self.agents: list[Agent] = []
 
     def tls(self, name: str) -> dict[str, str]:
-        return {"ca": str(self.certs / "ca.crt"), "cert": str(self.certs / f"{name}.crt"),
-                "key": str(self.certs / f"{name}.key")}
+        return {
+            "ca": str(self.certs / "ca.crt"),
+            "cert": str(self.certs / f"{name}.crt"),
+            "key": str(self.certs / f"{name}.key"),
+        }
 
     def _router(self, where: str, config: Path, probe_from: str, ip: str, port: int, timeout: float) -> None:
-        proc = self.lan.popen(where, [str(REPO / "deploy" / "run-service.sh"), "router", "--host-config",
-                                      str(config)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        proc = self.lan.popen(
+            where,
+            [str(REPO / "deploy" / "run-service.sh"), "router", "--host-config", str(config)],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         self.routers[where] = proc
-        probe = ("import socket,sys,time\nd=time.time()+float(sys.argv[3])\n"
-                 "while time.time()<d:\n try:\n  socket.create_connection((sys.argv[1],int(sys.argv[2])),0.2)"
-                 ".close();sys.exit(0)\n except OSError: time.sleep(0.05)\nsys.exit(1)")
+        probe = (
+            "import socket,sys,time\nd=time.time()+float(sys.argv[3])\n"
+            "while time.time()<d:\n try:\n  socket.create_connection((sys.argv[1],int(sys.argv[2])),0.2)"
+            ".close();sys.exit(0)\n except OSError: time.sleep(0.05)\nsys.exit(1)"
+        )
         r = self.lan.run(probe_from, [sys.executable, "-c", probe, ip, str(port), str(timeout)], timeout=timeout + 5)
         if r.returncode != 0:
             err = proc.stderr.read() if proc.poll() is not None else ""
@@ -145,23 +164,49 @@ class SecureLan:
 
     def start_router(self, timeout: float = 20.0) -> None:
         listen = [f"tls/{h.gateway}:{PORT}" for h in self.lan.hosts.values()]
-        cfg = host_file(self.folder, "site-router", {"router": {
-            "mode": "router", "listen": listen, "lease_ms": self.lease_ms, "tls": self.tls("router"),
-            "acl": self.acl}})
+        cfg = host_file(
+            self.folder,
+            "site-router",
+            {
+                "router": {
+                    "mode": "router",
+                    "listen": listen,
+                    "lease_ms": self.lease_ms,
+                    "tls": self.tls("router"),
+                    "acl": self.acl,
+                }
+            },
+        )
         host = next(iter(self.lan.hosts.values()))
         self._router("router", cfg, host.name, host.gateway, PORT, timeout)
 
-    def start_host(self, name: str, cert: str, robot: str = "pepper1", timeout: float = 20.0,
-                   services: dict[str, dict[str, Any]] | None = None) -> Path:
+    def start_host(
+        self,
+        name: str,
+        cert: str,
+        robot: str = "pepper1",
+        timeout: float = 20.0,
+        services: dict[str, dict[str, Any]] | None = None,
+    ) -> Path:
         """This host's router (TLS to the site with ``cert``) and its host file, with
         ``services`` tables ({"gsd": {...}}) for the services started by ``service``."""
         h = self.lan.hosts[name]
-        cfg = host_file(self.folder, f"{name}-{cert}", {
-            "transport": {"mode": "client", "connect": [f"tcp/127.0.0.1:{PORT}"], "robot": robot},
-            "router": {"mode": "router", "listen": [f"tcp/127.0.0.1:{PORT}"],
-                       "connect": [f"tls/{h.gateway}:{PORT}"], "lease_ms": self.lease_ms,
-                       "reconnect_max_ms": self.reconnect_max_ms, "tls": self.tls(cert)},
-            **(services or {})})
+        cfg = host_file(
+            self.folder,
+            f"{name}-{cert}",
+            {
+                "transport": {"mode": "client", "connect": [f"tcp/127.0.0.1:{PORT}"], "robot": robot},
+                "router": {
+                    "mode": "router",
+                    "listen": [f"tcp/127.0.0.1:{PORT}"],
+                    "connect": [f"tls/{h.gateway}:{PORT}"],
+                    "lease_ms": self.lease_ms,
+                    "reconnect_max_ms": self.reconnect_max_ms,
+                    "tls": self.tls(cert),
+                },
+                **(services or {}),
+            },
+        )
         self._router(name, cfg, name, "127.0.0.1", PORT, timeout)
         self.configs[name] = cfg
         return cfg
@@ -170,17 +215,30 @@ class SecureLan:
         """A real service on ``host``, started by deploy/run-service.sh with the host's file;
         its output goes to a log file in ``logs``."""
         log = open(logs / f"{host}-{name}-{time.monotonic_ns()}.log", "wb")
-        return self.lan.popen(host, [str(REPO / "deploy" / "run-service.sh"), name, "--host-config",
-                                     str(self.configs[host]), *extra], stdout=log, stderr=subprocess.STDOUT, cwd=REPO)
+        return self.lan.popen(
+            host,
+            [str(REPO / "deploy" / "run-service.sh"), name, "--host-config", str(self.configs[host]), *extra],
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            cwd=REPO,
+        )
 
-    def agent(self, name: str, config: Path | None = None, ready_timeout: float = 20.0,
-              flags: list[str] | None = None) -> Agent:
+    def agent(
+        self, name: str, config: Path | None = None, ready_timeout: float = 20.0, flags: list[str] | None = None
+    ) -> Agent:
         """An agent in ``name``'s namespace, with its host file (start_host) unless given."""
         config = config or self.configs[name]
-        argv = [sys.executable, "-m", "tests.deploy.agent", "--settings", str(config), "--name", name,
-                *(flags or [])]
-        proc = self.lan.popen(name, argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True, cwd=REPO, bufsize=1)
+        argv = [sys.executable, "-m", "tests.deploy.agent", "--settings", str(config), "--name", name, *(flags or [])]
+        proc = self.lan.popen(
+            name,
+            argv,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=REPO,
+            bufsize=1,
+        )
         a = Agent(proc, name)
         self.agents.append(a)
         ev = a.wait(lambda evs: next((e for e in evs if e["ev"] in ("ready", "error")), None), ready_timeout)

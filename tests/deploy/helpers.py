@@ -1,4 +1,5 @@
 """Small message factories for the deploy tests (valid messages of every stream)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -15,18 +16,34 @@ from common.messages import (
 
 
 def utterance(i: int, robot: str = "pepper1") -> Utterance:
-    return Utterance(robot=robot, utterance_id=f"{robot}-u{i:04d}", seq=i, text=f"test sentence number {i}",
-                     t0=float(i), t1=float(i) + 0.5, confidence=0.9)
+    return Utterance(
+        robot=robot,
+        utterance_id=f"{robot}-u{i:04d}",
+        seq=i,
+        text=f"test sentence number {i}",
+        t0=float(i),
+        t1=float(i) + 0.5,
+        confidence=0.9,
+    )
 
 
 def label(uid: str, robot: str = "pepper1") -> Label:
-    return Label(robot=robot, utterance_id=uid, label=SpeechAct.NEITHER, confidence=0.8, backend="test",
-                 latency_ms=1.0, t0=0.0, t1=0.5)
+    return Label(
+        robot=robot,
+        utterance_id=uid,
+        label=SpeechAct.NEITHER,
+        confidence=0.8,
+        backend="test",
+        latency_ms=1.0,
+        t0=0.0,
+        t1=0.5,
+    )
 
 
 def trajectory(uid: str, source: str = "mimic", robot: str = "pepper1") -> Trajectory:
-    return Trajectory(robot=robot, utterance_id=uid, source=source, times=np.array([0.0, 0.5]),
-                      angles=np.zeros((2, 12)))
+    return Trajectory(
+        robot=robot, utterance_id=uid, source=source, times=np.array([0.0, 0.5]), angles=np.zeros((2, 12))
+    )
 
 
 def speech_like(seconds: float, sample_rate: int = 16000, seed: int = 0) -> np.ndarray:
@@ -43,15 +60,24 @@ def speech_like(seconds: float, sample_rate: int = 16000, seed: int = 0) -> np.n
 def spoken(i: int, text: str, seconds: float, robot: str = "pepper1") -> Utterance:
     """Utterance number i of ``robot`` with ``seconds`` of speech-like audio, stamped now."""
     t0 = float(i) * 100.0
-    return Utterance(robot=robot, utterance_id=f"{robot}-u{i:04d}", seq=i, text=text, t0=t0, t1=t0 + seconds,
-                     confidence=0.9, audio=speech_like(seconds, seed=i))
+    return Utterance(
+        robot=robot,
+        utterance_id=f"{robot}-u{i:04d}",
+        seq=i,
+        text=text,
+        t0=t0,
+        t1=t0 + seconds,
+        confidence=0.9,
+        audio=speech_like(seconds, seed=i),
+    )
 
 
 def hold(uid: str, pose, seconds: float, robot: str = "pepper1") -> Trajectory:
     """A mimic trajectory that holds ``pose`` for ``seconds`` (the arbiter blends into it)."""
     q = np.asarray(pose, float)
-    return Trajectory(robot=robot, utterance_id=uid, source="mimic", times=np.array([0.0, seconds]),
-                      angles=np.stack([q, q]))
+    return Trajectory(
+        robot=robot, utterance_id=uid, source="mimic", times=np.array([0.0, seconds]), angles=np.stack([q, q])
+    )
 
 
 def command(cmd: str = "activate", robot: str = "pepper1") -> MotionCommand:

@@ -2,6 +2,7 @@
 real arbiter on each robot host, the real gsd and sgen on one GPU PC serving two
 robots, the site router with TLS and access control, the deployed lease and
 reconnect period (tests/deploy/cutrig.py)."""
+
 from __future__ import annotations
 
 import time
@@ -15,8 +16,11 @@ from common.netns import Lan, unavailable
 from tests.deploy.cutrig import CutRig
 
 _why = unavailable()
-pytestmark = [pytest.mark.netns, pytest.mark.slow,
-              pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}")]
+pytestmark = [
+    pytest.mark.netns,
+    pytest.mark.slow,
+    pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}"),
+]
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +42,10 @@ def _ended(rig, robot: str, uid: str, lost: int) -> bool:
     """Waits until ``uid`` has ended on ``robot``, or until its arbiter counted an outage
     after it was said (then a label or gesture may have been lost in the lapse, and the
     sentence may never end). Whether such a blip, or a safety drop, spoilt it."""
+
     def ended_or_lapsed(evs):
         return uid in rig.outcomes(robot) or rig.states(robot)[-1]["upstream_lost"] > lost
+
     assert rig.watch[robot].wait(ended_or_lapsed, 60), f"{uid} did not end; logs in {rig.logs}"
     out = rig.outcomes(robot).get(uid)
     return out is None or (out["status"] == "dropped" and str(out.get("reason", "")).startswith(_SAFETY_DROPS))
@@ -52,8 +58,10 @@ def _say_both(rig) -> tuple[list[tuple[str, str]], bool]:
     for robot in ("pepper1", "pepper2"):  # the GPU PC's services are seen from both robot hosts
         assert rig.watch[robot].wait(lambda evs: set(rig.watched) <= rig._up(evs), 30), f"logs in {rig.logs}"
     lost = {r: rig.states(r)[-1]["upstream_lost"] for r in ("pepper1", "pepper2")}
-    said = [("pepper1", rig.say("We will talk about your blood test results today.", 1.5, robot="pepper1")),
-            ("pepper2", rig.say("The nurse will come by in a few minutes.", 1.5, robot="pepper2"))]
+    said = [
+        ("pepper1", rig.say("We will talk about your blood test results today.", 1.5, robot="pepper1")),
+        ("pepper2", rig.say("The nurse will come by in a few minutes.", 1.5, robot="pepper2")),
+    ]
     blipped = [_ended(rig, robot, uid, lost[robot]) for robot, uid in said]
     return said, any(blipped)
 
@@ -117,9 +125,14 @@ def test_thirty_second_cut_safe_pose_within_a_second_and_back_within_two(rig):
         since = time.time()
         m = rig.measure(30.0, during_cut=lambda: _pepper2_speaks(rig))
         print(m)
+
         def near(robot, m=m, since=since):
-            return [t for t in rig.outages(robot, since)
-                    if 0 <= t - m["t_cut"] <= _NEAR_CUT_S or 0 <= t - m["t_restore"] <= _NEAR_RESTORE_S]
+            return [
+                t
+                for t in rig.outages(robot, since)
+                if 0 <= t - m["t_cut"] <= _NEAR_CUT_S or 0 <= t - m["t_restore"] <= _NEAR_RESTORE_S
+            ]
+
         if not near("pepper2"):
             break
     lease_s = rig.link["lease_ms"] / 1000

@@ -1,4 +1,5 @@
 """Recoverable streams (common.qos): nothing lost when a consumer restarts."""
+
 from __future__ import annotations
 
 from common import keys
@@ -28,11 +29,11 @@ def _restart_consumer(make_consumer, producer: Bus, robot_sub: str) -> list[str]
     for i in range(3):
         producer.publish(keys.UTTERANCE, h.utterance(i))
     assert len(first.wait_for(3)) == 3
-    consumer.close()                       # the classifier dies...
-    for i in range(3, 8):                  # ...while the clinician goes on talking
+    consumer.close()  # the classifier dies...
+    for i in range(3, 8):  # ...while the clinician goes on talking
         producer.publish(keys.UTTERANCE, h.utterance(i))
     again = Collector()
-    consumer = make_consumer()             # ...and comes back
+    consumer = make_consumer()  # ...and comes back
     consumer.subscribe(keys.UTTERANCE, Utterance, again, robot=robot_sub)
     got = [u.utterance_id for u in again.wait_for(8)]
     producer.publish(keys.UTTERANCE, h.utterance(8))
@@ -76,13 +77,16 @@ def test_commands_are_never_replayed_to_a_restarted_arbiter(endpoint):
 def test_a_router_restart_loses_nothing(endpoint):
     """The services of a host reach its router on loopback: when it restarts they
     reconnect by themselves, and what was published meanwhile is recovered."""
+
     def router() -> Bus:
         return Bus(TransportConfig(mode="router", listen=[endpoint]), "router").__enter__()
 
     r = router()
     got = Collector()
-    with Bus(TransportConfig(mode="client", connect=[endpoint]), "gsd") as gsd, \
-            Bus(TransportConfig(mode="client", connect=[endpoint]), "asr") as asr:
+    with (
+        Bus(TransportConfig(mode="client", connect=[endpoint]), "gsd") as gsd,
+        Bus(TransportConfig(mode="client", connect=[endpoint]), "asr") as asr,
+    ):
         gsd.subscribe(keys.UTTERANCE, Utterance, got)
         wait_matched(asr, keys.key("pepper1", keys.UTTERANCE))
         asr.publish(keys.UTTERANCE, h.utterance(0))

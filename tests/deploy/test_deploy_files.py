@@ -1,4 +1,5 @@
 """The files of deploy/: host configs, certificates, launch script, systemd units."""
+
 from __future__ import annotations
 
 import argparse
@@ -67,12 +68,12 @@ def test_the_robot_host_runs_the_robot_side_and_the_gpu_pc_the_rest():
 
 def test_secure_cli_prints_the_router_acl_and_config(site_copy):
     py = [sys.executable, "-m", "common.secure"]
-    r = subprocess.run([*py, "acl", str(site_copy / "hosts" / "router.toml")], capture_output=True, text=True,
-                       cwd=REPO)
+    r = subprocess.run([*py, "acl", str(site_copy / "hosts" / "router.toml")], capture_output=True, text=True, cwd=REPO)
     acl = json.loads(r.stdout)
     assert acl["default_permission"] == "deny" and {s["id"] for s in acl["subjects"]} == {"robot-pepper1", "gpu-pc"}
-    r = subprocess.run([*py, "zenoh-config", str(site_copy / "hosts" / "robot.toml")], capture_output=True,
-                       text=True, cwd=REPO)
+    r = subprocess.run(
+        [*py, "zenoh-config", str(site_copy / "hosts" / "robot.toml")], capture_output=True, text=True, cwd=REPO
+    )
     conf = json.loads(r.stdout)
     assert conf["mode"] == "router" and conf["transport"]["link"]["tls"]["enable_mtls"] is True
     r = subprocess.run([*py, "acl", str(HOSTS / "nope.toml")], capture_output=True, text=True, cwd=REPO)
@@ -84,12 +85,16 @@ def test_secure_cli_prints_the_router_acl_and_config(site_copy):
 def test_make_certs_makes_a_ca_and_verifiable_host_certificates(tmp_path):
     out = make_certs(tmp_path, "router:10.77.1.1,router.local", "gpu-pc")
     for name in ("router", "gpu-pc"):
-        v = subprocess.run(["openssl", "verify", "-CAfile", str(out / "ca.crt"), str(out / f"{name}.crt")],
-                           capture_output=True, text=True)
+        v = subprocess.run(
+            ["openssl", "verify", "-CAfile", str(out / "ca.crt"), str(out / f"{name}.crt")],
+            capture_output=True,
+            text=True,
+        )
         assert v.returncode == 0, v.stderr
         assert oct(os.stat(out / f"{name}.key").st_mode & 0o777) == "0o600"
-    text = subprocess.run(["openssl", "x509", "-in", str(out / "router.crt"), "-noout", "-text"],
-                          capture_output=True, text=True).stdout
+    text = subprocess.run(
+        ["openssl", "x509", "-in", str(out / "router.crt"), "-noout", "-text"], capture_output=True, text=True
+    ).stdout
     assert "CN = router" in text and "IP Address:10.77.1.1" in text and "DNS:router.local" in text
     ca = (out / "ca.crt").read_bytes()
     make_certs(tmp_path, "robot-pepper2")  # a later host joins the same CA
@@ -98,11 +103,14 @@ def test_make_certs_makes_a_ca_and_verifiable_host_certificates(tmp_path):
     assert bad.returncode == 2 and "host name" in bad.stderr
 
 
-@pytest.mark.parametrize("argv,message", [
-    (["foo", "--host-config", str(HOSTS / "robot.toml")], "unknown service"),
-    (["asr"], "--host-config FILE is required"),
-    (["asr", "--host-config", "/nonexistent.toml"], "does not exist"),
-])
+@pytest.mark.parametrize(
+    "argv,message",
+    [
+        (["foo", "--host-config", str(HOSTS / "robot.toml")], "unknown service"),
+        (["asr"], "--host-config FILE is required"),
+        (["asr", "--host-config", "/nonexistent.toml"], "does not exist"),
+    ],
+)
 def test_run_service_refuses_bad_arguments_in_one_line(argv, message):
     r = subprocess.run([str(REPO / "deploy" / "run-service.sh"), *argv], capture_output=True, text=True)
     assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1
@@ -110,15 +118,29 @@ def test_run_service_refuses_bad_arguments_in_one_line(argv, message):
 
 def test_a_router_without_its_certificates_says_so_in_one_line(tmp_path):
     shutil.copytree(HOSTS, tmp_path / "hosts")  # no certs/ beside it
-    r = subprocess.run([str(REPO / "deploy" / "run-service.sh"), "router", "--host-config",
-                        str(tmp_path / "hosts" / "router.toml")], capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [str(REPO / "deploy" / "run-service.sh"), "router", "--host-config", str(tmp_path / "hosts" / "router.toml")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 2 and "ca.crt does not exist" in r.stderr and "make-certs" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
 
 
 def test_systemd_units_render_for_a_host(tmp_path):
-    r = subprocess.run([str(REPO / "deploy" / "systemd" / "install.sh"), "--host-config", str(HOSTS / "gpu.toml"),
-                        "--dest", str(tmp_path), "--no-enable"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            str(REPO / "deploy" / "systemd" / "install.sh"),
+            "--host-config",
+            str(HOSTS / "gpu.toml"),
+            "--dest",
+            str(tmp_path),
+            "--no-enable",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert "gsd sgen" in r.stdout
     unit = (tmp_path / "medgest@.service").read_text()
@@ -126,8 +148,18 @@ def test_systemd_units_render_for_a_host(tmp_path):
     assert f"ExecStart={REPO}/deploy/run-service.sh %i --host-config {HOSTS / 'gpu.toml'}" in unit
     if shutil.which("systemd-analyze"):
         (tmp_path / "medgest@gsd.service").symlink_to("medgest@.service")
-        v = subprocess.run(["systemd-analyze", "verify", "--man=no", str(tmp_path / "medgest-router.service"),
-                            str(tmp_path / "medgest@gsd.service")], capture_output=True, text=True, timeout=60)
+        v = subprocess.run(
+            [
+                "systemd-analyze",
+                "verify",
+                "--man=no",
+                str(tmp_path / "medgest-router.service"),
+                str(tmp_path / "medgest@gsd.service"),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
         assert v.returncode == 0, v.stderr
 
 

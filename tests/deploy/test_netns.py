@@ -2,6 +2,7 @@
 host in their own network namespaces, joined by veth pairs that the tests create,
 cut and remove. The router is started by deploy/run-service.sh with mutual TLS and
 the site's access control."""
+
 from __future__ import annotations
 
 import time
@@ -142,10 +143,15 @@ def test_a_rogue_host_without_credentials_gets_nothing_and_sends_nothing(net, tm
     gw = net.lan.hosts["rogue"].gateway
     # TLS with no client certificate (as peer and as client), and plain TCP
     cfg = tmp_path / "rogue.json5"
-    cfg.write_text('{ connect: { endpoints: ["tls/%s:%d"] }, transport: { link: { tls: '
-                   '{ root_ca_certificate: "%s" } } } }' % (gw, PORT, net.certs / "ca.crt"))
-    attempts = (["--mode", "peer", "--zenoh-config", str(cfg)], ["--mode", "client", "--zenoh-config", str(cfg)],
-                ["--mode", "client", "--connect", f"tcp/{gw}:{PORT}"])
+    cfg.write_text(
+        '{ connect: { endpoints: ["tls/' + f"{gw}:{PORT}" + '"] }, transport: { link: { tls: '
+        '{ root_ca_certificate: "' + str(net.certs / "ca.crt") + '" } } } }'
+    )
+    attempts = (
+        ["--mode", "peer", "--zenoh-config", str(cfg)],
+        ["--mode", "client", "--zenoh-config", str(cfg)],
+        ["--mode", "client", "--connect", f"tcp/{gw}:{PORT}"],
+    )
     rogues = []
     for flags in attempts:
         try:
@@ -211,9 +217,12 @@ def test_the_robot_host_sees_the_gpu_pc_go_within_a_lease_of_a_cut(net):
     time.sleep(max(0.0, 3.0 - (time.monotonic() - t_cut)))  # the link stays down 3 s in all
     net.lan.restore("robot")
     t_back = time.monotonic()
-    back = robot.wait(lambda evs: next((e for e in evs if e["ev"] == "presence" and e["up"] and e["_t"] > t_back),
-                                       None), 10)
+    back = robot.wait(
+        lambda evs: next((e for e in evs if e["ev"] == "presence" and e["up"] and e["_t"] > t_back), None), 10
+    )
     assert back, "the GPU PC's services did not come back"
-    print(f"gsd lost {lost['_t'] - t_cut:.2f} s after the cut, back {back['_t'] - t_back:.2f} s after the return "
-          f"(lease {net.lease_ms} ms)")
+    print(
+        f"gsd lost {lost['_t'] - t_cut:.2f} s after the cut, back {back['_t'] - t_back:.2f} s after the return "
+        f"(lease {net.lease_ms} ms)"
+    )
     assert lost["_t"] - t_cut < 1.5 * net.lease_ms / 1000 + 0.3

@@ -5,6 +5,7 @@ own network namespaces. The classifier is killed mid-consultation and restarted:
 every utterance still gets its label, in order, and ends executed. Then the GPU PC,
 credentialed but buggy, sends malformed trajectories: the arbiter rejects and counts
 them, and nothing moves."""
+
 from __future__ import annotations
 
 import os
@@ -28,7 +29,8 @@ _why = unavailable()
 _missing = [s for s in ("asr", "gsd", "mimic", "sgen", "motion") if not (REPO / "services" / s / "node.py").is_file()]
 VIDEO = shared_data("video", "raise_arm_thumbs_up.mp4")
 pytestmark = [
-    pytest.mark.netns, pytest.mark.slow,
+    pytest.mark.netns,
+    pytest.mark.slow,
     pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}"),
     pytest.mark.skipif(bool(_missing), reason=f"services not written yet: {_missing}"),
     pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="espeak-ng is not installed"),
@@ -36,11 +38,13 @@ pytestmark = [
 ]
 ACL = {"robot-pepper1": {"role": "robot", "robots": ["pepper1"]}, "gpu-pc": {"role": "gpu", "robots": ["*"]}}
 #: our own sentences (speaking them is the microphone); what a human would label them
-SCRIPT = [("Would you mind if I press gently on your stomach?", "CONSENT"),
-          ("Now breathe out slowly through your mouth.", "INSTRUCTION"),
-          ("Your results came back from the lab yesterday.", "NEITHER"),
-          ("Please turn your head to the left for me.", "INSTRUCTION"),
-          ("We will see each other again in two weeks.", "NEITHER")]
+SCRIPT = [
+    ("Would you mind if I press gently on your stomach?", "CONSENT"),
+    ("Now breathe out slowly through your mouth.", "INSTRUCTION"),
+    ("Your results came back from the lab yesterday.", "NEITHER"),
+    ("Please turn your head to the left for me.", "INSTRUCTION"),
+    ("We will see each other again in two weeks.", "NEITHER"),
+]
 
 
 @pytest.fixture(scope="module")
@@ -74,8 +78,18 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
         watch.send("sub", stream=stream)
     motion_rec = work / "motion.jsonl"
     procs = {
-        "motion": _service(net, "robot", "motion", logs, "--set", "backend=record", "--set", "auto_activate=true",
-                           "--set", f"record_path={motion_rec}"),
+        "motion": _service(
+            net,
+            "robot",
+            "motion",
+            logs,
+            "--set",
+            "backend=record",
+            "--set",
+            "auto_activate=true",
+            "--set",
+            f"record_path={motion_rec}",
+        ),
         "mimic": _service(net, "robot", "mimic", logs),
         "asr": _service(net, "robot", "asr", logs),
         "gsd": _service(net, "gpu", "gsd", logs, "--set", "all_robots=true"),
@@ -93,12 +107,42 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
 
     start_at = f"{time.time() + 1.5:.3f}"
     flags = ["--mode", "client", "--connect", "tcp/127.0.0.1:7447", "--robot", "pepper1"]
-    camera = net.lan.popen("robot", [str(REPO / ".venv/bin/python"), "-m", "common", "camera", str(VIDEO), "--loop",
-                                     "--start-at", start_at, "--width", "640", *flags],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=REPO)
-    audio = net.lan.popen("robot", [str(REPO / ".venv/bin/python"), "-m", "common", "asr", "publish",
-                                    str(work / "consultation.wav"), "--start-at", start_at, *flags],
-                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=REPO)
+    camera = net.lan.popen(
+        "robot",
+        [
+            str(REPO / ".venv/bin/python"),
+            "-m",
+            "common",
+            "camera",
+            str(VIDEO),
+            "--loop",
+            "--start-at",
+            start_at,
+            "--width",
+            "640",
+            *flags,
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        cwd=REPO,
+    )
+    audio = net.lan.popen(
+        "robot",
+        [
+            str(REPO / ".venv/bin/python"),
+            "-m",
+            "common",
+            "asr",
+            "publish",
+            str(work / "consultation.wav"),
+            "--start-at",
+            start_at,
+            *flags,
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        cwd=REPO,
+    )
     # the classifier dies as soon as the first sentence is labelled, and comes back
     assert watch.wait(lambda evs: watch.received(keys.LABEL), 120), f"no label; logs in {logs}"
     os.killpg(procs["gsd"].pid, signal.SIGKILL)
@@ -124,9 +168,15 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
     t_back = next(e["_t"] for e in labels if e["_t"] > t_kill)
     said_while_down = [u["id"] for u in utts if t_kill < u["_t"] < t_back]
     assert said_while_down, "the classifier must be down while sentences are said"
-    print({"utterances": order, "labelled_before_kill": killed_after, "said_while_down": said_while_down,
-           "labels": {e["id"]: e["label"] for e in labels},
-           "outcomes": {u: (outcomes[u]["status"], outcomes[u]["source"]) for u in order}})
+    print(
+        {
+            "utterances": order,
+            "labelled_before_kill": killed_after,
+            "said_while_down": said_while_down,
+            "labels": {e["id"]: e["label"] for e in labels},
+            "outcomes": {u: (outcomes[u]["status"], outcomes[u]["source"]) for u in order},
+        }
+    )
     assert first_label == order  # every utterance labelled, in the order it was said
     assert all(outcomes[u]["status"] == "executed" for u in order), outcomes
     assert {outcomes[u]["source"] for u in order} & {"mimic", "sgen"}

@@ -1,4 +1,5 @@
 """The privacy check: the whole demo runs in a namespace with nothing but loopback."""
+
 from __future__ import annotations
 
 import json
@@ -18,8 +19,12 @@ VIDEO = shared_data("video", "raise_arm_thumbs_up.mp4")
 @pytest.mark.skipif(not VIDEO.is_file(), reason=f"{VIDEO} is missing")
 def test_the_demo_runs_with_no_network_but_loopback(tmp_path):
     out = tmp_path / "out"
-    r = subprocess.run([str(REPO / "deploy" / "privacy-check.sh"), str(out), "--no-render"],
-                       capture_output=True, text=True, timeout=400)
+    r = subprocess.run(
+        [str(REPO / "deploy" / "privacy-check.sh"), str(out), "--no-render"],
+        capture_output=True,
+        text=True,
+        timeout=400,
+    )
     if r.returncode == 3:
         pytest.skip(r.stderr.strip())
     assert r.returncode == 0, (r.stdout[-2000:], r.stderr[-2000:])

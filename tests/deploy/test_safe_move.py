@@ -1,5 +1,6 @@
 """What is left of the 1 s after a cut, once the lease has passed: the arbiter's move
 to the safe pose, from wherever a gesture has the arm (pure, a simulated clock)."""
+
 from __future__ import annotations
 
 import logging

@@ -1,4 +1,5 @@
 """Mutual TLS and access control on loopback: who may connect, publish and read."""
+
 from __future__ import annotations
 
 import json
@@ -62,9 +63,15 @@ def test_a_peer_without_a_valid_certificate_cannot_connect(site, certs, rogue_ce
         args = (f"tcp/127.0.0.1:{port}", None)
     else:
         r = rogue_certs
-        args = (site.endpoint, {"root_ca_certificate": str(certs / "ca.crt"), "enable_mtls": True,
-                                "connect_certificate": str(r / "robot-pepper1.crt"),
-                                "connect_private_key": str(r / "robot-pepper1.key")})
+        args = (
+            site.endpoint,
+            {
+                "root_ca_certificate": str(certs / "ca.crt"),
+                "enable_mtls": True,
+                "connect_certificate": str(r / "robot-pepper1.crt"),
+                "connect_private_key": str(r / "robot-pepper1.key"),
+            },
+        )
     with pytest.raises(zenoh.ZError, match="Unable to connect"):
         raw_client(*args)
 
@@ -116,8 +123,12 @@ def test_acl_denies_a_credentialed_stranger_everything(site):
     time.sleep(ABSENCE_S)
     assert cmds.items == []
     # what it hears is only its own puts, delivered inside its own session
-    assert all("u0099" in bytes(s.payload.to_bytes()).decode("latin1") or "activate" in
-               bytes(s.payload.to_bytes()).decode("latin1") for s in heard.items if hasattr(s, "payload"))
+    assert all(
+        "u0099" in bytes(s.payload.to_bytes()).decode("latin1")
+        or "activate" in bytes(s.payload.to_bytes()).decode("latin1")
+        for s in heard.items
+        if hasattr(s, "payload")
+    )
     assert not [m for m in heard.items if isinstance(m, (Utterance, AudioChunk)) and m.seq != 99]
 
 
@@ -221,8 +232,10 @@ def test_an_external_generator_on_a_gpu_host_answers_sgen_with_bvh_and_nobody_el
     intruder.session.put(bvh_key("pepper1", "pepper1-u0003"), b"HIERARCHY from a stranger")
     generator.session.put(bvh_key("pepper1", "pepper1-u0001"), b"HIERARCHY\nROOT Hips")
     generator.session.put(bvh_key("pepper2", "pepper2-u0001"), b"HIERARCHY\nROOT Hips")
-    assert sorted(str(s.key_expr) for s in got.wait_for(2)) == [bvh_key("pepper1", "pepper1-u0001"),
-                                                                 bvh_key("pepper2", "pepper2-u0001")]
+    assert sorted(str(s.key_expr) for s in got.wait_for(2)) == [
+        bvh_key("pepper1", "pepper1-u0001"),
+        bvh_key("pepper2", "pepper2-u0001"),
+    ]
     time.sleep(ABSENCE_S)
     assert len(got.items) == 2
     # each hears only its own put, delivered inside its own session

@@ -1,6 +1,7 @@
 """The bus tools on a secured site: ``medgest router``, ``status`` and ``record`` read a
 host file (``--settings``) like every service, and ``record`` records, with no key
 given, every stream that the host's role may read through the site router's ACL."""
+
 from __future__ import annotations
 
 import json
@@ -33,8 +34,9 @@ def _tls(certs: Path, name: str) -> dict[str, str]:
 
 
 def _client_file(folder: Path, certs: Path, name: str, endpoint: str, robot: str) -> Path:
-    return host_file(folder, name, {"transport": {"mode": "client", "connect": [endpoint], "robot": robot,
-                                                  "tls": _tls(certs, name)}})
+    return host_file(
+        folder, name, {"transport": {"mode": "client", "connect": [endpoint], "robot": robot, "tls": _tls(certs, name)}}
+    )
 
 
 def _wait_port(port: int, proc: subprocess.Popen, timeout: float = 20.0) -> None:
@@ -53,25 +55,40 @@ def test_the_router_runs_from_its_host_file_with_tls_and_acl(certs, tmp_path):
     lease); ``medgest status --settings FILE`` joins through it as a host's services do."""
     port = free_port()
     acl = {cn: a.model_dump() for cn, a in SITE_ACL.items()}
-    cfg = host_file(tmp_path, "router", {"router": {"listen": [f"tls/127.0.0.1:{port}"], "lease_ms": 800,
-                                                    "tls": _tls(certs, "router"), "acl": acl}})
-    router = subprocess.Popen([*PY, "router", "--settings", str(cfg)], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True, cwd=REPO)
+    cfg = host_file(
+        tmp_path,
+        "router",
+        {"router": {"listen": [f"tls/127.0.0.1:{port}"], "lease_ms": 800, "tls": _tls(certs, "router"), "acl": acl}},
+    )
+    router = subprocess.Popen(
+        [*PY, "router", "--settings", str(cfg)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=REPO
+    )
     try:
         _wait_port(port, router)
         endpoint = f"tls/127.0.0.1:{port}"
-        with Bus(TransportConfig(mode="client", connect=[endpoint], tls=tls_for(certs, "gpu-pc"), robot="*"),
-                 "gsd") as gpu:
+        with Bus(
+            TransportConfig(mode="client", connect=[endpoint], tls=tls_for(certs, "gpu-pc"), robot="*"), "gsd"
+        ) as gpu:
             gpu.announce()
             robot_file = _client_file(tmp_path, certs, "robot-pepper1", endpoint, "pepper1")
-            r = subprocess.run([*PY, "status", "--settings", str(robot_file), "--json", "--timeout", "3"],
-                               capture_output=True, text=True, timeout=60, cwd=REPO)
+            r = subprocess.run(
+                [*PY, "status", "--settings", str(robot_file), "--json", "--timeout", "3"],
+                capture_output=True,
+                text=True,
+                timeout=60,
+                cwd=REPO,
+            )
             assert r.returncode == 0, r.stderr
             assert "gsd" in json.loads(r.stdout)["robots"]["all"]
             # the same file without its certificate: the TLS listener refuses the link
             bare = host_file(tmp_path, "bare", {"transport": {"mode": "client", "connect": [endpoint]}})
-            r = subprocess.run([*PY, "status", "--settings", str(bare), "--json", "--timeout", "1"],
-                               capture_output=True, text=True, timeout=60, cwd=REPO)
+            r = subprocess.run(
+                [*PY, "status", "--settings", str(bare), "--json", "--timeout", "1"],
+                capture_output=True,
+                text=True,
+                timeout=60,
+                cwd=REPO,
+            )
             assert "gsd" not in r.stdout
     finally:
         router.send_signal(signal.SIGTERM)
@@ -79,11 +96,14 @@ def test_the_router_runs_from_its_host_file_with_tls_and_acl(certs, tmp_path):
     assert router.returncode == 0
 
 
-@pytest.mark.parametrize("tables,message", [
-    ({"transport": {"mode": "client"}}, "has no [router] table"),
-    ({"router": {"lease_ms": 10}}, "router settings: lease_ms"),
-    ({"router": {"tls": {"ca": "/nonexistent/ca.crt", "cert": "/x", "key": "/y"}}}, "does not exist"),
-])
+@pytest.mark.parametrize(
+    "tables,message",
+    [
+        ({"transport": {"mode": "client"}}, "has no [router] table"),
+        ({"router": {"lease_ms": 10}}, "router settings: lease_ms"),
+        ({"router": {"tls": {"ca": "/nonexistent/ca.crt", "cert": "/x", "key": "/y"}}}, "does not exist"),
+    ],
+)
 def test_the_router_refuses_a_bad_host_file_in_one_line(tmp_path, tables, message):
     cfg = host_file(tmp_path, "bad", tables)
     r = subprocess.run([*PY, "router", "--settings", str(cfg)], capture_output=True, text=True, timeout=60, cwd=REPO)
@@ -108,8 +128,13 @@ def test_record_keys_name_each_stream_of_the_robot():
 
 
 def _record(file: Path, out: Path) -> subprocess.Popen:
-    return subprocess.Popen([*PY, "record", "--settings", str(file), "--out", str(out)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=REPO)
+    return subprocess.Popen(
+        [*PY, "record", "--settings", str(file), "--out", str(out)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+    )
 
 
 def _stop(rec: subprocess.Popen) -> None:

@@ -1,4 +1,5 @@
 """gsd fixtures: an Ollama endpoint (a real server when OLLAMA_HOST is set, else the fake)."""
+
 from __future__ import annotations
 
 import os

@@ -2,6 +2,7 @@
 standing in for an Ollama server in tests. Each chat answer comes from a script
 (``answers``: a queue of (status, body) or content strings); without one it answers
 ``Classification: NEITHER``. Every request body is recorded."""
+
 from __future__ import annotations
 
 import json
@@ -25,7 +26,7 @@ class FakeOllama:
     def host(self) -> str:
         return f"http://127.0.0.1:{self._server.server_address[1]}"
 
-    def __enter__(self) -> "FakeOllama":
+    def __enter__(self) -> FakeOllama:
         self._thread.start()
         return self
 
@@ -47,9 +48,15 @@ class FakeOllama:
         item = self.answers.popleft() if self.answers else "Classification: NEITHER\nReasoning: default."
         if isinstance(item, tuple):
             return item
-        return 200, {"model": model, "created_at": "2026-01-01T00:00:00Z",
-                     "message": {"role": "assistant", "content": item}, "done": True, "done_reason": "stop",
-                     "total_duration": 1000, "eval_count": 12}
+        return 200, {
+            "model": model,
+            "created_at": "2026-01-01T00:00:00Z",
+            "message": {"role": "assistant", "content": item},
+            "done": True,
+            "done_reason": "stop",
+            "total_duration": 1000,
+            "eval_count": 12,
+        }
 
     def _handler(self):
         fake = self
@@ -71,10 +78,27 @@ class FakeOllama:
 
             def do_GET(self) -> None:
                 if self.path == "/api/tags":
-                    self._send(200, {"models": [
-                        {"name": m, "model": m, "modified_at": "2026-01-01T00:00:00Z", "size": 1, "digest": "0" * 64,
-                         "details": {"format": "gguf", "family": "qwen3", "parameter_size": "8B",
-                                     "quantization_level": "Q4_K_M"}} for m in fake.models]})
+                    self._send(
+                        200,
+                        {
+                            "models": [
+                                {
+                                    "name": m,
+                                    "model": m,
+                                    "modified_at": "2026-01-01T00:00:00Z",
+                                    "size": 1,
+                                    "digest": "0" * 64,
+                                    "details": {
+                                        "format": "gguf",
+                                        "family": "qwen3",
+                                        "parameter_size": "8B",
+                                        "quantization_level": "Q4_K_M",
+                                    },
+                                }
+                                for m in fake.models
+                            ]
+                        },
+                    )
                 else:
                     self._send(404, {"error": "not found"})
 

@@ -1,4 +1,5 @@
 """The second-labeller agreement check: file format, the comparisons, the committed file."""
+
 from __future__ import annotations
 
 import pytest
@@ -16,17 +17,26 @@ def write(tmp_path, body: str):
 
 
 def test_reads_sets_and_labellers(tmp_path):
-    p = write(tmp_path, "a.txt\tc/1.s1\ttest\tA\tCONSENT\na.txt\tc/1.s1\ttest\tB\tNEITHER\n"
-                        "a.txt\tc/2.s1\ttest\tA\tINSTRUCTION\n")
-    assert read_agreement(p) == {"test": {"A": {("a.txt", "c/1.s1"): "CONSENT", ("a.txt", "c/2.s1"): "INSTRUCTION"},
-                                          "B": {("a.txt", "c/1.s1"): "NEITHER"}}}
+    p = write(
+        tmp_path,
+        "a.txt\tc/1.s1\ttest\tA\tCONSENT\na.txt\tc/1.s1\ttest\tB\tNEITHER\na.txt\tc/2.s1\ttest\tA\tINSTRUCTION\n",
+    )
+    assert read_agreement(p) == {
+        "test": {
+            "A": {("a.txt", "c/1.s1"): "CONSENT", ("a.txt", "c/2.s1"): "INSTRUCTION"},
+            "B": {("a.txt", "c/1.s1"): "NEITHER"},
+        }
+    }
 
 
-@pytest.mark.parametrize("body, words", [
-    ("a.txt\tc/1.s1\ttest\tA\tMAYBE\n", "label in"),
-    ("a.txt\tc/1.s1\ttest\tA\n", "columns"),
-    ("a.txt\tc/1.s1\ttest\tA\tNEITHER\na.txt\tc/1.s1\ttest\tA\tCONSENT\n", "labelled twice"),
-])
+@pytest.mark.parametrize(
+    "body, words",
+    [
+        ("a.txt\tc/1.s1\ttest\tA\tMAYBE\n", "label in"),
+        ("a.txt\tc/1.s1\ttest\tA\n", "columns"),
+        ("a.txt\tc/1.s1\ttest\tA\tNEITHER\na.txt\tc/1.s1\ttest\tA\tCONSENT\n", "labelled twice"),
+    ],
+)
 def test_a_malformed_row_is_one_line_naming_its_line(tmp_path, body, words):
     with pytest.raises(AgreementError) as err:
         read_agreement(write(tmp_path, body))
@@ -47,7 +57,7 @@ def test_compare_counts_each_pairs_disagreements_and_the_unanimous_subset():
     k = [("f", str(i)) for i in range(6)]
     refs = dict(zip(k, ["CONSENT", "INSTRUCTION", "NEITHER", "NEITHER", "INSTRUCTION", "NEITHER"]))
     a = dict(refs)
-    b = {**refs, k[0]: "NEITHER"}                          # B differs from both on one sentence
+    b = {**refs, k[0]: "NEITHER"}  # B differs from both on one sentence
     system = {**refs, k[1]: "NEITHER", k[0]: "NEITHER"}
     rows = {r["pair"]: r for r in compare(refs, {"A": a, "B": b}, system)}
     assert rows["A vs reference"]["disagree"] == 0 and rows["A vs reference"]["weighted_f1"] == 1.0
@@ -70,10 +80,10 @@ def test_a_tie_breaker_counts_only_where_it_labelled():
     k = [("f", str(i)) for i in range(3)]
     refs = dict(zip(k, ["NEITHER", "NEITHER", "INSTRUCTION"]))
     a = {k[0]: "NEITHER", k[1]: "INSTRUCTION", k[2]: "INSTRUCTION"}
-    b = {k[1]: "INSTRUCTION"}                                  # labelled only where A and the reference split
+    b = {k[1]: "INSTRUCTION"}  # labelled only where A and the reference split
     rows = {r["pair"]: r for r in compare(refs, {"A": a, "B": b}, dict(refs))}
     assert rows["B vs A"]["n"] == 1 and rows["B vs A"]["disagree"] == 0
-    assert rows["system vs unanimous"]["n"] == 2                # k[1] is not unanimous, k[0] and k[2] are
+    assert rows["system vs unanimous"]["n"] == 2  # k[1] is not unanimous, k[0] and k[2] are
 
 
 def test_the_committed_relabellings_cover_the_held_out_splits_twice():

@@ -1,4 +1,5 @@
 """Cascade (a local model first, the Ollama server second) and the eval / eval-set commands."""
+
 from __future__ import annotations
 
 import argparse
@@ -7,9 +8,9 @@ import json
 import pytest
 
 from common.cli import UsageError
+from services.gsd.backend import Prediction
 from services.gsd.cascade import CascadeBackend
 from services.gsd.llm import OllamaBackend
-from services.gsd.backend import Prediction
 from tests.conftest import free_port
 
 
@@ -27,8 +28,13 @@ class Scripted:
         return Prediction(label, conf, self.name, self.model)
 
 
-LOCAL = Scripted({"May I take a look at that rash?": ("CONSENT", 0.85), "Shall we get going then.": ("NEITHER", 0.7),
-                  "Lie back on the couch.": ("INSTRUCTION", 0.9)})
+LOCAL = Scripted(
+    {
+        "May I take a look at that rash?": ("CONSENT", 0.85),
+        "Shall we get going then.": ("NEITHER", 0.7),
+        "Lie back on the couch.": ("INSTRUCTION", 0.9),
+    }
+)
 
 
 def test_confident_answers_stay_local_unsure_ones_go_to_the_llm(fake_ollama):
@@ -63,17 +69,38 @@ def test_eval_command_writes_every_metric_and_the_plot(tmp_path, capsys):
     from services.gsd.cli import _eval
 
     tsv = tmp_path / "e.tsv"
-    tsv.write_text("text\tlabel\nMay I examine you?\tCONSENT\nCough for me.\tINSTRUCTION\n"
-                   "How long has it hurt?\tNEITHER\nDoes that make sense?\tNEITHER\n")
+    tsv.write_text(
+        "text\tlabel\nMay I examine you?\tCONSENT\nCough for me.\tINSTRUCTION\n"
+        "How long has it hurt?\tNEITHER\nDoes that make sense?\tNEITHER\n"
+    )
     out, png = tmp_path / "r.json", tmp_path / "c.png"
     assert _eval(_eval_args(input=str(tsv), json_out=str(out), plot=str(png))) == 0
     r = json.loads(out.read_text())
-    for k in ("n", "accuracy", "weighted_precision", "weighted_recall", "weighted_f1", "macro_f1", "per_class",
-              "confusion", "unknown", "gesture", "ci95", "latency_ms_p50", "latency_ms_p95", "peak_rss_mb"):
+    for k in (
+        "n",
+        "accuracy",
+        "weighted_precision",
+        "weighted_recall",
+        "weighted_f1",
+        "macro_f1",
+        "per_class",
+        "confusion",
+        "unknown",
+        "gesture",
+        "ci95",
+        "latency_ms_p50",
+        "latency_ms_p95",
+        "peak_rss_mb",
+    ):
         assert k in r
     assert r["gesture"] == {"precision": 1.0, "recall": 1.0, "f1": 1.0} and r["ci95"]["gesture_f1"] == [1.0, 1.0]
     assert r["n"] == 4 and r["unknown"] == 0
-    assert r["accuracy"] == 1.0 and r["confusion"]["CONSENT"] == {"CONSENT": 1, "INSTRUCTION": 0, "NEITHER": 0, "UNKNOWN": 0}
+    assert r["accuracy"] == 1.0 and r["confusion"]["CONSENT"] == {
+        "CONSENT": 1,
+        "INSTRUCTION": 0,
+        "NEITHER": 0,
+        "UNKNOWN": 0,
+    }
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert json.loads(capsys.readouterr().out)["n"] == 4
 
@@ -86,8 +113,14 @@ def test_eval_command_errors_are_usage_errors(tmp_path):
     tsv = tmp_path / "e.tsv"
     tsv.write_text("text\tlabel\nhello\tNEITHER\n")
     with pytest.raises(UsageError, match="no model.json"):
-        _eval(_eval_args(input=str(tsv), json_out=str(tmp_path / "r.json"), backend="embedded",
-                         overrides=[f"model_path={tmp_path}"]))
+        _eval(
+            _eval_args(
+                input=str(tsv),
+                json_out=str(tmp_path / "r.json"),
+                backend="embedded",
+                overrides=[f"model_path={tmp_path}"],
+            )
+        )
 
 
 def test_eval_with_an_unreachable_llm_exits_1_with_one_line(tmp_path, capsys):
@@ -95,8 +128,14 @@ def test_eval_with_an_unreachable_llm_exits_1_with_one_line(tmp_path, capsys):
 
     tsv = tmp_path / "e.tsv"
     tsv.write_text("text\tlabel\nhello\tNEITHER\n")
-    code = _eval(_eval_args(input=str(tsv), json_out=str(tmp_path / "r.json"), backend="ollama",
-                            overrides=[f"ollama_host=http://127.0.0.1:{free_port()}", "ollama_retries=0"]))
+    code = _eval(
+        _eval_args(
+            input=str(tsv),
+            json_out=str(tmp_path / "r.json"),
+            backend="ollama",
+            overrides=[f"ollama_host=http://127.0.0.1:{free_port()}", "ollama_retries=0"],
+        )
+    )
     err = capsys.readouterr().err.strip()
     assert code == 1 and "unreachable" in err and len(err.splitlines()) == 1
 

@@ -54,8 +54,13 @@ def test_heldout_sets_and_prompt_share_no_eight_word_run_with_the_transcripts():
 def test_no_committed_gsd_file_carries_a_transcript_opening():
     """The before-stop scan's rule, over whole files (words run on across lines)."""
     openings = {tuple(w[:8]) for w in map(letter_words, transcript_lines()) if len(w) >= 8}
-    files = [*sorted(GSD.glob("*.py")), *sorted(GSD.glob("data/**/*.tsv")), *sorted(GSD.glob("data/**/*.md")),
-             *sorted(GSD.glob("data/**/*.json")), GSD / "README.md"]
+    files = [
+        *sorted(GSD.glob("*.py")),
+        *sorted(GSD.glob("data/**/*.tsv")),
+        *sorted(GSD.glob("data/**/*.md")),
+        *sorted(GSD.glob("data/**/*.json")),
+        GSD / "README.md",
+    ]
     for f in files:
         w = letter_words(f.read_text(encoding="utf-8", errors="ignore"))
         hits = {" ".join(w[i : i + 8]) for i in range(len(w) - 7) if tuple(w[i : i + 8]) in openings}

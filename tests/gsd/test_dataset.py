@@ -1,5 +1,6 @@
 """The dataset pipeline: resolve/report on hand-made files, and one real run (Whisper on
 a real recording, clips cut by FFmpeg, the embedded model vs an LLM behind the Ollama wire format)."""
+
 from __future__ import annotations
 
 import argparse
@@ -21,25 +22,34 @@ def write_tsv(path: Path, rows: list[list[str]]) -> None:
 
 
 def test_resolve_takes_unanimous_or_human_labels_and_reports(tmp_path):
-    write_tsv(tmp_path / "sentences.tsv", [
-        ["id", "file", "t0", "t1", "clip", "text", "a", "b"],
-        ["v-0", "v.mp4", "0", "1", "", "Lie down please.", "INSTRUCTION", "INSTRUCTION"],
-        ["v-1", "v.mp4", "1", "2", "", "May I look?", "CONSENT", "NEITHER"],
-        ["v-2", "v.mp4", "2", "3", "", "Hello.", "NEITHER", "NEITHER"],
-        ["v-3", "v.mp4", "3", "4", "", "Cough for me.", "NEITHER", "INSTRUCTION"],
-    ])
-    write_tsv(tmp_path / "disagreements.tsv", [
-        ["id", "text", "a", "b", "human"],
-        ["v-1", "May I look?", "CONSENT", "NEITHER", ""],
-        ["v-3", "Cough for me.", "NEITHER", "INSTRUCTION", "instruction"],
-    ])
+    write_tsv(
+        tmp_path / "sentences.tsv",
+        [
+            ["id", "file", "t0", "t1", "clip", "text", "a", "b"],
+            ["v-0", "v.mp4", "0", "1", "", "Lie down please.", "INSTRUCTION", "INSTRUCTION"],
+            ["v-1", "v.mp4", "1", "2", "", "May I look?", "CONSENT", "NEITHER"],
+            ["v-2", "v.mp4", "2", "3", "", "Hello.", "NEITHER", "NEITHER"],
+            ["v-3", "v.mp4", "3", "4", "", "Cough for me.", "NEITHER", "INSTRUCTION"],
+        ],
+    )
+    write_tsv(
+        tmp_path / "disagreements.tsv",
+        [
+            ["id", "text", "a", "b", "human"],
+            ["v-1", "May I look?", "CONSENT", "NEITHER", ""],
+            ["v-3", "Cough for me.", "NEITHER", "INSTRUCTION", "instruction"],
+        ],
+    )
     with pytest.raises(DatasetError, match="1 sentence.*still need a human label"):
         resolve(tmp_path)
-    write_tsv(tmp_path / "disagreements.tsv", [
-        ["id", "text", "a", "b", "human"],
-        ["v-1", "May I look?", "CONSENT", "NEITHER", "CONSENT"],
-        ["v-3", "Cough for me.", "NEITHER", "INSTRUCTION", "INSTRUCTION"],
-    ])
+    write_tsv(
+        tmp_path / "disagreements.tsv",
+        [
+            ["id", "text", "a", "b", "human"],
+            ["v-1", "May I look?", "CONSENT", "NEITHER", "CONSENT"],
+            ["v-3", "Cough for me.", "NEITHER", "INSTRUCTION", "INSTRUCTION"],
+        ],
+    )
     rep = resolve(tmp_path)
     assert rep["disagreement_rate"] == 0.5 and rep["pairwise_agreement"] == {"a~b": 0.5}
     assert rep["agreement_with_human_on_disputed"] == {"a": 0.5, "b": 0.5}
@@ -67,8 +77,14 @@ def test_build_then_resolve_on_a_real_recording(tmp_path, fake_ollama):
     (media / "speech.flac").write_bytes(SHARED_AUDIO.read_bytes())
     fake_ollama.answers.extend(["Classification: INSTRUCTION\nReasoning: x"] * 10)
     out = tmp_path / "out"
-    args = argparse.Namespace(videos=str(media), out=str(out), labellers="embedded,ollama:qwen3:8b", asr_model="tiny.en",
-                              no_clips=False, overrides=[f"ollama_host={fake_ollama.host}"])
+    args = argparse.Namespace(
+        videos=str(media),
+        out=str(out),
+        labellers="embedded,ollama:qwen3:8b",
+        asr_model="tiny.en",
+        no_clips=False,
+        overrides=[f"ollama_host={fake_ollama.host}"],
+    )
     assert _build(args) == 0
     with (out / "sentences.tsv").open() as f:
         rows = list(csv.DictReader(f, delimiter="\t"))

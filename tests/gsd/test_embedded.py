@@ -36,12 +36,15 @@ GUIDELINE_EXAMPLES = [
     ("Could you lie down for me, please?", "INSTRUCTION"),
 ]
 
+
 def test_committed_model_takes_the_guidelines_path_on_their_own_examples(embedded):
     """The gesture path (mimic for CONSENT or INSTRUCTION, co-speech otherwise) of the
     annotation guidelines' examples: sentences no training set holds verbatim."""
     preds = [embedded.classify(t) for t, _ in GUIDELINE_EXAMPLES]
     assert all(p.label in LABELS and 0.0 <= p.confidence <= 1.0 and p.backend == "embedded" for p in preds)
-    wrong = [(t, p.label) for p, (t, gold) in zip(preds, GUIDELINE_EXAMPLES) if (p.label == "NEITHER") != (gold == "NEITHER")]
+    wrong = [
+        (t, p.label) for p, (t, gold) in zip(preds, GUIDELINE_EXAMPLES) if (p.label == "NEITHER") != (gold == "NEITHER")
+    ]
     assert len(wrong) <= 2, wrong
 
 
@@ -54,11 +57,14 @@ def test_committed_bundle_is_calibrated_and_carries_its_record():
     assert b.onnx_path.stat().st_size < 30 * 2**20
 
 
-@pytest.mark.parametrize("text, kind, reason", [
-    ("hello \x00\x01\x02 there", "binary", "binary"),
-    ("Пожалуйста, сделайте глубокий вдох", "not_english", "not English"),
-    ("12345 678", "no_letters", "no letters"),
-])
+@pytest.mark.parametrize(
+    "text, kind, reason",
+    [
+        ("hello \x00\x01\x02 there", "binary", "binary"),
+        ("Пожалуйста, сделайте глубокий вдох", "not_english", "not English"),
+        ("12345 678", "no_letters", "no letters"),
+    ],
+)
 def test_text_it_should_not_guess_on_is_unknown_with_a_reason(embedded, text, kind, reason):
     before = embedded.refused[kind]
     p = embedded.classify(text)
@@ -87,7 +93,10 @@ def test_encoder_keeps_the_start_and_end_of_long_sentences_and_marks_the_context
     ids, types = enc.ids("one two three " * 100 + "breathe in")
     assert len(ids) == MAX_TOKENS and ids[0] == enc.cls and ids[-1] == enc.sep and set(types) == {0}
     tail = enc.ids("breathe in")[0][1:-1]
-    assert ids[-1 - len(tail):-1] == tail and ids[1:1 + HEAD_TOKENS] == enc.ids("one two three " * 20)[0][1:1 + HEAD_TOKENS]
+    assert (
+        ids[-1 - len(tail) : -1] == tail
+        and ids[1 : 1 + HEAD_TOKENS] == enc.ids("one two three " * 20)[0][1 : 1 + HEAD_TOKENS]
+    )
     ctx = Encoder(use_context=True)
     ids, types = ctx.ids("the other one too", "lift this arm")
     n_ctx = len(enc.ids("lift this arm")[0])

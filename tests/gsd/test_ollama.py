@@ -1,5 +1,6 @@
 """The ollama backend against a server speaking Ollama's wire format: the fake in
 tests/gsd/fake_ollama.py, or a real server when OLLAMA_HOST is set."""
+
 from __future__ import annotations
 
 import threading
@@ -64,15 +65,18 @@ def test_request_is_the_papers_method(fake_ollama):
     assert user == {"role": "user", "content": 'Sentence: "May I listen to your chest?"'}
 
 
-@pytest.mark.parametrize("answer, label", [
-    ("Classification: INSTRUCTION\nReasoning: x", "INSTRUCTION"),
-    ("**Classification:** [CONSENT]\n**Reasoning:** y", "CONSENT"),
-    ("<think>\nmaybe Classification: CONSENT\n</think>\nClassification: NEITHER", "NEITHER"),
-    ("Classification: [INSTRUCTION/CONSENT/NEITHER]", "UNKNOWN"),
-    ("Classification: QUESTION\nReasoning: z", "UNKNOWN"),
-    ("It is clearly an instruction.", "UNKNOWN"),
-    ("", "UNKNOWN"),
-])
+@pytest.mark.parametrize(
+    "answer, label",
+    [
+        ("Classification: INSTRUCTION\nReasoning: x", "INSTRUCTION"),
+        ("**Classification:** [CONSENT]\n**Reasoning:** y", "CONSENT"),
+        ("<think>\nmaybe Classification: CONSENT\n</think>\nClassification: NEITHER", "NEITHER"),
+        ("Classification: [INSTRUCTION/CONSENT/NEITHER]", "UNKNOWN"),
+        ("Classification: QUESTION\nReasoning: z", "UNKNOWN"),
+        ("It is clearly an instruction.", "UNKNOWN"),
+        ("", "UNKNOWN"),
+    ],
+)
 def test_answers_are_parsed_robustly(fake_ollama, answer, label):
     fake_ollama.answers.append(answer)
     p = OllamaBackend(host=fake_ollama.host).classify("Lie back on the couch.")
@@ -81,8 +85,9 @@ def test_answers_are_parsed_robustly(fake_ollama, answer, label):
 
 
 def test_server_errors_are_retried(fake_ollama):
-    fake_ollama.answers.extend([(500, {"error": "busy"}), (503, {"error": "loading"}),
-                                "Classification: CONSENT\nReasoning: ok"])
+    fake_ollama.answers.extend(
+        [(500, {"error": "busy"}), (503, {"error": "loading"}), "Classification: CONSENT\nReasoning: ok"]
+    )
     p = OllamaBackend(host=fake_ollama.host, retries=2, backoff_s=0.0).classify("Can I examine you?")
     assert p.label == "CONSENT" and len(fake_ollama.requests) == 3
 

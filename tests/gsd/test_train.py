@@ -19,7 +19,9 @@ pytestmark = pytest.mark.slow
 
 
 def examples(n_copies: int = 3) -> list[Example]:
-    return [Example(t, lab, f"written/g{i % 4}", "written", "") for i, (t, lab) in enumerate(GUIDELINE_EXAMPLES)] * n_copies
+    return [
+        Example(t, lab, f"written/g{i % 4}", "written", "") for i, (t, lab) in enumerate(GUIDELINE_EXAMPLES)
+    ] * n_copies
 
 
 @pytest.fixture(scope="module")
@@ -76,8 +78,18 @@ def test_a_trained_bundle_is_calibrated_carded_and_served(tmp_path, monkeypatch)
 def test_train_command_refuses_bad_options_in_one_line(tmp_path):
     from services.gsd.cli import _train
 
-    ns = dict(out=str(tmp_path / "m"), epochs=1, lr=5e-5, seed=0, context=False, real_weight=1.0, add=[], threads=2,
-              transcripts=str(tmp_path), no_progress=True)
+    ns = dict(
+        out=str(tmp_path / "m"),
+        epochs=1,
+        lr=5e-5,
+        seed=0,
+        context=False,
+        real_weight=1.0,
+        add=[],
+        threads=2,
+        transcripts=str(tmp_path),
+        no_progress=True,
+    )
     with pytest.raises(UsageError, match="--epochs"):
         _train(argparse.Namespace(**{**ns, "epochs": 0}))
     with pytest.raises(UsageError, match="does not exist"):

@@ -1,4 +1,5 @@
 """Real service processes on loopback, fed from the committed recordings."""
+
 from __future__ import annotations
 
 import os
@@ -31,9 +32,23 @@ class Harness:
     def start(self, service: str, *extra: str, timeout: float = 60.0) -> subprocess.Popen:
         log = open(self.tmp / f"{service}.log", "wb")
         proc = subprocess.Popen(
-            [sys.executable, "-m", f"services.{service}", "--connect", self.endpoint, "--listen",
-             f"tcp/127.0.0.1:{free_port()}", "--robot", "pepper1", *extra],
-            stdout=log, stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ, PYTHONUNBUFFERED="1"))
+            [
+                sys.executable,
+                "-m",
+                f"services.{service}",
+                "--connect",
+                self.endpoint,
+                "--listen",
+                f"tcp/127.0.0.1:{free_port()}",
+                "--robot",
+                "pepper1",
+                *extra,
+            ],
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            cwd=REPO,
+            env=dict(os.environ, PYTHONUNBUFFERED="1"),
+        )
         self.procs.append(proc)
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:

@@ -1,5 +1,6 @@
 """Recorded-topic tests: committed MCAP recordings replayed into real service
 processes (made from a demo run on our own sentences; see recordings/make_recordings.py)."""
+
 from __future__ import annotations
 
 import difflib
@@ -40,7 +41,9 @@ def test_gsd_labels_every_recorded_utterance(harness):
         assert by_text[text] == label, text
     assert all(m.t0 == u.t0 and m.text == u.text for u in utts for m in [got[u.utterance_id]])
     states = Collector()
-    harness.bus.subscribe_raw(keys.state_key("pepper1", "gsd"), lambda s: states(decode(s.payload.to_bytes(), ServiceState)))
+    harness.bus.subscribe_raw(
+        keys.state_key("pepper1", "gsd"), lambda s: states(decode(s.payload.to_bytes(), ServiceState))
+    )
     state = states.wait_for(1, 10)[0]
     assert state.counters.get("rejected", 0) >= 1
 
@@ -69,8 +72,15 @@ def test_motion_executes_every_recorded_utterance(harness):
     outcomes, sent = Collector(), Collector()
     harness.bus.subscribe(keys.MOTION_OUTCOME, Outcome, outcomes)
     harness.bus.subscribe(keys.MOTION_SENT, Trajectory, sent)
-    harness.start("motion", "--set", "auto_activate=true", "--set", "backend=record",
-                  "--set", f"record_path={harness.tmp / 'sent.jsonl'}")
+    harness.start(
+        "motion",
+        "--set",
+        "auto_activate=true",
+        "--set",
+        "backend=record",
+        "--set",
+        f"record_path={harness.tmp / 'sent.jsonl'}",
+    )
     wait_matched(harness.bus, LABEL)
     harness.replay("labels_trajectories.mcap", speed=4.0)
     got = {o.utterance_id: o for o in outcomes.wait_for(len(labels), 90)}

@@ -1,4 +1,5 @@
 """Synthetic people in the facing frame (x towards the camera, y person-left, z up)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -27,16 +28,15 @@ DIRS = {
 }
 
 
-def person(left=("down", "down"), right=("down", "down"), lean=(0.0, 0.0), nose=(0.09, 0.0, 0.0),
-           visibility=1.0):
+def person(left=("down", "down"), right=("down", "down"), lean=(0.0, 0.0), nose=(0.09, 0.0, 0.0), visibility=1.0):
     """left/right: (upper, fore) as names of DIRS or 3-vectors. lean: forward, left (m)."""
+
     def d(v):
         v = DIRS[v] if isinstance(v, str) else np.asarray(v, float)
         return v / np.linalg.norm(v)
 
     top = np.array([lean[0], lean[1], 0.5])
-    pts = {L_HIP: [0, 0.12, 0], R_HIP: [0, -0.12, 0],
-           L_SHOULDER: top + [0, 0.18, 0], R_SHOULDER: top + [0, -0.18, 0]}
+    pts = {L_HIP: [0, 0.12, 0], R_HIP: [0, -0.12, 0], L_SHOULDER: top + [0, 0.18, 0], R_SHOULDER: top + [0, -0.18, 0]}
     for sh, el, wr, (u, f) in ((L_SHOULDER, L_ELBOW, L_WRIST, left), (R_SHOULDER, R_ELBOW, R_WRIST, right)):
         pts[el] = np.asarray(pts[sh]) + 0.28 * d(u)
         pts[wr] = pts[el] + 0.25 * d(f)

@@ -1,4 +1,5 @@
 """The service on a real bus: camera frames and labels in, trajectories out."""
+
 import threading
 
 import msgpack
@@ -19,8 +20,9 @@ T0 = 1_000_000.0
 
 
 def label(kind, uid, t0, t1):
-    return Label(robot="pepper1", utterance_id=uid, label=kind, confidence=0.9, backend="test",
-                 latency_ms=1.0, t0=t0, t1=t1)
+    return Label(
+        robot="pepper1", utterance_id=uid, label=kind, confidence=0.9, backend="test", latency_ms=1.0, t0=t0, t1=t1
+    )
 
 
 def test_frames_and_labels_in_trajectories_out(bus_pair, collector, raise_frames, estimator_factory):

@@ -1,4 +1,5 @@
 """Real MediaPipe on the shared clips (slow: a model load and ~100 frames)."""
+
 import json
 
 import numpy as np
@@ -41,8 +42,11 @@ def test_raised_right_arm_goes_up_on_the_robots_right_arm(raise_frames, estimato
     wrist = np.array([arms_fk(a)["R"].wrist for a in angles])
     assert wrist[-20:, 2].mean() > wrist[:10, 2].mean() + 0.12  # right hand up by > 12 cm
     assert end[INDEX["RShoulderPitch"]] < start[INDEX["RShoulderPitch"]] - 0.7
-    assert np.allclose(end[[INDEX[f"L{j}"] for j in ("ShoulderPitch", "ElbowRoll")]],
-                       REST_POSE[[INDEX["LShoulderPitch"], INDEX["LElbowRoll"]]], atol=0.15)
+    assert np.allclose(
+        end[[INDEX[f"L{j}"] for j in ("ShoulderPitch", "ElbowRoll")]],
+        REST_POSE[[INDEX["LShoulderPitch"], INDEX["LElbowRoll"]]],
+        atol=0.15,
+    )
     # nothing jumps: per-frame change bounded by the speed limit
     from common.joints import VMAX
 

@@ -1,4 +1,5 @@
 """Shared builders for the motion tests."""
+
 from __future__ import annotations
 
 import time
@@ -19,13 +20,23 @@ def gesture(duration: float = 1.0, n: int = 26, amp: float = 0.5) -> tuple[np.nd
 
 
 def label(uid: str, act: str = "CONSENT", stamp: float | None = None, robot: str = "pepper1") -> Label:
-    return Label(robot=robot, utterance_id=uid, label=SpeechAct(act), confidence=0.9, backend="test",
-                 latency_ms=1.0, t0=0.0, t1=1.0, utterance_stamp=time.time() if stamp is None else stamp)
+    return Label(
+        robot=robot,
+        utterance_id=uid,
+        label=SpeechAct(act),
+        confidence=0.9,
+        backend="test",
+        latency_ms=1.0,
+        t0=0.0,
+        t1=1.0,
+        utterance_stamp=time.time() if stamp is None else stamp,
+    )
 
 
 def utterance(uid: str, seq: int = 0, robot: str = "pepper1") -> Utterance:
-    return Utterance(robot=robot, utterance_id=uid, seq=seq, text="a sentence of our own", t0=0.0, t1=1.0,
-                     confidence=0.9)
+    return Utterance(
+        robot=robot, utterance_id=uid, seq=seq, text="a sentence of our own", t0=0.0, t1=1.0, confidence=0.9
+    )
 
 
 def traj(uid: str, source: str = "mimic", duration: float = 1.0, robot: str = "pepper1") -> Trajectory:

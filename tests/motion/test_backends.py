@@ -34,15 +34,20 @@ def test_urdf_kinematics_match_common_pepper():
         q = np.array([0.3, -0.2, 0.2, 0.5, -1.0, -0.8, -0.5, -0.3, 1.2, 0.6, 0.2, -0.3])
         for j, v in zip(joints, q):
             p.resetJointState(body, j, v, physicsClientId=c)
-        names = {p.getJointInfo(body, i, physicsClientId=c)[1].decode(): i for i in range(p.getNumJoints(body, physicsClientId=c))}
+        names = {
+            p.getJointInfo(body, i, physicsClientId=c)[1].decode(): i
+            for i in range(p.getNumJoints(body, physicsClientId=c))
+        }
         ts = p.getLinkState(body, names["TorsoFixed"], computeForwardKinematics=True, physicsClientId=c)
         rot = np.array(p.getMatrixFromQuaternion(ts[5])).reshape(3, 3)
         fk = arms_fk(q)
         for side in "LR":
             el = p.getLinkState(body, names[f"{side}ElbowYaw"], computeForwardKinematics=True, physicsClientId=c)[4]
             np.testing.assert_allclose(rot.T @ (np.array(el) - ts[4]), fk[side].elbow, atol=1e-6)
-        info = {p.getJointInfo(body, j, physicsClientId=c)[1].decode(): p.getJointInfo(body, j, physicsClientId=c)[8:10]
-                for j in joints}
+        info = {
+            p.getJointInfo(body, j, physicsClientId=c)[1].decode(): p.getJointInfo(body, j, physicsClientId=c)[8:10]
+            for j in joints
+        }
         assert list(info) == list(JOINT_NAMES)
     finally:
         p.disconnect(physicsClientId=c)
@@ -209,4 +214,3 @@ def test_a_stalled_control_loop_faults_then_takes_gestures_again():
         assert _wait(lambda: any(o.utterance_id == "s2" for out in outs for o in out.outcomes), 5.0)
         (o2,) = [o for out in outs for o in out.outcomes if o.utterance_id == "s2"]
         assert o2.status == "executed", o2.reason
-

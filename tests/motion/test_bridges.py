@@ -115,8 +115,9 @@ def test_bridge_publishes_on_the_bus_and_survives_a_silent_camera(bus_pair):
         return {"session": session, "audio": FakeAudioDevice(session), "video": video}
 
     s = BridgeSettings(fps=30, call_timeout_s=0.2, reconnect_s=0.1)
-    bridge = Bridge(s, "pepper1", lambda m: a.publish(keys.AUDIO, m), lambda m: a.publish(keys.CAMERA, m),
-                    factory=factory)
+    bridge = Bridge(
+        s, "pepper1", lambda m: a.publish(keys.AUDIO, m), lambda m: a.publish(keys.CAMERA, m), factory=factory
+    )
     stop = threading.Event()
     th = threading.Thread(target=bridge.run, args=(stop,), daemon=True)
     th.start()

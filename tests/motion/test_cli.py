@@ -48,13 +48,16 @@ def test_check_leaves_a_slow_trajectory_alone(medgest, tmp_path):
     np.testing.assert_allclose(s.angles, a, atol=1e-6)
 
 
-@pytest.mark.parametrize("text,needle", [
-    ("{nope", "not JSON"),
-    ('{"joint_names": ["A"], "times": [0], "angles": [[0]]}', "joint_names"),
-    ('{"joint_names": %s, "times": [0, 1], "angles": [[0,0,0,0,0,0,0,0,0,0,0,0]]}', "times but"),
-    ('{"joint_names": %s, "times": [0], "angles": [[0, 0]]}', "row 0"),
-    ('{"joint_names": %s, "times": [0], "angles": [["x",0,0,0,0,0,0,0,0,0,0,0]]}', "non-numeric"),
-])
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        ("{nope", "not JSON"),
+        ('{"joint_names": ["A"], "times": [0], "angles": [[0]]}', "joint_names"),
+        ('{"joint_names": %s, "times": [0, 1], "angles": [[0,0,0,0,0,0,0,0,0,0,0,0]]}', "times but"),
+        ('{"joint_names": %s, "times": [0], "angles": [[0, 0]]}', "row 0"),
+        ('{"joint_names": %s, "times": [0], "angles": [["x",0,0,0,0,0,0,0,0,0,0,0]]}', "non-numeric"),
+    ],
+)
 def test_check_malformed_input_is_one_line_exit_2(medgest, tmp_path, capsys, text, needle):
     from common.joints import JOINT_NAMES
 
@@ -140,12 +143,15 @@ def test_commands_join_the_bus_from_the_host_file_and_flags_override_it(medgest,
         assert cmd.robot == "pepper8" and len(got.items) == 1
 
 
-@pytest.mark.parametrize("text,needle", [
-    (None, "does not exist"),
-    ("[transport\n", "not valid TOML"),
-    ('[transport]\nmode = "sideways"\n', "mode"),
-    ('[transport]\nrobot = "*"\n', "one robot"),
-])
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        (None, "does not exist"),
+        ("[transport\n", "not valid TOML"),
+        ('[transport]\nmode = "sideways"\n', "mode"),
+        ('[transport]\nrobot = "*"\n', "one robot"),
+    ],
+)
 def test_command_with_a_bad_host_file_is_one_line_exit_2(medgest, tmp_path, capsys, text, needle):
     path = tmp_path / "host.toml"
     if text is not None:

@@ -37,8 +37,7 @@ def commands(outs):
 
 def engine(**kw) -> tuple[Engine, Clock]:
     c = Clock()
-    return Engine(EngineConfig(**kw), active=True,
-                  wall_offset=time.time() - c.t), c
+    return Engine(EngineConfig(**kw), active=True, wall_offset=time.time() - c.t), c
 
 
 def done(n):
@@ -168,8 +167,9 @@ def test_deadman_goes_to_safe_pose_within_half_a_second():
     (o,) = outcomes(outs)
     assert o.reason == "upstream silent" and c.t - silent_from <= 0.5
     outs = run_until(e, c, lambda o: False, max_s=4.0)
-    np.testing.assert_allclose(commands(outs)[-1], np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper),
-                               atol=1e-6)
+    np.testing.assert_allclose(
+        commands(outs)[-1], np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper), atol=1e-6
+    )
 
 
 def test_backend_fault_drops_and_recovers_to_safe_pose():
@@ -182,8 +182,9 @@ def test_backend_fault_drops_and_recovers_to_safe_pose():
     assert outcomes(outs)[0].reason.startswith("backend fault") and commands(outs).size == 0
     e.on_backend_ok(REST_POSE, c.t)
     outs = run_until(e, c, lambda o: False, max_s=3.0)
-    np.testing.assert_allclose(commands(outs)[-1], np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper),
-                               atol=1e-6)
+    np.testing.assert_allclose(
+        commands(outs)[-1], np.clip(SAFE_POSE, e.cfg.safety.lower, e.cfg.safety.upper), atol=1e-6
+    )
 
 
 def test_stiffness_on_while_moving_only():
@@ -205,8 +206,10 @@ def test_duplicate_label_gets_no_second_outcome_and_shutdown_answers_all():
     run_until(e, c, lambda o: False, max_s=0.2)
     e.shutdown(c.t)
     out = e.tick(c.t + DT)
-    assert sorted((o.utterance_id, o.reason) for o in out.outcomes) == [("d", "service stopping"),
-                                                                        ("e", "service stopping")]
+    assert sorted((o.utterance_id, o.reason) for o in out.outcomes) == [
+        ("d", "service stopping"),
+        ("e", "service stopping"),
+    ]
     assert e.counters["duplicate_labels"] == 1
 
 
@@ -244,9 +247,15 @@ from hypothesis.extra import numpy as hnp  # noqa: E402
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.integers(1, 30).flatmap(lambda n: st.tuples(
-    hnp.arrays(np.float64, (n, 12), elements=st.floats(-3, 3)),
-    st.floats(0.01, 0.2), st.sampled_from(["queue", "preempt"]))))
+@given(
+    st.integers(1, 30).flatmap(
+        lambda n: st.tuples(
+            hnp.arrays(np.float64, (n, 12), elements=st.floats(-3, 3)),
+            st.floats(0.01, 0.2),
+            st.sampled_from(["queue", "preempt"]),
+        )
+    )
+)
 def test_stream_sent_stays_within_velocity_and_acceleration_limits(case):
     angles, dt_frame, overlap = case
     e, c = engine(overlap=overlap, max_duration_s=30.0)

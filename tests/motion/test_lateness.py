@@ -1,6 +1,7 @@
 """Stale gestures: one that would start more than max_lateness_s after its sentence was
 heard is dropped with a reason, never played late (engine on an injected clock, and
 the arbiter on the bus)."""
+
 import threading
 import time
 
@@ -73,7 +74,7 @@ def test_queued_gestures_that_would_start_too_late_are_dropped_while_they_wait()
     assert sorted(u for u, _, _ in ends) == uids  # each exactly once
     executed = [u for u, s, _ in ends if s == "executed"]
     stale = [u for u, s, r in ends if s == "dropped" and r.startswith("stale:")]
-    assert executed == uids[:len(executed)] and stale == uids[len(executed):]
+    assert executed == uids[: len(executed)] and stale == uids[len(executed) :]
     assert 1 < len(executed) < 8  # some played, the rest would have started > 5 s late
     assert len(executed) + len(stale) == 8
     assert e.counters["stale"] == len(stale) and not e.queued and e.executing is None
@@ -128,8 +129,9 @@ def test_arbiter_on_the_bus_drops_a_gesture_labelled_too_long_after_its_utteranc
         b.subscribe(keys.MOTION_STATE, MotionState, states)
         b.subscribe(keys.MOTION_OUTCOME, Outcome, outcomes)
         b.subscribe(keys.MOTION_SENT, Trajectory, sent)
-        settings = Settings(auto_activate=True, state_hz=20, max_lateness_s=0.5, backend="record",
-                            record_path="/dev/null")
+        settings = Settings(
+            auto_activate=True, state_hz=20, max_lateness_s=0.5, backend="record", record_path="/dev/null"
+        )
         th = threading.Thread(target=run, args=(settings, a, stop), daemon=True)
         th.start()
         for stream in (keys.UTTERANCE, keys.LABEL, keys.SGEN_TRAJECTORY):

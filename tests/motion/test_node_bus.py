@@ -1,4 +1,5 @@
 """The arbiter as a bus service: two real zenoh peers on 127.0.0.1."""
+
 import threading
 import time
 
@@ -43,8 +44,10 @@ def test_label_and_trajectory_in_outcome_and_sent_out(service):
     b.publish(keys.MIMIC_TRAJECTORY, traj("c1", "mimic"))
     got = outcomes.wait_for(2, 20)
     # different keys: arrival order between them is not fixed
-    assert sorted((o.utterance_id, o.status, o.source) for o in got) == [("c1", "executed", "mimic"),
-                                                                        ("n1", "executed", "sgen")]
+    assert sorted((o.utterance_id, o.status, o.source) for o in got) == [
+        ("c1", "executed", "mimic"),
+        ("n1", "executed", "sgen"),
+    ]
     assert all(o.latency_ms is not None and o.latency_ms >= 0 for o in got)
     s = sent.wait_for(2, 5)
     assert [x.utterance_id for x in s] == [o.utterance_id for o in got] and s[0].info["t_start"] > 0
@@ -54,9 +57,18 @@ def test_label_and_trajectory_in_outcome_and_sent_out(service):
 def test_malformed_input_rejected_counted_and_nothing_moves(service):
     b, outcomes, sent, states = service
     b.publish_raw(keys.key("pepper1", keys.LABEL), b"\x00not msgpack")
-    bad = {"_type": "Trajectory", "schema_version": 1, "robot": "pepper1", "stamp": time.time(),
-           "utterance_id": "m1", "source": "mimic", "times": np.arange(3.0), "angles": np.zeros((3, 5)),
-           "joint_names": list(traj("m1").joint_names), "info": {}}
+    bad = {
+        "_type": "Trajectory",
+        "schema_version": 1,
+        "robot": "pepper1",
+        "stamp": time.time(),
+        "utterance_id": "m1",
+        "source": "mimic",
+        "times": np.arange(3.0),
+        "angles": np.zeros((3, 5)),
+        "joint_names": list(traj("m1").joint_names),
+        "info": {},
+    }
     b.publish_raw(keys.key("pepper1", keys.MIMIC_TRAJECTORY), msgpack.packb(bad, default=_pack_default))
     nan = dict(bad, angles=np.full((3, 12), np.nan))
     b.publish_raw(keys.key("pepper1", keys.MIMIC_TRAJECTORY), msgpack.packb(nan, default=_pack_default))

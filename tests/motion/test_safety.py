@@ -35,14 +35,15 @@ def trajectories(draw):
     n = draw(st.integers(1, 120))
     elems = draw(st.sampled_from([wild, sane, st.floats(-1e300, 1e300)]))
     angles = draw(hnp.arrays(np.float64, (n, 12), elements=elems))
-    times = draw(st.one_of(
-        hnp.arrays(np.float64, (n,), elements=wild),
-        st.just(np.zeros(n)),
-        st.just(-np.arange(n, dtype=float)),
-        st.floats(1e-6, 1.0).map(lambda dt: np.arange(n) * dt),
-    ))
-    start = draw(st.one_of(st.sampled_from([None, REST_POSE, SAFE_POSE]),
-                           hnp.arrays(np.float64, (12,), elements=wild)))
+    times = draw(
+        st.one_of(
+            hnp.arrays(np.float64, (n,), elements=wild),
+            st.just(np.zeros(n)),
+            st.just(-np.arange(n, dtype=float)),
+            st.floats(1e-6, 1.0).map(lambda dt: np.arange(n) * dt),
+        )
+    )
+    start = draw(st.one_of(st.sampled_from([None, REST_POSE, SAFE_POSE]), hnp.arrays(np.float64, (12,), elements=wild)))
     end = draw(st.sampled_from([None, REST_POSE]))
     return times, angles, start, end
 
@@ -89,7 +90,7 @@ def test_too_fast_trajectory_reaches_every_target_later():
     # every frame kept, in order, and reached later; a sharp corner is only rounded
     j, worst = 0, 0.0
     for i in range(len(a)):
-        dist = np.max(np.abs(out.angles[j:j + 20] - a[i]), axis=1)  # the next few frames
+        dist = np.max(np.abs(out.angles[j : j + 20] - a[i]), axis=1)  # the next few frames
         k = int(np.argmin(dist))
         worst = max(worst, float(dist[k]))
         j += k
@@ -134,8 +135,13 @@ def test_one_frame():
 def test_hundred_thousand_noisy_frames():
     rng = np.random.default_rng(1)
     n = 100_000
-    out = make_safe(np.cumsum(rng.uniform(-0.001, 0.01, n)), rng.normal(0, 3, (n, 12)), CFG,
-                    start_pose=REST_POSE, end_pose=REST_POSE)
+    out = make_safe(
+        np.cumsum(rng.uniform(-0.001, 0.01, n)),
+        rng.normal(0, 3, (n, 12)),
+        CFG,
+        start_pose=REST_POSE,
+        end_pose=REST_POSE,
+    )
     assert_safe(out)
     assert out.report["input_frames"] == n
 

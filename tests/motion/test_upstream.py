@@ -1,4 +1,5 @@
 """Losing a watched upstream service sends the robot to the safe pose; its return resumes work."""
+
 import threading
 import time
 
@@ -92,8 +93,9 @@ def test_arbiter_watches_liveliness_of_services_it_has_seen(endpoint):
         states, outcomes = Collector(), Collector()
         b.subscribe(keys.MOTION_STATE, MotionState, states)
         b.subscribe(keys.MOTION_OUTCOME, Outcome, outcomes)
-        settings = Settings(auto_activate=True, state_hz=20, watch_services=["gsd", "sgen"], backend="record",
-                            record_path="/dev/null")
+        settings = Settings(
+            auto_activate=True, state_hz=20, watch_services=["gsd", "sgen"], backend="record", record_path="/dev/null"
+        )
         th = threading.Thread(target=run, args=(settings, a, stop), daemon=True)
         th.start()
         wait_matched(b, keys.key("pepper1", keys.LABEL))
@@ -109,8 +111,9 @@ def test_arbiter_watches_liveliness_of_services_it_has_seen(endpoint):
         (o,) = outcomes.wait_for(1, 10)
         assert o.status == "dropped" and "upstream lost: gsd" in o.reason
         assert time.monotonic() - t_lost < 1.0
-        safe = np.clip(SAFE_POSE, settings.engine_config("pepper1").safety.lower,
-                       settings.engine_config("pepper1").safety.upper)
+        safe = np.clip(
+            SAFE_POSE, settings.engine_config("pepper1").safety.lower, settings.engine_config("pepper1").safety.upper
+        )
         deadline = time.monotonic() + 5
         while time.monotonic() < deadline and not np.allclose(states.items[-1].pose, safe, atol=1e-2):
             states.wait_for(len(states.items) + 1, 1)

@@ -8,6 +8,7 @@ writes, next to this file:
 - utterances.mcap: every asr/utterance (text, t0, t1 and audio; for gsd and sgen)
 - labels_trajectories.mcap: gsd/label + mimic/ and sgen/trajectory (for motion)
 """
+
 from __future__ import annotations
 
 import sys

@@ -1,6 +1,7 @@
 """Build small BVH texts for tests: a humanoid with a chosen rest pose and channel
 order, posed by giving world-space limb directions (BVH frame: x left, y up, z forward
 of the unrotated body)."""
+
 from __future__ import annotations
 
 import warnings
@@ -9,11 +10,16 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 # (name, parent, offset in the body frame); the arms' offsets are set by the rest pose
-SPINE = [("Hips", None, (0, 0, 0)), ("Spine", "Hips", (0, 10, 0)), ("Spine1", "Spine", (0, 10, 0)),
-         ("Spine2", "Spine1", (0, 10, 0)), ("Neck", "Spine2", (0, 10, 0)), ("Neck1", "Neck", (0, 5, 0)),
-         ("Head", "Neck1", (0, 5, 0))]
-REST_DIRS = {"tpose": {"Left": (1, 0, 0), "Right": (-1, 0, 0)},
-             "down": {"Left": (0, -1, 0), "Right": (0, -1, 0)}}
+SPINE = [
+    ("Hips", None, (0, 0, 0)),
+    ("Spine", "Hips", (0, 10, 0)),
+    ("Spine1", "Spine", (0, 10, 0)),
+    ("Spine2", "Spine1", (0, 10, 0)),
+    ("Neck", "Spine2", (0, 10, 0)),
+    ("Neck1", "Neck", (0, 5, 0)),
+    ("Head", "Neck1", (0, 5, 0)),
+]
+REST_DIRS = {"tpose": {"Left": (1, 0, 0), "Right": (-1, 0, 0)}, "down": {"Left": (0, -1, 0), "Right": (0, -1, 0)}}
 
 
 def _align(a, b) -> Rotation:
@@ -33,13 +39,18 @@ def skeleton(rest: str = "tpose"):
     joints = list(SPINE)
     for side, sx in (("Left", 1), ("Right", -1)):
         d = np.array(REST_DIRS[rest][side], float)
-        joints += [(f"{side}Shoulder", "Spine2", (3 * sx, 8, 0)), (f"{side}Arm", f"{side}Shoulder", (12 * sx, 0, 0)),
-                   (f"{side}ForeArm", f"{side}Arm", tuple(28 * d)), (f"{side}Hand", f"{side}ForeArm", tuple(25 * d))]
+        joints += [
+            (f"{side}Shoulder", "Spine2", (3 * sx, 8, 0)),
+            (f"{side}Arm", f"{side}Shoulder", (12 * sx, 0, 0)),
+            (f"{side}ForeArm", f"{side}Arm", tuple(28 * d)),
+            (f"{side}Hand", f"{side}ForeArm", tuple(25 * d)),
+        ]
     return joints
 
 
-def bvh_text(poses: list[dict], rest: str = "tpose", order: str = "XYZ", root_yaw_deg: float = 0.0,
-             frame_time: float = 1 / 60) -> str:
+def bvh_text(
+    poses: list[dict], rest: str = "tpose", order: str = "XYZ", root_yaw_deg: float = 0.0, frame_time: float = 1 / 60
+) -> str:
     """``poses``: per frame {"Left": (upper_dir, fore_dir), "Right": ..., "head_yaw": deg,
     "head_pitch": deg (+: down), "lean_deg": deg (+: forward)}; directions in the body
     frame (x left, y up, z forward)."""
@@ -71,8 +82,9 @@ def bvh_text(poses: list[dict], rest: str = "tpose", order: str = "XYZ", root_ya
         lean = Rotation.from_euler("x", pose.get("lean_deg", 0.0), degrees=True)
         for n in names:  # the lean is in the root: the whole trunk tilts
             glob[n] = root * lean
-        glob["Head"] = glob["Spine"] * Rotation.from_euler("yx", [pose.get("head_yaw", 0.0),
-                                                                 pose.get("head_pitch", 0.0)], degrees=True)
+        glob["Head"] = glob["Spine"] * Rotation.from_euler(
+            "yx", [pose.get("head_yaw", 0.0), pose.get("head_pitch", 0.0)], degrees=True
+        )
         for side in ("Left", "Right"):
             rest_d = REST_DIRS[rest][side]
             up_d, fo_d = pose.get(side, (rest_d, rest_d))

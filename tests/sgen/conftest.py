@@ -1,5 +1,6 @@
 """sgen fixtures: speech made here with espeak-ng (our own sentences, never the
 shared transcripts), read as int16 mono."""
+
 from __future__ import annotations
 
 import shutil

@@ -1,4 +1,5 @@
 """``medgest sgen retarget | generate | report``: files out, one-line errors with exit 2."""
+
 from __future__ import annotations
 
 import json

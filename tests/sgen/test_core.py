@@ -1,4 +1,5 @@
 """Pairing utterances with labels (label first, last, ignored, expired, duplicated)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,13 +13,22 @@ from services.sgen.generators import EmbeddedGenerator, seed_for
 
 def utt(uid, audio=None, t0=100.0, t1=102.0):
     audio = np.zeros(int((t1 - t0) * 16000), np.int16) if audio is None else audio
-    return Utterance(robot="pepper1", utterance_id=uid, seq=0, text="hello there", t0=t0, t1=t1,
-                     confidence=0.9, audio=audio)
+    return Utterance(
+        robot="pepper1", utterance_id=uid, seq=0, text="hello there", t0=t0, t1=t1, confidence=0.9, audio=audio
+    )
 
 
 def lab(uid, label=SpeechAct.NEITHER):
-    return Label(robot="pepper1", utterance_id=uid, label=label, confidence=0.8, backend="test",
-                 latency_ms=1.0, t0=100.0, t1=102.0)
+    return Label(
+        robot="pepper1",
+        utterance_id=uid,
+        label=label,
+        confidence=0.8,
+        backend="test",
+        latency_ms=1.0,
+        t0=100.0,
+        t1=102.0,
+    )
 
 
 class Clock:

@@ -1,4 +1,5 @@
 """The embedded generator: limits, VMAX, rest at the ends, variation, beat alignment."""
+
 from __future__ import annotations
 
 import numpy as np

@@ -1,5 +1,6 @@
 """The external-generator hand-off through a folder: request files, BVH pick-up,
 timeout and bad-BVH fallbacks."""
+
 from __future__ import annotations
 
 import json
@@ -62,6 +63,7 @@ def test_bvh_arriving_later_through_the_inbox(tmp_path):
     threading.Thread(target=call, daemon=True).start()
     # the request appears, then the "generator" answers on the bus inbox
     from tests.sgen.conftest import wait_until
+
     assert wait_until(lambda: (tmp_path / "utt_2.json").exists())
     inbox.put(inbox_key("pepper2", "utt/2"), bvh_text([UP] * 60), origin="other robot")  # not ours
     inbox.put(inbox_key("pepper1", "utt/2"), bvh_text([UP] * 60), origin="medgest/pepper1/sgen/bvh/utt/2")

@@ -1,4 +1,5 @@
 """Prosody (onsets, pitch) on synthetic signals and the report's measures."""
+
 from __future__ import annotations
 
 import numpy as np

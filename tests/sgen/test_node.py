@@ -1,6 +1,7 @@
 """sgen on the bus (two real zenoh peers): utterance + NEITHER label in, trajectory out;
 label-first order; CONSENT ignored; malformed input rejected and counted; the BVH bus
 hand-off."""
+
 from __future__ import annotations
 
 import threading
@@ -21,13 +22,30 @@ X, Y, Z = np.eye(3)
 
 
 def utt(uid, x, sr, text):
-    return Utterance(robot="pepper1", utterance_id=uid, seq=0, text=text, t0=1000.0, t1=1000.0 + len(x) / sr,
-                     confidence=0.9, sample_rate=sr, audio=x)
+    return Utterance(
+        robot="pepper1",
+        utterance_id=uid,
+        seq=0,
+        text=text,
+        t0=1000.0,
+        t1=1000.0 + len(x) / sr,
+        confidence=0.9,
+        sample_rate=sr,
+        audio=x,
+    )
 
 
 def lab(uid, label, dur):
-    return Label(robot="pepper1", utterance_id=uid, label=label, confidence=0.9, backend="test",
-                 latency_ms=2.0, t0=1000.0, t1=1000.0 + dur)
+    return Label(
+        robot="pepper1",
+        utterance_id=uid,
+        label=label,
+        confidence=0.9,
+        backend="test",
+        latency_ms=2.0,
+        t0=1000.0,
+        t1=1000.0 + dur,
+    )
 
 
 @pytest.fixture
@@ -73,8 +91,9 @@ def test_utterance_and_label_give_a_trajectory(node, speech, collector):
     assert [m.utterance_id for m in got][-1] == "u4" and len(got) == 3
 
 
-@pytest.mark.parametrize("node", [Settings(generator="bvh-folder", bvh_timeout_s=10, write_requests=False)],
-                         indirect=True)
+@pytest.mark.parametrize(
+    "node", [Settings(generator="bvh-folder", bvh_timeout_s=10, write_requests=False)], indirect=True
+)
 def test_bvh_on_the_bus_is_used(node, speech, collector, tmp_path):
     a, b = node
     b.subscribe(keys.SGEN_TRAJECTORY, Trajectory, collector)
@@ -99,8 +118,10 @@ def test_one_sgen_for_every_robot(endpoint, speech, collector):
     from common.bus import Bus, TransportConfig
 
     text, x, sr = speech[4]
-    with Bus(TransportConfig(listen=[endpoint], robot="*"), "sgen") as a, \
-            Bus(TransportConfig(connect=[endpoint], robot="pepper2"), "test") as b:
+    with (
+        Bus(TransportConfig(listen=[endpoint], robot="*"), "sgen") as a,
+        Bus(TransportConfig(connect=[endpoint], robot="pepper2"), "test") as b,
+    ):
         stop = threading.Event()
         t = threading.Thread(target=serve, args=(Settings(), a, stop), daemon=True)
         t.start()

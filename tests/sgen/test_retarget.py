@@ -1,5 +1,6 @@
 """Retargeting: every shared BVH works; constructed poses land where expected on Pepper
 (checked through common.pepper FK, not by comparing angles)."""
+
 from __future__ import annotations
 
 import glob
@@ -73,8 +74,11 @@ def test_constructed_poses_give_expected_limb_directions(pose, rest, order, yaw)
 
 
 def test_head_yaw_and_lean():
-    text = bvh_text([{"head_yaw": 30.0}, {"lean_deg": 15.0}, {"head_yaw": -20.0, "lean_deg": -10.0},
-                     {"head_pitch": 20.0}], root_yaw_deg=60.0, frame_time=1.0)
+    text = bvh_text(
+        [{"head_yaw": 30.0}, {"lean_deg": 15.0}, {"head_yaw": -20.0, "lean_deg": -10.0}, {"head_pitch": 20.0}],
+        root_yaw_deg=60.0,
+        frame_time=1.0,
+    )
     a = retarget_motion(parse_bvh(text), RetargetOptions(rate_hz=None)).angles
     assert abs(a[0, INDEX["HeadYaw"]] - np.radians(30)) < 0.05  # turned to the left
     assert abs(a[1, INDEX["HipPitch"]] - np.radians(15)) < 0.05  # leaning forward
@@ -99,24 +103,52 @@ def test_skeleton_choice_and_errors(tmp_path):
     with pytest.raises(BVHError, match="unknown skeleton"):
         retarget_motion(motion, RetargetOptions(skeleton="nao"))
     table = tmp_path / "rig.json"
-    table.write_text(json.dumps({"hips": "Hips", "chest": "Spine1", "neck": "Neck1", "head": "Head",
-                                 "l_arm": "LeftArm", "l_forearm": "LeftForeArm", "l_hand": "LeftHand",
-                                 "r_arm": "RightArm", "r_forearm": "RightForeArm", "r_hand": "RightHand"}))
+    table.write_text(
+        json.dumps(
+            {
+                "hips": "Hips",
+                "chest": "Spine1",
+                "neck": "Neck1",
+                "head": "Head",
+                "l_arm": "LeftArm",
+                "l_forearm": "LeftForeArm",
+                "l_hand": "LeftHand",
+                "r_arm": "RightArm",
+                "r_forearm": "RightForeArm",
+                "r_hand": "RightHand",
+            }
+        )
+    )
     assert retarget_motion(motion, RetargetOptions(skeleton=str(table), rate_hz=None)).info["skeleton"] == "rig.json"
 
 
-@pytest.mark.parametrize("text,match", [
-    ("", "HIERARCHY"),
-    ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0\n", "OFFSET needs 3"),
-    ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Wrotation\n}\nMOTION\n", "unknown channel"),
-    ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\n", "no MOTION"),
-    ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n"
-     "Frames: 2\nFrame Time: 0.1\n1 2 3\n", "only 1 rows"),
-    ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n"
-     "Frames: 1\nFrame Time: 0.1\n1 2\n", "2 values"),
-    ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n"
-     "Frames: 1\nFrame Time: 0.1\n1 nan 2\n", "NaN"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("", "HIERARCHY"),
+        ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0\n", "OFFSET needs 3"),
+        (
+            "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Wrotation\n}\nMOTION\n",
+            "unknown channel",
+        ),
+        ("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\n", "no MOTION"),
+        (
+            "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n"
+            "Frames: 2\nFrame Time: 0.1\n1 2 3\n",
+            "only 1 rows",
+        ),
+        (
+            "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n"
+            "Frames: 1\nFrame Time: 0.1\n1 2\n",
+            "2 values",
+        ),
+        (
+            "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n"
+            "Frames: 1\nFrame Time: 0.1\n1 nan 2\n",
+            "NaN",
+        ),
+    ],
+)
 def test_malformed_bvh_rejected(text, match):
     with pytest.raises(BVHError, match=match):
         parse_bvh(text)

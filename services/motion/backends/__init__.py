@@ -3,6 +3,7 @@
 ``create(name, settings)`` imports the backend's module only when it is asked for,
 so the robot host never imports PyBullet and the simulator host never imports qi.
 """
+
 from __future__ import annotations
 
 import importlib

@@ -1,8 +1,10 @@
 """The backend interface and the deadline runner every robot call goes through."""
+
 from __future__ import annotations
 
 import threading
-from typing import Any, Callable, TypeVar
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -28,7 +30,7 @@ def call_with_deadline(fn: Callable[..., T], *args: Any, timeout: float, what: s
     def work() -> None:
         try:
             box["value"] = fn(*args)
-        except BaseException as exc:  # noqa: BLE001 - handed to the caller
+        except BaseException as exc:
             box["error"] = exc
         finally:
             done.set()
@@ -67,16 +69,16 @@ class Backend:
     def disconnect(self) -> None:
         raise NotImplementedError
 
-    def set_stiffness(self, on: bool) -> None:  # noqa: B027 - optional
+    def set_stiffness(self, on: bool) -> None:
         return None
 
     def read(self) -> np.ndarray | None:
         return None
 
-    def halt(self) -> None:  # noqa: B027 - optional: stop whatever the robot is doing
+    def halt(self) -> None:
         return None
 
-    def __enter__(self) -> "Backend":
+    def __enter__(self) -> Backend:
         self.connect()
         return self
 

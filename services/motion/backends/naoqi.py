@@ -8,10 +8,12 @@ hanging the control loop. Commands stream with ``setAngles`` once per control ti
 (the arbiter has already limited them; ALMotion interpolates at 50 Hz);
 ``play`` sends a whole safe trajectory in one ``angleInterpolation``.
 """
+
 from __future__ import annotations
 
 import logging
-from typing import Any, Callable, Protocol, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -22,8 +24,9 @@ log = logging.getLogger(__name__)
 
 
 class ALMotionLike(Protocol):
-    def angleInterpolation(self, names: Sequence[str], angleLists: Sequence[Any], timeLists: Sequence[Any],
-                           isAbsolute: bool) -> Any: ...
+    def angleInterpolation(
+        self, names: Sequence[str], angleLists: Sequence[Any], timeLists: Sequence[Any], isAbsolute: bool
+    ) -> Any: ...
 
     def setAngles(self, names: Sequence[str], angles: Sequence[float], fractionMaxSpeed: float) -> Any: ...
 
@@ -50,23 +53,35 @@ class NaoqiBackend(Backend):
     name = "naoqi"
     supports_stiffness = True
 
-    def __init__(self, url: str, call_timeout_s: float = 0.2, connect_timeout_s: float = 3.0, speed: float = 1.0,
-                 factory: Callable[[str], tuple[ALMotionLike, Any]] = qi_motion):
-        self.url, self.call_timeout_s, self.connect_timeout_s, self.speed = url, call_timeout_s, connect_timeout_s, speed
+    def __init__(
+        self,
+        url: str,
+        call_timeout_s: float = 0.2,
+        connect_timeout_s: float = 3.0,
+        speed: float = 1.0,
+        factory: Callable[[str], tuple[ALMotionLike, Any]] = qi_motion,
+    ):
+        self.url, self.call_timeout_s, self.connect_timeout_s, self.speed = (
+            url,
+            call_timeout_s,
+            connect_timeout_s,
+            speed,
+        )
         self._factory = factory
         self._motion: ALMotionLike | None = None
         self._session: Any = None
         self._names = list(JOINT_NAMES)
 
     @classmethod
-    def from_settings(cls, settings: Any) -> "NaoqiBackend":
+    def from_settings(cls, settings: Any) -> NaoqiBackend:
         return cls(settings.naoqi_url, settings.naoqi_call_timeout_s, settings.connect_timeout_s, settings.naoqi_speed)
 
     def connect(self) -> None:
         if self._motion is not None:
             return
-        motion, session = call_with_deadline(self._factory, self.url, timeout=self.connect_timeout_s,
-                                             what=f"NAOqi connect to {self.url}")
+        motion, session = call_with_deadline(
+            self._factory, self.url, timeout=self.connect_timeout_s, what=f"NAOqi connect to {self.url}"
+        )
         self._motion, self._session = motion, session
         log.info("connected to ALMotion at %s", self.url)
 
@@ -115,8 +130,15 @@ class NaoqiBackend(Backend):
         if t[0] <= 0:  # ALMotion needs strictly positive times
             t = t - t[0] + 0.02
         m = self._need()
-        self._call("angleInterpolation", m.angleInterpolation, self._names, [a[:, j].tolist() for j in range(N_JOINTS)],
-                   [t.tolist()] * N_JOINTS, True, timeout=float(t[-1]) + 2.0)
+        self._call(
+            "angleInterpolation",
+            m.angleInterpolation,
+            self._names,
+            [a[:, j].tolist() for j in range(N_JOINTS)],
+            [t.tolist()] * N_JOINTS,
+            True,
+            timeout=float(t[-1]) + 2.0,
+        )
 
     def _need(self) -> ALMotionLike:
         if self._motion is None:

@@ -1,5 +1,6 @@
 """Record backend: writes every command it would send to a JSON-lines file
 (``{"t": unix time, "angles": [12]}`` per line, plus stiffness lines)."""
+
 from __future__ import annotations
 
 import json
@@ -23,7 +24,7 @@ class RecordBackend(Backend):
         self.count = 0
 
     @classmethod
-    def from_settings(cls, settings: Any) -> "RecordBackend":
+    def from_settings(cls, settings: Any) -> RecordBackend:
         return cls(settings.record_path)
 
     def connect(self) -> None:

@@ -1,6 +1,7 @@
 """PyBullet backend: the project's own Pepper (services/motion/model.py), headless
 DIRECT mode, position control; each ``send`` sets the targets and steps the
 simulation by one control period (1/50 s at 240 Hz physics)."""
+
 from __future__ import annotations
 
 import logging
@@ -19,8 +20,10 @@ log = logging.getLogger(__name__)
 def load_robot(client: int) -> tuple[int, list[int]]:
     """Load the model into a pybullet client; (body id, joint indices in JOINT_NAMES order)."""
     body = p.loadURDF(str(URDF_PATH), useFixedBase=True, physicsClientId=client)
-    by_name = {p.getJointInfo(body, i, physicsClientId=client)[1].decode(): i
-               for i in range(p.getNumJoints(body, physicsClientId=client))}
+    by_name = {
+        p.getJointInfo(body, i, physicsClientId=client)[1].decode(): i
+        for i in range(p.getNumJoints(body, physicsClientId=client))
+    }
     return body, [by_name[n] for n in JOINT_NAMES]
 
 
@@ -39,7 +42,7 @@ class PyBulletBackend(Backend):
         self._stiff = True
 
     @classmethod
-    def from_settings(cls, settings: Any) -> "PyBulletBackend":
+    def from_settings(cls, settings: Any) -> PyBulletBackend:
         return cls(control_dt=1.0 / settings.control_hz)
 
     def connect(self) -> None:
@@ -77,9 +80,15 @@ class PyBulletBackend(Backend):
         q = np.clip(np.asarray(positions, dtype=float).reshape(N_JOINTS), LOWER, UPPER)
         if not self._stiff:
             self.set_stiffness(True)
-        p.setJointMotorControlArray(self._body, self._joints, p.POSITION_CONTROL, targetPositions=q.tolist(),
-                                    forces=[40.0] * N_JOINTS, positionGains=[0.3] * N_JOINTS,
-                                    physicsClientId=c)
+        p.setJointMotorControlArray(
+            self._body,
+            self._joints,
+            p.POSITION_CONTROL,
+            targetPositions=q.tolist(),
+            forces=[40.0] * N_JOINTS,
+            positionGains=[0.3] * N_JOINTS,
+            physicsClientId=c,
+        )
         for _ in range(self.substeps):
             p.stepSimulation(physicsClientId=c)
         return q
@@ -88,9 +97,14 @@ class PyBulletBackend(Backend):
         c = self._need()
         self._stiff = on
         if not on:  # limp: motors off, gravity lets the arms hang
-            p.setJointMotorControlArray(self._body, self._joints, p.VELOCITY_CONTROL,
-                                        targetVelocities=[0.0] * N_JOINTS, forces=[0.0] * N_JOINTS,
-                                        physicsClientId=c)
+            p.setJointMotorControlArray(
+                self._body,
+                self._joints,
+                p.VELOCITY_CONTROL,
+                targetVelocities=[0.0] * N_JOINTS,
+                forces=[0.0] * N_JOINTS,
+                physicsClientId=c,
+            )
 
     def read(self) -> np.ndarray:
         c = self._need()
