@@ -97,6 +97,12 @@ class TransportConfig(BaseModel):
         return self
 
 
+def has_subscribers(publisher: Any) -> bool:
+    """Whether a zenoh publisher has a matching subscriber now (zenoh's stubs type
+    ``matching_status`` as a bool; it is a MatchingStatus)."""
+    return bool(publisher.matching_status.matching)
+
+
 def is_loopback(endpoint: str) -> bool:
     """tcp/127.x.x.x:PORT, tcp/localhost:PORT or tcp/[::1]:PORT: reachable from this host only."""
     proto, _, rest = endpoint.partition("/")
@@ -328,7 +334,7 @@ class Bus:
                     cache=zext.CacheConfig(max_samples=q.history),
                     # periodic, not sporadic: a sporadic heartbeat goes out once after a sample, so
                     # a lease lapse that swallows both leaves the subscriber unaware it missed one
-                    sample_miss_detection=zext.MissDetectionConfig(heartbeat=q.heartbeat_s),
+                    sample_miss_detection=zext.MissDetectionConfig(heartbeat=q.heartbeat_s),  # type: ignore[call-arg]
                     publisher_detection=True,
                 )
             else:

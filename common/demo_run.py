@@ -176,7 +176,7 @@ class DemoRun:
         labels: dict[str, int] = {}
         for r in rows:
             if r["label"]:
-                labels[r["label"]] = labels.get(r["label"], 0) + 1
+                labels[str(r["label"])] = labels.get(str(r["label"]), 0) + 1
         return {
             "utterances": len(rows),
             "executed": sum(r["status"] == "executed" for r in rows),

@@ -12,7 +12,7 @@ class _StderrHandler(logging.StreamHandler):
     command run in-process -- by a test capturing stderr, say -- never logs to a closed stream."""
 
     @property
-    def stream(self):  # type: ignore[override]
+    def stream(self):
         return sys.stderr
 
     @stream.setter

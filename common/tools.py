@@ -16,7 +16,7 @@ import threading
 import time
 
 from common import keys
-from common.bus import Bus, add_transport_args, transport_from_args
+from common.bus import Bus, add_transport_args, has_subscribers, transport_from_args
 from common.logs import setup_logging
 from common.service import install_stop_handlers
 
@@ -182,7 +182,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         if messages and args.wait_subscribers > 0:
             pub = bus.session.declare_publisher(messages[0].key)
             deadline = time.monotonic() + args.wait_subscribers
-            while time.monotonic() < deadline and not pub.matching_status.matching and not stop.is_set():
+            while time.monotonic() < deadline and not has_subscribers(pub) and not stop.is_set():
                 stop.wait(0.02)
             pub.undeclare()
         n = replay(messages, bus.publish_raw, args.speed, stop)

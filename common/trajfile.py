@@ -89,7 +89,8 @@ def parse(obj: Any, strict: bool = True) -> TrajectoryData:
         if len(times) > 1 and not np.all(np.diff(times) > 0):
             i = int(np.argmin(np.diff(times) > 0))
             raise TrajectoryFileError(f"times must strictly increase (frame {i + 1}: {times[i + 1]} after {times[i]})")
-    info = obj.get("info") if isinstance(obj.get("info"), dict) else {}
+    raw_info = obj.get("info")
+    info: dict[str, Any] = raw_info if isinstance(raw_info, dict) else {}
     return TrajectoryData(times, angles, info)
 
 

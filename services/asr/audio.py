@@ -15,6 +15,7 @@ from __future__ import annotations
 import logging
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -102,7 +103,7 @@ class StreamResampler:
     def __init__(self, rate_out: int = RATE):
         self.rate_out = rate_out
         self._rate_in: int | None = None
-        self._resampler = None
+        self._resampler: Any = None  #: av.AudioResampler, built for the first chunk at another rate
 
     def __call__(self, x: np.ndarray, rate_in: int) -> np.ndarray:
         x = np.asarray(x, np.float32)

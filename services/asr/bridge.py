@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from common import keys
-from common.bus import Bus
+from common.bus import Bus, has_subscribers
 from common.messages import AudioChunk
 from services.asr.audio import RATE, load_file, to_int16
 
@@ -50,7 +50,7 @@ def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.
     try:
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline and not stop.is_set():
-            if pub.matching_status.matching:
+            if has_subscribers(pub):
                 return True
             stop.wait(0.02)
         return False

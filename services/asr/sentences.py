@@ -114,7 +114,7 @@ def continues(word: str) -> bool:
     """True when ``word`` (the first of a new speech segment) reads as the continuation
     of a sentence: it starts in lower case ("ask not...", "on your tummy")."""
     m = re.search(r"[A-Za-z]", word)
-    return bool(m) and m.group(0).islower()
+    return m is not None and m.group(0).islower()
 
 
 #: closing politeness tags a speaker adds after a pause ("..., please?"): no speech act

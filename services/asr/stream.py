@@ -288,6 +288,7 @@ class StreamingASR:
     def _speculate(self, ev: VadEvent) -> None:
         s, e = self._clip_bounds(ev.start, ev.end)
         clip = self._buf[s - self._buf_start : e - self._buf_start].copy()
+        assert self._pool is not None  # speculation runs only with its pool
         self._running = self._pool.submit(self.tr.transcribe, clip, s)
         self._spec = _Spec(ev.start, ev.end, s, self._running)
         self.stats.speculations += 1

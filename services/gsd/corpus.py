@@ -134,7 +134,8 @@ def written_examples(folder: str | Path = WRITTEN) -> list[Example]:
 
 def frozen_split(examples: Iterable[Example]) -> tuple[list[Example], list[Example]]:
     """(open, frozen): transcript conversations by ``is_frozen``; written sets stay open."""
-    open_, frozen = [], []
+    open_: list[Example] = []
+    frozen: list[Example] = []
     for e in examples:
         (frozen if e.corpus != WRITTEN_CORPUS and is_frozen(e.group) else open_).append(e)
     return open_, frozen
@@ -161,7 +162,8 @@ def validation_split(
     examples: Sequence[Example], share: float = 0.15, seed: int = 0
 ) -> tuple[list[Example], list[Example]]:
     """(train, validation) by whole transcript conversations; written sets stay in train."""
-    train, val = [], []
+    train: list[Example] = []
+    val: list[Example] = []
     for e in examples:
         held = e.corpus != WRITTEN_CORPUS and _unit(e.group, f"val{seed}:") < share
         (val if held else train).append(e)

@@ -64,8 +64,10 @@ class OllamaBackend:
                 time.sleep(self.backoff_s * 2 ** (attempt - 1))
             attempt += 1
             try:
-                kwargs = {"think": self.think} if self._send_think else {}
-                resp = self._client.chat(model=self.model, messages=messages, stream=False, options=OPTIONS, **kwargs)
+                think = self.think if self._send_think else None  # None: the option is not sent
+                resp = self._client.chat(
+                    model=self.model, messages=messages, stream=False, options=OPTIONS, think=think
+                )
                 return resp.message.content or ""
             except ConnectionError:
                 last = f"Ollama server at {self.host} is unreachable (is `ollama serve` running there?)"

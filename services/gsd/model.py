@@ -49,7 +49,10 @@ class Encoder:
         self._tok = Tokenizer.from_file(str(encoder_folder() / "tokenizer.json"))
         self._tok.no_truncation()
         self._tok.no_padding()
-        self.cls, self.sep = self._tok.token_to_id("[CLS]"), self._tok.token_to_id("[SEP]")
+        cls, sep = self._tok.token_to_id("[CLS]"), self._tok.token_to_id("[SEP]")
+        if cls is None or sep is None:
+            raise ModelError("the MiniLM tokenizer has no [CLS] / [SEP] token")
+        self.cls, self.sep = cls, sep
         self.use_context = use_context
 
     def _pieces(self, text: str) -> list[int]:

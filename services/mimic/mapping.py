@@ -100,7 +100,7 @@ def _arm_cost(side: str, q: np.ndarray, u: np.ndarray, f: np.ndarray) -> tuple[f
 
 
 def refine_arm(
-    side: str, q0: tuple[float, ...], u: np.ndarray, f: np.ndarray, iters: int = 12, tol: float = 2e-4
+    side: str, q0: tuple[float, ...] | np.ndarray, u: np.ndarray, f: np.ndarray, iters: int = 12, tol: float = 2e-4
 ) -> np.ndarray:
     """Damped Gauss-Newton on the 4 arm joints inside their limits, from the clipped IK
     solution: where a limit cuts the analytic solution (e.g. arms straight out, when
@@ -137,7 +137,7 @@ def best_arm(
     """solve_arm with the tracking hint and with a mid-range hint (solve_arm wraps the
     elbow yaw next to its hint, which can land out of range and get clipped when the
     hint is far from the answer), the better one refined when a limit still bites."""
-    cands = [solve_arm(side, u, f, hint)]
+    cands: list[tuple[float, ...]] = [solve_arm(side, u, f, hint)]
     if hint is None or abs(hint) > 0.3:
         cands.append(solve_arm(side, u, f, 0.0))
     costs = [_arm_cost(side, np.array(c), u, f)[0] for c in cands]

@@ -185,7 +185,7 @@ def _command(args: argparse.Namespace) -> int:
     import threading
 
     from common import keys
-    from common.bus import Bus
+    from common.bus import Bus, has_subscribers
     from common.messages import MotionCommand
     from common.tools import host_transport
 
@@ -198,10 +198,10 @@ def _command(args: argparse.Namespace) -> int:
             pub = bus.session.declare_publisher(keys.key(robot, keys.MOTION_COMMAND))
             deadline = threading.Event()
             for _ in range(100):  # wait up to 1 s for the arbiter's subscriber
-                if pub.matching_status.matching:
+                if has_subscribers(pub):
                     break
                 deadline.wait(0.01)
-            matched = pub.matching_status.matching
+            matched = has_subscribers(pub)
             pub.undeclare()
             bus.publish(
                 keys.MOTION_COMMAND, MotionCommand(robot=robot, command=args.motion_command, reason=args.reason)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 from common.joints import JOINT_NAMES, LOWER, UPPER, VMAX
 from common.pepper import ELBOW_FIXED_PITCH, ELBOW_OFFSET, NECK_OFFSET, SHOULDER_OFFSET
@@ -36,7 +37,7 @@ def _f(*v: float) -> str:
     return " ".join(f"{x:.6g}" for x in v)
 
 
-def _shape(kind: str, xyz=(0, 0, 0), rpy=(0, 0, 0), color="white", **dims: float) -> str:
+def _shape(kind: str, xyz=(0, 0, 0), rpy=(0, 0, 0), color="white", **dims: Any) -> str:
     if kind == "box":
         geom = f'<box size="{_f(*dims["size"])}"/>'
     elif kind == "sphere":

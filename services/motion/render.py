@@ -112,7 +112,7 @@ def render_video(
             str(out), fps=fps, codec="libx264", quality=7, macro_block_size=8, ffmpeg_log_level="error"
         ) as w:
             for q in frames:
-                w.append_data(cam.frame(q))
+                w.append_data(cam.frame(q))  # type: ignore[attr-defined]  # imageio types its writers as the base class
     finally:
         cam.close()
     log.info("rendered %d frames to %s", len(frames), out)

@@ -221,9 +221,9 @@ def _limit_accel(d: np.ndarray, dq: np.ndarray, amax: np.ndarray, rounds: int = 
         np.maximum.at(s, over, k)  # segment before waypoint i is d[i-1] -> s index i
         np.maximum.at(s, over + 1, k)
         d *= s[1:-1]
-    r = float(np.max(_accel_ratio(d, dq, amax)))
-    if r > 1.0:
-        k = math.sqrt(r) * (1.0 + 1e-6)
+    worst = float(np.max(_accel_ratio(d, dq, amax)))
+    if worst > 1.0:
+        k = math.sqrt(worst) * (1.0 + 1e-6)
         return d * k, k
     return d, 1.0
 

@@ -123,7 +123,7 @@ def generate(
         w = weight_at.get(round(float(t), 4), 0.6)
         amp = opts.amplitude * (0.55 + 0.6 * w) * rng.uniform(0.85, 1.15)
         if shape.hands == "both":
-            sides = ("R", "L")
+            sides: tuple[str, ...] = ("R", "L")
         else:
             sides = (rng.choice(["R", "L"], p=[0.65, 0.35]),) if rng.random() > 0.25 else ("R", "L")
         home_arms, apex_arms, loop = {}, {}, np.zeros(12)
@@ -144,8 +144,8 @@ def generate(
         apex_pose[INDEX["HeadPitch"]] += shape.head_pitch * amp
         prep = min(opts.prep_s, 0.45 * (t - prev_apex_t))
         t_home = t - prep
-        speed = np.linalg.norm(apex_pose - home_pose) / max(prep, 1e-3)
-        v_home = loop / max(np.linalg.norm(loop), 1e-9) * 0.8 * speed
+        speed = float(np.linalg.norm(apex_pose - home_pose)) / max(prep, 1e-3)
+        v_home = loop / max(float(np.linalg.norm(loop)), 1e-9) * 0.8 * speed
         for side in {"R", "L"} - set(sides):  # the idle arm drifts back to rest, no jump
             cols = arm_columns(side)
             f = (t_home - prev_apex_t) / max(t - prev_apex_t, 1e-3)

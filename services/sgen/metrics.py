@@ -58,7 +58,7 @@ def random_baseline(
         return None
     rng = np.random.default_rng(seed)
     scores = [align_score(rng.uniform(t0, t1, n_beats), onsets, sigma) for _ in range(draws)]
-    return float(np.mean(scores))
+    return float(np.mean([s for s in scores if s is not None]))
 
 
 def mean_abs_jerk(times: np.ndarray, angles: np.ndarray, rate: float = JERK_RATE_HZ) -> float:

@@ -137,7 +137,7 @@ def arm_angles(upper: dict[str, np.ndarray], fore: dict[str, np.ndarray]) -> tup
         cols = [INDEX[f"{side}{j}"] for j in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll")]
         for k in range(n):
             u, f = upper[side][k], fore[side][k]
-            sol = solve_arm(side, u, f, hint)
+            sol: tuple[float, ...] = solve_arm(side, u, f, hint)
             near_axis = abs(u[1]) > SINGULAR_COS * np.linalg.norm(u)
             if (
                 near_axis
