@@ -22,6 +22,14 @@ from common.joints import JOINT_NAMES, N_JOINTS
 SCHEMA_VERSION = 1
 RobotId = Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]{1,64}$")]
 
+# Bounds every decoded message is held to, so that one valid-looking but absurd message
+# cannot stall a service (a 10^5 s utterance, a 400k-frame trajectory, 1 Hz audio).
+MIN_SAMPLE_RATE, MAX_SAMPLE_RATE = 8_000, 48_000  #: Hz, audio chunks and utterances
+MAX_CHUNK_S = 10.0  #: one audio chunk
+MAX_UTTERANCE_S = 120.0  #: t1 - t0 of an utterance or label: no spoken sentence is longer
+MAX_TRAJECTORY_FRAMES = 12_000  #: 2 minutes at 100 Hz
+MAX_TRAJECTORY_S = 180.0  #: the last frame's time
+
 
 def now() -> float:
     return time.time()
@@ -53,6 +61,20 @@ class Message(BaseModel):
         return v
 
 
+def _finite(name: str, v: float) -> float:
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return v
+
+
+def _span(t0: float, t1: float) -> None:
+    """A media span: finite, ordered, no longer than MAX_UTTERANCE_S."""
+    if not (np.isfinite(t0) and np.isfinite(t1)) or t1 < t0:
+        raise ValueError(f"need finite t0 <= t1, got t0={t0} t1={t1}")
+    if t1 - t0 > MAX_UTTERANCE_S:
+        raise ValueError(f"t1 - t0 = {t1 - t0:.1f} s is over the {MAX_UTTERANCE_S:.0f} s an utterance may last")
+
+
 def _array(v: Any, dtype: Any, ndim: int, name: str) -> np.ndarray:
     a = np.asarray(v)
     if a.ndim != ndim:
@@ -71,9 +93,22 @@ class AudioChunk(Message):
     TYPE: ClassVar[str] = "AudioChunk"
     seq: int = Field(ge=0)
     t0: float  #: capture time of the first sample
-    sample_rate: int = Field(gt=0, le=192_000)
+    sample_rate: int = Field(ge=MIN_SAMPLE_RATE, le=MAX_SAMPLE_RATE)
     samples: np.ndarray  #: int16 (preferred) or float32 in [-1, 1]
     source: str = "mic"
+
+    @field_validator("t0")
+    @classmethod
+    def _t0(cls, v: float) -> float:
+        return _finite("t0", v)
+
+    @model_validator(mode="after")
+    def _length(self) -> AudioChunk:
+        if len(self.samples) > MAX_CHUNK_S * self.sample_rate:
+            raise ValueError(
+                f"a chunk holds at most {MAX_CHUNK_S:.0f} s, got {len(self.samples) / self.sample_rate:.1f} s"
+            )
+        return self
 
     @field_validator("samples", mode="before")
     @classmethod
@@ -111,6 +146,11 @@ class CameraFrame(Message):
     image: np.ndarray  #: uint8, (height, width, 3), RGB
     source: str = "camera"
 
+    @field_validator("t")
+    @classmethod
+    def _t(cls, v: float) -> float:
+        return _finite("t", v)
+
     @field_validator("image", mode="before")
     @classmethod
     def _image(cls, v: Any) -> np.ndarray:
@@ -131,7 +171,7 @@ class Utterance(Message):
     t1: float
     language: str = "en"
     confidence: float = Field(ge=0.0, le=1.0)
-    sample_rate: int = Field(default=16000, gt=0)
+    sample_rate: int = Field(default=16000, ge=MIN_SAMPLE_RATE, le=MAX_SAMPLE_RATE)
     audio: np.ndarray = Field(default_factory=lambda: np.zeros(0, np.int16))  #: int16 mono of [t0, t1]
     model: str = ""
 
@@ -145,8 +185,9 @@ class Utterance(Message):
 
     @model_validator(mode="after")
     def _ordered(self) -> Utterance:
-        if not (np.isfinite(self.t0) and np.isfinite(self.t1)) or self.t1 < self.t0:
-            raise ValueError(f"need finite t0 <= t1, got t0={self.t0} t1={self.t1}")
+        _span(self.t0, self.t1)
+        if len(self.audio) > (MAX_UTTERANCE_S + 1) * self.sample_rate:
+            raise ValueError(f"audio of {len(self.audio) / self.sample_rate:.1f} s is over {MAX_UTTERANCE_S:.0f} s")
         return self
 
 
@@ -173,6 +214,11 @@ class Label(Message):
     text: str = ""
     utterance_stamp: float = 0.0  #: when ASR published the utterance
     reason: str = Field("", max_length=200)  #: why UNKNOWN, or a note on the input (a truncation)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Label:
+        _span(self.t0, self.t1)
+        return self
 
 
 class Trajectory(Message):
@@ -203,6 +249,12 @@ class Trajectory(Message):
         n = len(self.times)
         if n == 0:
             raise ValueError("a trajectory needs at least one frame")
+        if n > MAX_TRAJECTORY_FRAMES:
+            raise ValueError(f"a trajectory holds at most {MAX_TRAJECTORY_FRAMES} frames, got {n}")
+        if self.times[0] < 0 or self.times[-1] > MAX_TRAJECTORY_S:
+            raise ValueError(
+                f"frame times must lie in [0, {MAX_TRAJECTORY_S:.0f}] s, got {self.times[0]}..{self.times[-1]}"
+            )
         if self.angles.shape != (n, N_JOINTS):
             raise ValueError(f"angles must be ({n}, {N_JOINTS}), got {self.angles.shape}")
         if n > 1 and not np.all(np.diff(self.times) > 0):

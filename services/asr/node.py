@@ -140,9 +140,8 @@ class AsrNode:
         for s in heard:
             msg = st.utterance(s, self.tr.model_name)
             self.bus.publish(keys.UTTERANCE, msg)
-            log.info(
-                "utterance %s [%.2f, %.2f] conf %.2f: %s", msg.utterance_id, msg.t0, msg.t1, msg.confidence, msg.text
-            )
+            log.info("utterance %s [%.2f, %.2f] conf %.2f", msg.utterance_id, msg.t0, msg.t1, msg.confidence)
+            log.debug("utterance %s text: %s", msg.utterance_id, msg.text)  # clinical text: DEBUG only
 
     def flush_idle(self) -> None:
         now = time.monotonic()

@@ -368,7 +368,7 @@ class StreamingASR:
                 dropped = sentences.pop(0)
                 self._last_words_end = dropped.end
                 self.stats.tails_absorbed += 1
-                log.info("politeness tail %r absorbed into the sentence before it (already published)", dropped.text)
+                log.debug("politeness tail %r absorbed into the sentence before it (already published)", dropped.text)
         if sentences:
             last = sentences[-1]
             if not last.is_complete() and self.opt.hold_s > 0:

@@ -42,6 +42,11 @@ class Settings(BaseModel):
     ollama_host: str | None = Field(
         None, description="Ollama server URL (default: the OLLAMA_HOST variable, else http://127.0.0.1:11434)"
     )
+    ollama_allow: list[str] = Field(
+        default_factory=list,
+        description="site hosts the sentence text may be sent to over plain HTTP (names, addresses or networks "
+        "such as 10.0.0.0/24); loopback is always allowed, https to a named host too, anything else refuses to start",
+    )
     ollama_model: str = Field("qwen3:8b", description="Ollama model used by the ollama and cascade backends")
     ollama_timeout_s: float = Field(30.0, gt=0, description="per-request timeout for the Ollama server")
     ollama_retries: int = Field(2, ge=0, le=10, description="extra attempts after a failed Ollama request")

@@ -168,3 +168,29 @@ def plot_confusion(result: dict, path: str | Path) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
     plt.close(fig)
+
+
+def plot_coverage(curve: list[dict], path: str | Path, title: str = "") -> None:
+    """Accuracy of the answers kept against the share kept, as the UNKNOWN floor rises."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.2, 3.8), dpi=120)
+    cov = [c["coverage"] for c in curve]
+    acc = [c["accuracy"] for c in curve]
+    ax.plot(cov, acc, marker="o", ms=3)
+    for c in curve[::5]:
+        ax.annotate(
+            f"{c['floor']:.2f}", (c["coverage"], c["accuracy"]), fontsize=7, xytext=(3, -9), textcoords="offset points"
+        )
+    ax.set_xlabel("coverage (share of sentences labelled, the rest UNKNOWN)")
+    ax.set_ylabel("accuracy of the labels kept")
+    ax.set_xlim(0, 1.02)
+    ax.grid(alpha=0.3)
+    ax.set_title(title or "confidence floor (unknown_below) on validation conversations", fontsize=9)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)

@@ -5,9 +5,12 @@ BackendErrors when the server is unreachable or lacks the model."""
 
 from __future__ import annotations
 
+import ipaddress
 import logging
 import os
 import time
+from collections.abc import Sequence
+from urllib.parse import urlsplit
 
 from services.gsd import prompt
 from services.gsd.backend import BackendError, Prediction
@@ -22,6 +25,38 @@ def resolve_host(host: str | None) -> str:
     return host or os.environ.get("OLLAMA_HOST") or DEFAULT_HOST
 
 
+def check_egress(host: str, allow: Sequence[str] = ()) -> None:
+    """Clinical text may go only to this machine, to a site host named in ``allow`` (a
+    name, an address or a network such as 10.0.0.0/24), or over TLS (https) to a named
+    host; anything else is a ValueError, one line."""
+    url = urlsplit(host if "://" in host else f"http://{host}")
+    name = (url.hostname or "").lower()
+    if not name:
+        raise ValueError(f"Ollama host {host!r} has no host name")
+    try:
+        addr = ipaddress.ip_address(name)
+    except ValueError:
+        addr = None
+    if name == "localhost" or (addr is not None and addr.is_loopback):
+        return
+    for entry in allow:
+        entry = entry.strip().lower()
+        if entry == name:
+            return
+        if addr is not None:
+            try:
+                if addr in ipaddress.ip_network(entry, strict=False):
+                    return
+            except ValueError:
+                continue
+    if url.scheme == "https" and addr is None:
+        return
+    raise ValueError(
+        f"Ollama host {host!r} is not on this machine, not in ollama_allow and not https to a named host: "
+        "sentence text would leave the site (add the site's LLM host to ollama_allow)"
+    )
+
+
 class OllamaBackend:
     name = "ollama"
 
@@ -33,12 +68,14 @@ class OllamaBackend:
         retries: int = 2,
         think: bool = False,
         backoff_s: float = 0.25,
+        allow: Sequence[str] = (),
     ):
         import ollama
 
         self._ollama = ollama
         self.model = model
         self.host = resolve_host(host)
+        check_egress(self.host, allow)
         self.retries, self.backoff_s, self.think = retries, backoff_s, think
         self._send_think = True  #: cleared when the model says it cannot think at all
         self._client = ollama.Client(host=self.host, timeout=timeout_s)
@@ -105,4 +142,5 @@ def from_settings(settings) -> OllamaBackend:
         timeout_s=settings.ollama_timeout_s,
         retries=settings.ollama_retries,
         think=settings.ollama_think,
+        allow=settings.ollama_allow,
     )

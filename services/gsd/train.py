@@ -21,7 +21,7 @@ from services.gsd import corpus
 from services.gsd.backend import LABELS
 from services.gsd.calibrate import choose_threshold, coverage_curve, decide, fit_temperature, softmax
 from services.gsd.corpus import Example
-from services.gsd.evaluate import SCORE_HEADER, bootstrap_ci, metrics, score_cells
+from services.gsd.evaluate import SCORE_HEADER, bootstrap_ci, metrics, plot_confusion, plot_coverage, score_cells
 from services.gsd.finetune import TrainConfig, export_onnx, fit
 from services.gsd.model import ONNX_NAME, Bundle, OnnxClassifier
 
@@ -125,6 +125,11 @@ def train_default(
     bundle.record["date"] = datetime.date.today().isoformat()
     bundle.save_meta()
     write_card(bundle)
+    plot_coverage(bundle.record["validation"]["coverage"], tmp / "coverage.png")
+    plot_confusion(
+        {"backend": "frozen test", **frozen_score, "n": frozen_score["n"], "weighted_f1": frozen_score["weighted_f1"]},
+        tmp / "confusion_frozen.png",
+    )
     if folder.exists():
         shutil.rmtree(folder)
     tmp.rename(folder)

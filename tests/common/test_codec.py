@@ -118,3 +118,83 @@ def test_random_bytes_never_escape_as_other_exceptions(data):
         decode(data)
     except DecodeError:
         pass
+
+
+def _encoded(cls, **fields) -> bytes:
+    """A payload of ``cls`` with ``fields`` as given, past the constructor's checks."""
+    return encode(cls.model_construct(schema_version=1, robot="pepper1", stamp=1.0, **fields))
+
+
+@pytest.mark.parametrize(
+    "cls, fields, reason",
+    [
+        (AudioChunk, dict(seq=0, t0=0.0, sample_rate=1, samples=np.zeros(8, np.int16), source="mic"), "sample_rate"),
+        (AudioChunk, dict(seq=0, t0=math.inf, sample_rate=16000, samples=np.zeros(8, np.int16), source="mic"), "t0"),
+        (
+            AudioChunk,
+            dict(seq=0, t0=0.0, sample_rate=8000, samples=np.zeros(8000 * 11, np.int16), source="mic"),
+            "10 s",
+        ),
+        (CameraFrame, dict(seq=0, t=math.nan, image=np.zeros((8, 8, 3), np.uint8), source="camera"), "finite"),
+        (
+            Utterance,
+            dict(
+                utterance_id="u",
+                seq=0,
+                text="hi",
+                t0=0.0,
+                t1=3e4,
+                language="en",
+                confidence=1.0,
+                sample_rate=16000,
+                audio=np.zeros(0, np.int16),
+                model="",
+            ),
+            "utterance may last",
+        ),
+        (
+            Label,
+            dict(
+                utterance_id="u",
+                label=SpeechAct.NEITHER,
+                confidence=1.0,
+                backend="b",
+                model="",
+                latency_ms=0.0,
+                t0=0.0,
+                t1=math.inf,
+                text="",
+                utterance_stamp=0.0,
+                reason="",
+            ),
+            "finite",
+        ),
+        (
+            Trajectory,
+            dict(
+                utterance_id="u",
+                source="sgen",
+                times=np.arange(20_000) * 0.005,
+                angles=np.zeros((20_000, 12)),
+                joint_names=traj().joint_names,
+                info={},
+            ),
+            "at most",
+        ),
+        (
+            Trajectory,
+            dict(
+                utterance_id="u",
+                source="sgen",
+                times=np.array([0.0, 1e5]),
+                angles=np.zeros((2, 12)),
+                joint_names=traj().joint_names,
+                info={},
+            ),
+            "must lie in",
+        ),
+    ],
+)
+def test_absurd_but_well_formed_messages_are_rejected_at_decode(cls, fields, reason):
+    with pytest.raises(DecodeError, match=reason):
+        decode(_encoded(cls, **fields), cls)

@@ -9,7 +9,7 @@ import pytest
 
 from services.gsd import prompt
 from services.gsd.backend import LABELS, BackendError
-from services.gsd.llm import OPTIONS, OllamaBackend
+from services.gsd.llm import OPTIONS, OllamaBackend, check_egress
 from tests.conftest import free_port
 
 
@@ -117,3 +117,35 @@ def test_prompt_has_the_papers_eleven_examples():
     classes = [c for _, c, _ in prompt.EXAMPLES]
     assert len(classes) == 11 and classes.count("INSTRUCTION") == 4 and classes.count("CONSENT") == 4
     assert "Classification: [INSTRUCTION/CONSENT/NEITHER]" in prompt.system_prompt()
+
+
+@pytest.mark.parametrize(
+    "host, allow",
+    [
+        ("http://127.0.0.1:11434", []),
+        ("localhost:11434", []),
+        ("http://[::1]:11434", []),
+        ("http://gpu-pc:11434", ["gpu-pc"]),
+        ("http://10.0.0.7:11434", ["10.0.0.0/24"]),
+        ("https://llm.clinic.example", []),
+    ],
+)
+def test_sentence_text_goes_only_to_site_hosts(host, allow):
+    check_egress(host, allow)
+
+
+@pytest.mark.parametrize(
+    "host, allow",
+    [
+        ("http://gpu-pc:11434", []),
+        ("http://10.0.1.7:11434", ["10.0.0.0/24"]),
+        ("https://203.0.113.9", []),  # TLS, but to a bare address no certificate names
+        ("http://203.0.113.9:11434", ["not-a-network/xx"]),
+    ],
+)
+def test_any_other_llm_host_refuses_to_start_in_one_line(host, allow):
+    with pytest.raises(ValueError, match="would leave the site") as err:
+        check_egress(host, allow)
+    assert "\n" not in str(err.value)
+    with pytest.raises(ValueError, match="ollama_allow"):
+        OllamaBackend(host=host)
