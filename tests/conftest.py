@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import socket
 import threading
 from collections.abc import Iterator
@@ -78,3 +79,22 @@ def _isolated_logging():
     yield
     root.handlers[:] = handlers
     root.setLevel(level)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _session_state_dir(tmp_path_factory) -> Iterator[None]:
+    """Services started by module- or session-wide fixtures keep their restart state
+    (the arbiter's journal) in this run's own folder, never the user's."""
+    old = os.environ.get("MEDGEST_STATE_DIR")
+    os.environ["MEDGEST_STATE_DIR"] = str(tmp_path_factory.mktemp("state"))
+    yield
+    if old is None:
+        os.environ.pop("MEDGEST_STATE_DIR", None)
+    else:
+        os.environ["MEDGEST_STATE_DIR"] = old
+
+
+@pytest.fixture(autouse=True)
+def _own_state_dir(tmp_path_factory, monkeypatch) -> None:
+    """Each test (and every service it starts) keeps its restart state apart."""
+    monkeypatch.setenv("MEDGEST_STATE_DIR", str(tmp_path_factory.mktemp("state")))

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from services.motion.engine import EngineConfig
+from services.motion.journal import state_dir
 from services.motion.safety import SafetyConfig
 
 
@@ -15,6 +17,12 @@ class Settings(BaseModel):
 
     backend: Literal["pybullet", "naoqi", "record"] = Field(
         "pybullet", description="what drives the robot: pybullet (simulated Pepper), naoqi (real Pepper), record (file)"
+    )
+    journal: bool = Field(
+        True, description="remember ended utterances on disk, so a restarted arbiter performs none of them again"
+    )
+    journal_dir: str = Field(
+        "", description="folder of the journal (default: $MEDGEST_STATE_DIR or ~/.local/state/medgest)"
     )
     auto_activate: bool = Field(False, description="start active; otherwise nothing moves before an activate command")
     unknown_policy: Literal["sgen", "rest"] = Field("sgen", description="UNKNOWN labels play sgen's gesture or rest")
@@ -71,6 +79,9 @@ class Settings(BaseModel):
         1.0, gt=0, le=1, description="fractionMaxSpeed of setAngles (commands are already limited)"
     )
     record_path: str = Field("motion-record.jsonl", description="file the record backend appends commands to")
+
+    def journal_path(self, robot: str) -> Path:
+        return (Path(self.journal_dir) if self.journal_dir else state_dir()) / f"motion-{robot}.ended"
 
     def engine_config(self, robot: str) -> EngineConfig:
         return EngineConfig(

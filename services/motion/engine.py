@@ -11,6 +11,9 @@ a reason (inactive, estop, timed out, rejected, superseded, stale, backend fault
 
 A gesture that would start more than ``max_lateness_s`` after its sentence was heard
 (``on_utterance``, else its first label or trajectory) is dropped as stale.
+
+The ended utterances live in ``done`` (services.motion.journal): a Journal on disk makes
+"exactly one outcome" hold across a restart of the arbiter.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import numpy as np
 from common.joints import REST_POSE, SAFE_POSE
 from common.messages import Label, Outcome, Trajectory
 from services.motion.jobs import Heard, Job, Pending, Playing, Source, TickOut, wanted_source
+from services.motion.journal import Ended
 from services.motion.safety import SafetyConfig, SafetyError, make_safe, min_jerk, track
 
 log = logging.getLogger(__name__)
@@ -56,6 +60,7 @@ class Engine:
         pose: np.ndarray | None = None,
         wall_offset: float | None = None,
         connected: bool = True,
+        ended: Ended | None = None,
     ):
         self.cfg = cfg
         self.active = active
@@ -66,7 +71,9 @@ class Engine:
         self.pose = np.clip(REST_POSE if pose is None else np.asarray(pose, float), cfg.safety.lower, cfg.safety.upper)
         self.stiff = False
         self.pending: dict[str, Pending] = {}
-        self.done: dict[str, float] = {}  #: utterance ids already answered (for duplicates / late input)
+        self.done = (
+            ended if ended is not None else Ended()
+        )  #: utterances already answered (a Journal survives restarts)
         self.heard = Heard()  #: when each sentence was first heard (lateness counts from there)
         self.queue: deque[Job] = deque()
         self.current: Playing | None = None
@@ -404,9 +411,6 @@ class Engine:
                 del self.pending[uid]
                 self.counters["orphan_trajectories"] += 1
                 log.info("discarding trajectories for %s: no label within %g s", uid, self.cfg.orphan_ttl_s)
-        if len(self.done) > 10000:
-            for uid in list(self.done)[:5000]:
-                del self.done[uid]
 
     def _drop_label(self, label: Label, source: Source | None, reason: str) -> None:
         log.warning("drop %s (%s): %s", label.utterance_id, label.label.value, reason)
@@ -429,7 +433,7 @@ class Engine:
         self._emit(outcome)
 
     def _emit(self, o: Outcome) -> None:
-        self.done[o.utterance_id] = 0.0
+        self.done.add(o.utterance_id)  # on disk before the outcome goes out
         self.heard.forget(o.utterance_id)
         self.counters[o.status] += 1
         self.last_outcomes.append(o)

@@ -30,6 +30,10 @@ With ``watch_services`` set, losing one of them (seen once, then its liveliness 
 a crash or a link cut past the lease) drops what is planned and sends the robot to
 the safe pose; gestures are accepted again when all are back (one outage, one
 ``upstream_lost`` in the counters, however many of them come and go meanwhile).
+Every ended utterance id is appended (fsync'd) to a journal, ``motion-<robot>.ended`` in
+``journal_dir`` (default $MEDGEST_STATE_DIR or ~/.local/state/medgest), before its Outcome
+goes out; a restarted arbiter reads it back and ignores labels and trajectories of those
+utterances, so history re-delivered after a crash is never performed again.
 Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts at
 once and needs ``release`` then ``activate``. A trajectory whose source does not match
 its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
@@ -51,6 +55,7 @@ from services.motion import backends
 from services.motion.config import Settings
 from services.motion.controller import Controller
 from services.motion.engine import Engine, TickOut
+from services.motion.journal import Ended, Journal
 
 log = logging.getLogger(__name__)
 
@@ -94,7 +99,8 @@ def watch_upstream(bus: Bus, services: list[str], ctl: Controller) -> Presence |
 
 def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
     robot = bus.robot
-    engine = Engine(settings.engine_config(robot), active=settings.auto_activate)
+    ended = Journal(settings.journal_path(robot)) if settings.journal else Ended()
+    engine = Engine(settings.engine_config(robot), active=settings.auto_activate, ended=ended)
     backend = backends.create(settings.backend, settings)
     outq: queue.Queue[TickOut] = queue.Queue()
     ctl = Controller(

@@ -1,0 +1,92 @@
+"""The utterances an arbiter has ended, so each gets exactly one outcome even across a
+restart: a message re-delivered from the bus's history after a crash is recognised and
+ignored instead of being performed again.
+
+``Ended`` keeps the ids in memory (bounded); ``Journal`` also appends each id to a file,
+flushed and fsync'd before the outcome is published, reads it back at start and rewrites
+it, newest ids only, when it grows past twice its bound."""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections import OrderedDict
+from pathlib import Path
+
+log = logging.getLogger(__name__)
+
+
+class Ended:
+    """The newest ``keep`` utterance ids that have an outcome."""
+
+    def __init__(self, keep: int = 10_000):
+        if keep < 1:
+            raise ValueError("keep must be >= 1")
+        self.keep = keep
+        self._ids: OrderedDict[str, None] = OrderedDict()
+
+    def __contains__(self, uid: object) -> bool:
+        return uid in self._ids
+
+    def __len__(self) -> int:
+        return len(self._ids)
+
+    def _remember(self, uid: str) -> None:
+        self._ids[uid] = None
+        self._ids.move_to_end(uid)
+        while len(self._ids) > self.keep:
+            self._ids.popitem(last=False)
+
+    def add(self, uid: str) -> None:
+        self._remember(uid)
+
+
+class Journal(Ended):
+    """``Ended`` backed by a file of one id per line."""
+
+    def __init__(self, path: str | Path, keep: int = 10_000):
+        super().__init__(keep)
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        lines = 0
+        if self.path.exists():
+            with self.path.open(encoding="utf-8", errors="replace") as f:
+                for line in f:
+                    uid = line.rstrip("\n")
+                    if uid:
+                        self._remember(uid)
+                        lines += 1
+        self._lines = lines
+        self._file = self.path.open("a", encoding="utf-8")
+        log.info("journal %s: %d ended utterance(s) remembered", self.path, len(self))
+
+    def add(self, uid: str) -> None:
+        uid = uid.replace("\n", " ")
+        super().add(uid)
+        self._file.write(uid + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+        self._lines += 1
+        if self._lines > 2 * self.keep:
+            self._compact()
+
+    def _compact(self) -> None:
+        tmp = self.path.with_name(self.path.name + ".tmp")
+        with tmp.open("w", encoding="utf-8") as f:
+            f.writelines(uid + "\n" for uid in self._ids)
+            f.flush()
+            os.fsync(f.fileno())
+        self._file.close()
+        tmp.replace(self.path)
+        self._file = self.path.open("a", encoding="utf-8")
+        self._lines = len(self._ids)
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def state_dir() -> Path:
+    """Where services keep state across restarts: ``$MEDGEST_STATE_DIR``, else
+    ``~/.local/state/medgest``."""
+    env = os.environ.get("MEDGEST_STATE_DIR")
+    return Path(env) if env else Path.home() / ".local" / "state" / "medgest"
