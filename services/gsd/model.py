@@ -155,10 +155,9 @@ class OnnxClassifier:
         self.encoder = Encoder(use_context=use_context)
         log.info("gsd classifier %s loaded (%d thread(s))", onnx_path, threads)
 
-    def logits(self, texts: Sequence[str], contexts: Sequence[str] | None = None, batch_size: int = 64) -> np.ndarray:
+    def logits(self, texts: Sequence[str], contexts: Sequence[str] | None = None) -> np.ndarray:
+        """One sentence per run, as the service classifies: int8 dynamic quantisation scales
+        activations per run, so padding a batch would change the answers."""
         contexts = contexts if contexts is not None else [""] * len(texts)
-        out = []
-        for s in range(0, len(texts), batch_size):
-            rows = [self.encoder.ids(t, c) for t, c in zip(texts[s : s + batch_size], contexts[s : s + batch_size])]
-            out.append(self._session.run(["logits"], Encoder.pad(rows))[0])
+        out = [self._session.run(["logits"], Encoder.pad([self.encoder.ids(t, c)]))[0] for t, c in zip(texts, contexts)]
         return np.concatenate(out) if out else np.zeros((0, len(LABELS)), dtype=np.float32)
