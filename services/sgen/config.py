@@ -25,7 +25,7 @@ class Settings(BaseModel):
     )
     rate_hz: float = Field(25.0, gt=0, le=100, description="frame rate of the published trajectories")
     amplitude: float = Field(1.0, ge=0.0, le=1.5, description="embedded: scale of every stroke (0 = stay at rest)")
-    max_cached_utterances: int = Field(64, ge=1, le=10000, description="utterances kept (by id) awaiting their label")
+    max_cached_utterances: int = Field(64, ge=1, le=10000, description="utterances kept per robot awaiting their label")
     pending_label_s: float = Field(10.0, gt=0, description="how long a label that arrived before its utterance is kept")
     handoff_dir: Path = Field(
         Path("sgen-handoff"),

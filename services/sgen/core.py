@@ -1,6 +1,7 @@
 """sgen's pure core (no zenoh): pair utterances with labels, make trajectories.
 
-Utterances are cached by (robot, id), at most ``max_cached_utterances``; a label
+Utterances are cached by (robot, id), at most ``max_cached_utterances`` per robot (one
+busy robot cannot evict another's sentences); an evicted one is logged and counted. A label
 that arrives first waits ``pending_label_s`` for its utterance. Each NEITHER or
 UNKNOWN pair becomes one job (once per utterance); CONSENT and INSTRUCTION are
 mimic's and ignored here.
@@ -62,9 +63,16 @@ class SgenCore:
         key = (utt.robot, utt.utterance_id)
         self._utts[key] = utt
         self._utts.move_to_end(key)
-        while len(self._utts) > self.settings.max_cached_utterances:
-            self._utts.popitem(last=False)
+        mine = [k for k in self._utts if k[0] == utt.robot]
+        for old in mine[: max(0, len(mine) - self.settings.max_cached_utterances)]:
+            del self._utts[old]
             self.counters["utterances_evicted"] += 1
+            log.warning(
+                "utterance %s evicted before its label came (over %d cached for %s)",
+                old[1],
+                self.settings.max_cached_utterances,
+                old[0],
+            )
         pending = self._pending.pop(key, None)
         return self._job(key, utt, pending[0]) if pending else None
 

@@ -93,3 +93,14 @@ def test_unusable_audio_rests_through_the_sentence():
     req = GestureRequest("e", "hi", np.zeros(50, np.int16), 1000, 1.5, seed=0)
     g = EmbeddedGenerator(Settings()).generate(req)
     assert "audio_error" in g.info and np.allclose(g.angles, REST_POSE) and abs(g.times[-1] - 1.5) < 1e-9
+
+
+def test_one_busy_robot_cannot_evict_another_robots_sentences():
+    core = SgenCore(Settings(max_cached_utterances=2))
+    core.on_utterance(utt("quiet-0").model_copy(update={"robot": "pepper2"}))
+    for i in range(10):  # pepper1 talks on while its labels lag
+        core.on_utterance(utt(f"busy-{i}"))
+    assert core.counters["utterances_evicted"] == 8 and core.stats()["cached"] == 3
+    quiet = lab("quiet-0").model_copy(update={"robot": "pepper2"})
+    assert core.on_label(quiet) is not None  # still there, its gesture is made
+    assert core.on_label(lab("busy-0")) is None  # evicted: counted, and waits as pending
