@@ -216,7 +216,9 @@ class Engine:
             job = Job(p.label, "rest", np.zeros(1), REST_POSE[None, :].copy(), now, heard)
         elif src in p.trajs:
             tr = p.trajs[src][0]
-            job = Job(p.label, src, np.array(tr.times, float), np.array(tr.angles, float), now, heard)
+            why = str(tr.info.get("reason", ""))[:160]
+            note = f"{src} held the neutral pose: {why}" if why else ""
+            job = Job(p.label, src, np.array(tr.times, float), np.array(tr.angles, float), now, heard, note)
         else:
             return
         del self.pending[uid]

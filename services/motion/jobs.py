@@ -22,6 +22,7 @@ class Job:
     angles: np.ndarray
     received: float
     heard: float  #: when the arbiter first heard of its sentence (monotonic): lateness counts from here
+    note: str = ""  #: what the trajectory says it is when not what was asked (mimic with no person seen)
 
     def stale(self, now: float, max_lateness_s: float) -> str | None:
         """The drop reason if this gesture would start more than ``max_lateness_s``
@@ -92,6 +93,8 @@ class Playing:
                 angles=np.array(self.sent_q)[keep],
                 info=info,
             )
+        if status == "executed" and job.note and not reason:
+            reason = job.note  # e.g. mimic held the neutral pose: nobody was in the camera's view
         lat = (self.t_start_wall - lab.utterance_stamp) * 1000.0 if lab.utterance_stamp > 0 else None
         return sent, Outcome(
             robot=robot,

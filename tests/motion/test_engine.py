@@ -285,3 +285,15 @@ def test_a_gesture_refused_at_the_switch_leaves_the_previous_one_to_end_at_rest(
     assert [(o.utterance_id, o.status) for o in outcomes(outs)] == [("a", "executed"), ("b", "dropped")]
     np.testing.assert_allclose(e.pose, REST_POSE, atol=1e-6)
     assert e.current is None and e.fading is None and e._settled()
+
+
+def test_a_mimic_gesture_with_nobody_in_view_says_what_ran():
+    e, c = engine()
+    blind = traj("u1", "mimic").model_copy(update={"info": {"reason": "no person in the window"}})
+    e.on_label(label("u1", "INSTRUCTION"), c.t)
+    e.on_trajectory(blind, c.t)
+    e.on_label(label("u2", "INSTRUCTION"), c.t)
+    e.on_trajectory(traj("u2", "mimic"), c.t)
+    first, second = outcomes(run_until(e, c, done(2)))
+    assert first.status == "executed" and first.reason == "mimic held the neutral pose: no person in the window"
+    assert second.status == "executed" and second.reason == ""
