@@ -27,7 +27,7 @@ RobotId = Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]{1,64}$")]
 MIN_SAMPLE_RATE, MAX_SAMPLE_RATE = 8_000, 48_000  #: Hz, audio chunks and utterances
 MAX_CHUNK_S = 10.0  #: one audio chunk
 MAX_UTTERANCE_S = 120.0  #: t1 - t0 of an utterance or label: no spoken sentence is longer
-MAX_TRAJECTORY_FRAMES = 12_000  #: 2 minutes at 100 Hz
+MAX_TRAJECTORY_FRAMES = 6_000  #: 2 minutes at the 50 Hz control rate (the arbiter plans every frame)
 MAX_TRAJECTORY_S = 180.0  #: the last frame's time
 
 

@@ -23,7 +23,9 @@ class Settings(BaseModel):
     seed: int | None = Field(
         None, description="seed of the embedded generator's variation (default: derived from the utterance id)"
     )
-    rate_hz: float = Field(25.0, gt=0, le=100, description="frame rate of the published trajectories")
+    rate_hz: float = Field(
+        25.0, gt=0, le=50, description="frame rate of the published trajectories (at most the arbiter's 50 Hz)"
+    )
     amplitude: float = Field(1.0, ge=0.0, le=1.5, description="embedded: scale of every stroke (0 = stay at rest)")
     max_cached_utterances: int = Field(64, ge=1, le=10000, description="utterances kept per robot awaiting their label")
     pending_label_s: float = Field(10.0, gt=0, description="how long a label that arrived before its utterance is kept")
