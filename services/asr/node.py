@@ -3,8 +3,8 @@
 CONTRACT
 --------
 Reads   ``medgest/<robot>/audio/chunk``    common.messages.AudioChunk
-        mono PCM, int16 (preferred) or float32 in [-1, 1], any sample rate (resampled
-        to 16 kHz, filter state kept per robot); ``t0`` = capture time of the first
+        mono PCM, int16 (preferred) or float32 in [-1, 1], 8-48 kHz, at most 10 s a
+        chunk (common.messages; resampled to 16 kHz, filter state kept per robot); ``t0`` = capture time of the first
         sample on the capture host's clock (the camera frames' clock).
 Writes  ``medgest/<robot>/asr/utterance`` common.messages.Utterance, one per sentence,
         published as soon as the sentence is final (the VAD saw ``min_silence_s`` of
