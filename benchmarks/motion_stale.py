@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))  # the network rig these runs drive lives under tests/, which is not installed
 
 from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
 
