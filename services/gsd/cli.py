@@ -28,15 +28,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     t = acts.add_parser("train", help="fine-tune the embedded classifier; write its bundle and model card")
     t.add_argument("--out", default=None, help="bundle folder (default: the committed services/gsd/data/model)")
-    t.add_argument("--epochs", type=int, default=2, help="passes over the training sentences (default 2)")
+    t.add_argument("--epochs", type=int, default=3, help="passes over the training sentences (default 3)")
     t.add_argument("--lr", type=float, default=5e-5, help="peak learning rate (default 5e-5)")
     t.add_argument("--seed", type=int, default=0, help="seed of the shuffles, dropout and validation split")
     t.add_argument("--context", action="store_true", help="let the model read the previous sentence")
     t.add_argument(
         "--real-weight",
         type=float,
-        default=1.0,
-        help="loss weight of a transcript sentence against one of our written ones (default 1)",
+        default=2.0,
+        help="loss weight of a transcript sentence against one of our written ones (default 2)",
     )
     t.add_argument(
         "--add",

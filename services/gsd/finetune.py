@@ -34,7 +34,7 @@ class TrainConfig:
     warmup: float = 0.1  #: share of the steps with a rising learning rate
     dropout: float = 0.1
     class_weight_power: float = 0.5  #: weight of a class = (n / (3 * count)) ** power
-    real_weight: float = 1.0  #: weight of a transcript sentence against one of our written ones
+    real_weight: float = 2.0  #: weight of a transcript sentence against one of our written ones
     use_context: bool = False
     seed: int = 0
     threads: int = 2
