@@ -57,10 +57,6 @@ class EmbeddedBackend:
         self._lock = threading.Lock()
         self.refused: Counter[str] = Counter()  #: UNKNOWN answers by kind, for the service state
 
-    @property
-    def reads_context(self) -> bool:
-        return self.bundle.use_context
-
     def _unknown(self, kind: str, reason: str, confidence: float = 0.0) -> Prediction:
         with self._lock:
             self.refused[kind] += 1
