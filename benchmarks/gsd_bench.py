@@ -33,7 +33,7 @@ CORPORA = ("aci_bench", "fareez_osce", "primock57")
 
 
 def gsd(*args: str) -> None:
-    subprocess.run([sys.executable, "-m", "common.cli", "gsd", *args], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([sys.executable, "-m", "apps.cli", "gsd", *args], check=True, stdout=subprocess.DEVNULL)
 
 
 def main() -> int:

@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     import soundfile as sf
     from tqdm import tqdm
 
-    from common.consultation import ConsultationError, speak
+    from apps.demo.consultation import ConsultationError, speak
     from services.asr.config import Settings as AsrSettings
     from services.asr.metrics import wer
     from services.asr.offline import transcribe_file

@@ -104,7 +104,7 @@ def main() -> int:
     p.add_argument("--max-lateness", type=float, default=None, help="the arbiter's max_lateness_s (0: off)")
     p.add_argument("--out", default=None, help="also write the JSON here")
     args = p.parse_args()
-    from common.netns import unavailable
+    from tests.deploy.netns import unavailable
 
     why = unavailable()
     if why:

@@ -114,7 +114,7 @@ def main() -> int:
     args = p.parse_args()
     res: dict = {"moves": moves(), "load_avg": [round(x, 2) for x in os.getloadavg()]}
     if not args.moves_only:
-        from common.netns import unavailable
+        from tests.deploy.netns import unavailable
 
         why = unavailable()
         if why:

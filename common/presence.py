@@ -19,10 +19,14 @@ import logging
 import threading
 import time
 from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
 
 import zenoh
 
 from common import keys
+
+if TYPE_CHECKING:
+    from common.bus import Bus
 
 log = logging.getLogger(__name__)
 
@@ -89,3 +93,19 @@ class Presence:
     def wait(self, pred: Callable[[Presence], bool], timeout: float) -> bool:
         with self._cv:
             return self._cv.wait_for(lambda: pred(self), timeout)
+
+
+def alive_services(bus: Bus, timeout: float = 1.5, robot: str = keys.ANY_ROBOT) -> dict[str, dict[str, list[str]]]:
+    """{robot: {service: [instance, ...]}} from the liveliness tokens on the bus."""
+    out: dict[str, dict[str, list[str]]] = {}
+    for reply in bus.session.liveliness().get(keys.alive_pattern(robot), timeout=timeout):
+        if reply.ok is None:
+            continue
+        parsed = keys.parse_alive(str(reply.ok.key_expr))
+        if parsed:
+            r, svc, inst = parsed
+            out.setdefault(r, {}).setdefault(svc, []).append(inst)
+    for services in out.values():
+        for insts in services.values():
+            insts.sort()
+    return out

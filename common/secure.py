@@ -19,16 +19,13 @@ reach it over loopback, and it alone holds the TLS link to the site router, so a
 link cut leaves a host's own processes talking, and audio and camera frames never
 leave the robot host unless a host allowed to read them subscribes.
 
-``python -m common.secure acl FILE`` prints the access-control JSON made from a host
-file; ``python -m common.secure zenoh-config FILE`` the whole zenoh config of its
-router (for a site that runs ``zenohd -c``).
+``medgest secure acl FILE`` prints the access-control JSON made from a host file;
+``medgest secure zenoh-config FILE`` the whole zenoh config of its router (for a site
+that runs ``zenohd -c``).
 """
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -211,70 +208,3 @@ def acl_json(hosts: dict[str, AclHost]) -> dict[str, Any]:
         subjects.append({"id": cn, "cert_common_names": [cn]})
         policies.append({"id": f"{cn}/policy", "rules": ids, "subjects": [cn]})
     return {"enabled": True, "default_permission": "deny", "rules": rules, "subjects": subjects, "policies": policies}
-
-
-class _ConfigError(Exception):
-    """A host file that cannot be used; one line."""
-
-
-def _load_transport(path: str, table: str):
-    from pydantic import ValidationError
-
-    from common.bus import TransportConfig, transport_from_args
-    from common.settings import SettingsError, describe_error, read_host_file
-
-    try:
-        data = read_host_file(path)
-    except SettingsError as exc:
-        raise _ConfigError(str(exc)) from None
-    if table == "auto":
-        table = "router" if "router" in data else "transport"
-    base = data.get(table)
-    if not isinstance(base, dict):
-        raise _ConfigError(f"{path} has no [{table}] table")
-    try:
-        return transport_from_args(argparse.Namespace(settings=path), base)
-    except ValidationError as exc:
-        raise _ConfigError(f"{path}: {describe_error(TransportConfig, exc, table)}") from None
-
-
-def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m common.secure", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True)
-    a = sub.add_parser("acl", help="print the access-control JSON of a router host file")
-    a.add_argument("file")
-    z = sub.add_parser("zenoh-config", help="print the full zenoh config of a host file (for zenohd -c)")
-    z.add_argument("file")
-    for q in (a, z):
-        q.add_argument(
-            "--table",
-            default="auto",
-            help="table of the host file to read (default: [router] if there is one, else [transport])",
-        )
-    sub.add_parser("roles", help="list the roles and their streams")
-    args = p.parse_args(argv)
-    if args.cmd == "roles":
-        for name, r in ROLES.items():
-            print(
-                f"{name}: {r.doc}\n  publish:   {', '.join(r.publish) or '-'}\n"
-                f"  subscribe: {', '.join(r.subscribe) or '-'}"
-            )
-        return 0
-    try:
-        t = _load_transport(args.file, args.table)
-        if args.cmd == "acl" and not t.acl:
-            raise _ConfigError(f"{args.file} has no acl table ([router.acl])")
-    except _ConfigError as exc:
-        print(f"secure: {exc}", file=sys.stderr)
-        return 2
-    if args.cmd == "acl":
-        print(json.dumps(acl_json(t.acl), indent=2))
-    else:
-        from common.bus import zenoh_config
-
-        print(str(zenoh_config(t, hub=True)))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -4,7 +4,7 @@
 #   deploy/run-service.sh NAME --host-config FILE [EXTRA ARGS...]
 #
 # NAME: asr | gsd | mimic | sgen | motion (runs python -m services.NAME --settings FILE),
-# or router (the Python-hosted zenoh router: python -m common router --settings FILE,
+# or router (the Python-hosted zenoh router: python -m apps router --settings FILE,
 # with the endpoints, TLS, access control and lease of FILE's [router] table).
 # FILE is a host file of deploy/hosts/: TOML with [transport] for the services,
 # [router] for this host's router and a table per service. EXTRA ARGS go to the process (--set FIELD=VALUE,
@@ -49,7 +49,7 @@ case "$name" in
     exec "$py" -m "services.$name" --settings "$config" ${extra[@]+"${extra[@]}"} ;;
   router)
     # the host file's [router] table: endpoints, TLS, access control, lease
-    exec "$py" -m common router --settings "$config" ${extra[@]+"${extra[@]}"} ;;
+    exec "$py" -m apps router --settings "$config" ${extra[@]+"${extra[@]}"} ;;
   *)
     echo "run-service: unknown service '$name'; accepted: asr, gsd, mimic, sgen, motion, router" >&2
     exit 2 ;;

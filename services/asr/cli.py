@@ -13,7 +13,7 @@ import threading
 from pathlib import Path
 
 from common.bus import add_transport_args, transport_from_args
-from common.cli import UsageError
+from common.cliargs import UsageError
 from common.logs import setup_logging
 from common.service import add_service_parser, install_stop_handlers
 

@@ -1,5 +1,5 @@
 """``medgest gsd ...``: run the service, train the embedded classifier, evaluate a
-backend, materialise the labelled transcript sentences, run the dataset pipeline.
+backend, materialise the labelled transcript sentences.
 Only stdlib + common at the top; models load inside the handlers."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import json
 import sys
 from pathlib import Path
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 from common.paths import shared_data
 from common.service import add_service_parser
 
@@ -79,10 +79,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     s.add_argument("--corpus", default=None, help="only this corpus (aci_bench, fareez_osce, primock57)")
     s.set_defaults(func=_eval_set)
-
-    from services.gsd.dataset_cli import register_dataset
-
-    register_dataset(acts)
 
 
 def _train(args: argparse.Namespace) -> int:

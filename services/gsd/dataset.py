@@ -205,4 +205,4 @@ def _read(path: Path) -> list[dict]:
         with path.open(encoding="utf-8", newline="") as f:
             return list(csv.DictReader(f, delimiter="\t"))
     except FileNotFoundError:
-        raise DatasetError(f"{path} does not exist (run medgest gsd dataset build first)") from None
+        raise DatasetError(f"{path} does not exist (run medgest dataset build first)") from None

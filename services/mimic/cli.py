@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 
 METHODS = ("world-3d", "reference-2d")
 

@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 
 COMMANDS = {
     "activate": "let the arbiter move the robot",
@@ -56,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.set_defaults(func=_bridge)
 
     # the transport flags and --settings HOST.toml ([transport]) of every bus tool
-    from common.tools import add_bus_args
+    from common.cliargs import add_bus_args
 
     m = acts.add_parser("command", help="send activate / deactivate / estop / release to the arbiter")
     # not dest "command": that is medgest's own (which tool), named in its error lines
@@ -186,8 +186,8 @@ def _command(args: argparse.Namespace) -> int:
 
     from common import keys
     from common.bus import Bus, has_subscribers
+    from common.cliargs import host_transport
     from common.messages import MotionCommand
-    from common.tools import host_transport
 
     transport = host_transport(args)  # --settings' [transport] table, then flags (UsageError: one line)
     robot = transport.robot

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:

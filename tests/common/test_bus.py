@@ -6,7 +6,7 @@ from common import keys
 from common.bus import Bus, TransportConfig, zenoh_config
 from common.codec import encode
 from common.messages import Label, SpeechAct, Trajectory
-from common.tools import alive_services
+from common.presence import alive_services
 from tests.conftest import wait_matched
 
 

@@ -146,7 +146,7 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
         emit(ev="matched", ok=bool(pub.matching_status.matching))
         pub.undeclare()
     elif op == "alive":
-        from common.tools import alive_services
+        from common.presence import alive_services
 
         emit(ev="alive", robots=alive_services(bus, cmd.get("timeout", 1.0)))
     elif op == "announce":

@@ -27,10 +27,10 @@ import numpy as np
 from common import keys
 from common.joints import INDEX, LOWER, SAFE_POSE, UPPER
 from common.messages import Label, SpeechAct, Trajectory
-from common.netns import Lan
 from services.motion.config import Settings as MotionSettings
 from services.motion.engine import Engine
 from tests.deploy.harness import Agent, SecureLan, deployed, deployed_link
+from tests.deploy.netns import Lan
 
 ACL = {
     "robot-pepper1": {"role": "robot", "robots": ["pepper1"]},

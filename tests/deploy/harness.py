@@ -12,8 +12,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from common.netns import Lan
 from common.settings import read_host_file
+from tests.deploy.netns import Lan
 
 REPO = Path(__file__).resolve().parents[2]
 HOSTS = REPO / "deploy" / "hosts"

@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from common import keys
-from common.netns import Lan, unavailable
 from tests.deploy.cutrig import CutRig
+from tests.deploy.netns import Lan, unavailable
 
 _why = unavailable()
 pytestmark = [

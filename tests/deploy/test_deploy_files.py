@@ -67,7 +67,7 @@ def test_the_robot_host_runs_the_robot_side_and_the_gpu_pc_the_rest():
 
 
 def test_secure_cli_prints_the_router_acl_and_config(site_copy):
-    py = [sys.executable, "-m", "common.secure"]
+    py = [sys.executable, "-m", "apps", "secure"]
     r = subprocess.run([*py, "acl", str(site_copy / "hosts" / "router.toml")], capture_output=True, text=True, cwd=REPO)
     acl = json.loads(r.stdout)
     assert acl["default_permission"] == "deny" and {s["id"] for s in acl["subjects"]} == {"robot-pepper1", "gpu-pc"}
@@ -164,7 +164,7 @@ def test_systemd_units_render_for_a_host(tmp_path):
 
 
 def test_netns_says_why_it_cannot_run(monkeypatch):
-    from common import netns
+    from tests.deploy import netns
 
     monkeypatch.setattr(netns.os, "geteuid", lambda: 1000)
     assert netns.unavailable() == "network namespaces need root"

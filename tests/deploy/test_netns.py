@@ -13,9 +13,9 @@ import pytest
 
 from common import keys
 from common.codec import encode
-from common.netns import Lan, unavailable
 from tests.deploy import helpers as h
 from tests.deploy.harness import PORT, SecureLan, deployed_link
+from tests.deploy.netns import Lan, unavailable
 
 _why = unavailable()
 pytestmark = [pytest.mark.netns, pytest.mark.skipif(_why is not None, reason=f"no network namespaces: {_why}")]

@@ -20,10 +20,10 @@ import pytest
 
 from common import keys
 from common.codec import encode
-from common.netns import Lan, unavailable
 from common.paths import shared_data
 from tests.deploy import helpers as h
 from tests.deploy.harness import REPO, SecureLan
+from tests.deploy.netns import Lan, unavailable
 
 _why = unavailable()
 _missing = [s for s in ("asr", "gsd", "mimic", "sgen", "motion") if not (REPO / "services" / s / "node.py").is_file()]
@@ -67,7 +67,7 @@ def _service(net: SecureLan, host: str, name: str, logs: Path, *extra: str) -> s
 
 def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
     net, work = hosts
-    from common.consultation import Line, build_track
+    from apps.demo.consultation import Line, build_track
 
     lines = [Line(ref=f"test:{i}", text=t, expected=e) for i, (t, e) in enumerate(SCRIPT)]
     lines = build_track(lines, work / "consultation.wav")
@@ -112,7 +112,7 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
         [
             str(REPO / ".venv/bin/python"),
             "-m",
-            "common",
+            "apps",
             "camera",
             str(VIDEO),
             "--loop",
@@ -131,7 +131,7 @@ def test_pipeline_across_hosts_survives_the_classifier_being_killed(hosts):
         [
             str(REPO / ".venv/bin/python"),
             "-m",
-            "common",
+            "apps",
             "asr",
             "publish",
             str(work / "consultation.wav"),

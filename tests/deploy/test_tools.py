@@ -15,17 +15,17 @@ from pathlib import Path
 
 import pytest
 
+from apps.tools import record_keys
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import Label, Utterance
 from common.recording import read
-from common.tools import record_keys
 from tests.conftest import Collector, free_port, wait_matched
 from tests.deploy import helpers as h
 from tests.deploy.conftest import REPO, SITE_ACL, tls_for
 from tests.deploy.harness import host_file
 
-PY = [sys.executable, "-m", "common"]
+PY = [sys.executable, "-m", "apps"]
 GRACE_S = 0.5  # after a control subscriber on the same path got a sample, for the recorder to write it
 
 
@@ -112,7 +112,7 @@ def test_the_router_refuses_a_bad_host_file_in_one_line(tmp_path, tables, messag
 
 
 def test_every_tool_takes_the_same_transport_flags_and_settings():
-    from common.cli import build_parser
+    from apps.cli import build_parser
 
     sub = next(a for a in build_parser()._actions if a.dest == "command").choices
     for tool in ("status", "record", "replay", "router"):

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 from services.gsd.backend import Prediction
 from services.gsd.cascade import CascadeBackend
 from services.gsd.llm import OllamaBackend

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 from common.paths import shared_data
 from services.gsd.dataset import DatasetError, find_media, resolve
 
@@ -70,7 +70,7 @@ def test_bad_inputs_are_one_line_errors(tmp_path):
 @pytest.mark.slow
 @pytest.mark.skipif(not SHARED_AUDIO.is_file(), reason="shared audio not mounted")
 def test_build_then_resolve_on_a_real_recording(tmp_path, fake_ollama):
-    from services.gsd.dataset_cli import _build, _resolve
+    from apps.dataset import _build, _resolve
 
     media = tmp_path / "in"
     media.mkdir()

@@ -9,7 +9,7 @@ import argparse
 import numpy as np
 import pytest
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 from services.gsd.corpus import Example
 from services.gsd.embedded import EmbeddedBackend
 from services.gsd.model import Bundle, OnnxClassifier

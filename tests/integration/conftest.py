@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from common.bus import Bus, TransportConfig
+from common.presence import alive_services
 from common.recording import read, replay
-from common.tools import alive_services
 from tests.conftest import free_port
 
 REPO = Path(__file__).resolve().parents[2]

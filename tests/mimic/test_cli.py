@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from common import keys, trajfile
-from common.cli import UsageError
+from common.cliargs import UsageError
 from common.joints import within_limits
 from common.messages import CameraFrame
 from services.mimic import cli

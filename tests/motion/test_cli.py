@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-import common.cli
+import apps.cli
 from common.joints import JOINT_NAMES, REST_POSE
 from common.trajfile import load, save
 from tests.motion.helpers import gesture
@@ -12,8 +12,8 @@ from tests.motion.helpers import gesture
 @pytest.fixture
 def medgest(monkeypatch):
     # only this service's commands: the others may not be importable in isolation
-    monkeypatch.setattr(common.cli, "COMMAND_MODULES", ("services.motion.cli",))
-    return common.cli.main
+    monkeypatch.setattr(apps.cli, "COMMAND_MODULES", ("services.motion.cli",))
+    return apps.cli.main
 
 
 def test_check_reports_and_writes_a_safe_trajectory(medgest, tmp_path, capsys):

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import soundfile as sf
 
+from apps.cli import main
 from common import trajfile
-from common.cli import main
 from common.joints import within_limits
 from common.paths import shared_data
 from tests.sgen.bvhgen import bvh_text

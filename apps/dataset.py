@@ -1,4 +1,6 @@
-"""``medgest gsd dataset build|resolve`` (services/gsd/dataset.py); heavy imports inside."""
+"""``medgest dataset build|resolve``: the paper's dataset pipeline for your own consultation
+videos, ASR (services/asr) then several gsd labellers (services/gsd/dataset.py). An app,
+because it combines two services; heavy imports inside."""
 
 from __future__ import annotations
 
@@ -6,11 +8,11 @@ import argparse
 import json
 import sys
 
-from common.cli import UsageError
+from common.cliargs import UsageError
 
 
-def register_dataset(acts: argparse._SubParsersAction) -> None:
-    d = acts.add_parser("dataset", help="the paper's dataset pipeline for your own consultation videos")
+def register(sub: argparse._SubParsersAction) -> None:
+    d = sub.add_parser("dataset", help="the paper's dataset pipeline for your own consultation videos")
     steps = d.add_subparsers(dest="step", metavar="STEP")
     steps.required = True
     b = steps.add_parser("build", help="transcribe, rebuild sentences, cut clips, label with several models")
@@ -67,7 +69,7 @@ def _build(args: argparse.Namespace) -> int:
     except (DatasetError, AudioFileError, ModelError) as exc:
         raise UsageError(str(exc)) from None
     except BackendError as exc:
-        print(f"medgest gsd dataset: {exc}", file=sys.stderr)
+        print(f"medgest dataset: {exc}", file=sys.stderr)
         return 1
     print(json.dumps(summary))
     return 0

@@ -13,19 +13,11 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import os
-import signal
-import socket
-import subprocess
-import threading
-import time
 from pathlib import Path
 
 from common.paths import shared_dir
 
 log = logging.getLogger(__name__)
-SERVICES = ("motion", "mimic", "sgen", "gsd", "asr")
-REPO = Path(__file__).resolve().parent.parent
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -47,68 +39,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_demo)
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class Procs:
-    """Child processes with their logs; stopped with SIGTERM, then SIGKILL."""
-
-    def __init__(self, logdir: Path):
-        self.logdir = logdir
-        self.procs: dict[str, subprocess.Popen] = {}
-
-    def start(self, name: str, argv: list[str]) -> subprocess.Popen:
-        fh = open(self.logdir / f"{name}.log", "wb")
-        env = dict(os.environ, PYTHONUNBUFFERED="1")
-        proc = subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=env, start_new_session=True)
-        fh.close()
-        self.procs[name] = proc
-        log.info("started %s (pid %d)", name, proc.pid)
-        return proc
-
-    def dead(self) -> list[str]:
-        return [n for n, p in self.procs.items() if p.poll() is not None and p.returncode != 0]
-
-    def stop(self, name: str, timeout: float = 10.0) -> int | None:
-        p = self.procs.get(name)
-        if p is None or p.poll() is not None:
-            return p.returncode if p else None
-        p.send_signal(signal.SIGTERM)
-        try:
-            return p.wait(timeout)
-        except subprocess.TimeoutExpired:
-            log.warning("%s did not stop in %.0f s: killing it", name, timeout)
-            p.kill()
-            return p.wait()
-
-    def stop_all(self, order: list[str]) -> None:
-        for name in order:
-            self.stop(name)
-
-
-def _wait(pred, timeout: float, step: float = 0.1, abort=None) -> bool:
-    deadline = time.monotonic() + timeout
-    ev = threading.Event()
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        if abort is not None and abort():
-            return False
-        ev.wait(step)
-    return pred()
-
-
 def cmd_demo(args: argparse.Namespace) -> int:
-    from common.cli import UsageError
-    from common.consultation import (
+    from apps.demo.consultation import (
         ConsultationError,
         build_track,
         load_lines,
         load_own_lines,
     )
+    from common.cliargs import UsageError
     from common.logs import setup_logging
 
     setup_logging(None, "demo")
@@ -124,7 +62,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     except ConsultationError as exc:
         raise UsageError(str(exc)) from None
     (out / "script.json").write_text(json.dumps([ln.__dict__ for ln in lines], indent=2))
-    from common.demo_run import DemoRun
+    from apps.demo.procs import Procs
+    from apps.demo.run import DemoRun
 
     run = DemoRun(out, args.robot, video, Procs(out / "logs"), render=not args.no_render)
     return run.execute(lines, args.timeout)

@@ -10,12 +10,12 @@ import threading
 import time
 from pathlib import Path
 
+from apps.demo.consultation import Line
+from apps.demo.procs import SERVICES, Procs, free_port, wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
-from common.consultation import Line
-from common.demo import SERVICES, Procs, _free_port, _wait
 from common.messages import Label, Outcome, Trajectory, Utterance
-from common.tools import alive_services
+from common.presence import alive_services
 
 log = logging.getLogger(__name__)
 #: streams the demo records (camera frames are left out: ~1 MB each)
@@ -63,13 +63,13 @@ class DemoRun:
 
     # -- the run -------------------------------------------------------------
     def execute(self, lines: list[Line], timeout: float) -> int:
-        port = _free_port()
+        port = free_port()
         endpoint = f"tcp/127.0.0.1:{port}"
         py = sys.executable
         transport = ["--mode", "client", "--connect", endpoint, "--robot", self.robot]
         self.procs.start("router", [py, "-m", "common", "router", "--listen", endpoint])
         started = time.monotonic()
-        if not _wait(lambda: _accepts(port), 30, 0.1, abort=self.procs.dead):
+        if not wait_for(lambda: _accepts(port), 30, 0.1, abort=lambda: bool(self.procs.dead())):
             return self._fail(f"the router did not start; see {self.out}/logs/router.log")
         try:
             with Bus(TransportConfig(mode="client", connect=[endpoint], robot=self.robot), "demo") as bus:
@@ -98,7 +98,7 @@ class DemoRun:
         def all_alive() -> bool:
             return want <= set(alive_services(bus, 1.0).get(self.robot, {}))
 
-        if not _wait(all_alive, 120, 0.5, abort=self.procs.dead):
+        if not wait_for(all_alive, 120, 0.5, abort=lambda: bool(self.procs.dead())):
             return self._fail(f"services did not come up: dead {self.procs.dead()}; see {self.out}/logs")
         status = alive_services(bus, 1.5)
         (self.out / "status.json").write_text(json.dumps({"robots": status}, indent=2, sort_keys=True))
@@ -136,7 +136,7 @@ class DemoRun:
         )
         audio = self.procs.procs["audio"]
         remaining = timeout - (time.monotonic() - started)
-        if not _wait(lambda: audio.poll() is not None, remaining, 0.2):
+        if not wait_for(lambda: audio.poll() is not None, remaining, 0.2):
             return self._fail("the audio publisher did not finish in time")
         if audio.returncode != 0:
             return self._fail(f"the audio publisher failed (exit {audio.returncode}); see logs/audio.log")
@@ -147,7 +147,7 @@ class DemoRun:
                 return quiet and bool(self.utterances) and set(self.utterances) <= set(self.outcomes)
 
         remaining = timeout - (time.monotonic() - started)
-        _wait(settled, max(remaining, 5.0), 0.2, abort=lambda: bool(self.procs.dead()))
+        wait_for(settled, max(remaining, 5.0), 0.2, abort=lambda: bool(self.procs.dead()))
         return self._finish(lines)
 
     def _fail(self, reason: str) -> int:

@@ -16,21 +16,13 @@ import threading
 import time
 
 from common import keys
-from common.bus import Bus, add_transport_args, has_subscribers, transport_from_args
+from common.bus import Bus, has_subscribers
+from common.cliargs import UsageError, add_bus_args, host_transport
 from common.logs import setup_logging
+from common.presence import alive_services
 from common.service import install_stop_handlers
 
 log = logging.getLogger(__name__)
-
-
-def add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
-    add_transport_args(p)
-    p.add_argument(
-        "--settings",
-        default=None,
-        metavar="FILE",
-        help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it",
-    )
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -72,22 +64,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_router)
 
 
-def alive_services(bus: Bus, timeout: float = 1.5, robot: str = keys.ANY_ROBOT) -> dict[str, dict[str, list[str]]]:
-    """{robot: {service: [instance, ...]}} from the liveliness tokens on the bus."""
-    out: dict[str, dict[str, list[str]]] = {}
-    for reply in bus.session.liveliness().get(keys.alive_pattern(robot), timeout=timeout):
-        if reply.ok is None:
-            continue
-        parsed = keys.parse_alive(str(reply.ok.key_expr))
-        if parsed:
-            r, svc, inst = parsed
-            out.setdefault(r, {}).setdefault(svc, []).append(inst)
-    for services in out.values():
-        for insts in services.values():
-            insts.sort()
-    return out
-
-
 def record_keys(robot: str) -> list[str]:
     """What ``medgest record`` records by default: one key expression per stream of
     ``robot`` ("*": every robot) and the service states. A site router's access
@@ -95,31 +71,6 @@ def record_keys(robot: str) -> list[str]:
     it may read; a single medgest/** would match no rule and be denied as a whole."""
     out = [keys.key(robot, s) for s in keys.STREAMS if s != keys.SGEN_BVH]
     return [*out, f"{keys.key(robot, keys.SGEN_BVH)}/*", keys.state_key(robot, "*")]
-
-
-def host_transport(args: argparse.Namespace, table: str = "transport"):
-    """The transport of a tool: its ``table`` of ``--settings`` (if given), then flags."""
-    from pydantic import ValidationError
-
-    from common.bus import TransportConfig
-    from common.cli import UsageError
-    from common.settings import SettingsError, describe_error, read_host_file
-
-    settings = getattr(args, "settings", None)
-    try:
-        base = read_host_file(settings).get(table)
-    except SettingsError as exc:
-        raise UsageError(str(exc)) from None
-    if settings is not None and base is None and table == "router":
-        raise UsageError(f"{settings} has no [router] table (this host's router: deploy/hosts/)")
-    if base is not None and not isinstance(base, dict):
-        raise UsageError(f"[{table}] in {settings} must be a table")
-    if table == "router":
-        base = {"mode": "router", **(base or {})}
-    try:
-        return transport_from_args(args, base)
-    except ValidationError as exc:
-        raise UsageError(describe_error(TransportConfig, exc, table)) from None
 
 
 def cmd_status(args: argparse.Namespace) -> int:
@@ -151,8 +102,6 @@ def cmd_record(args: argparse.Namespace) -> int:
     try:
         rec = McapRecorder(args.out)
     except OSError as exc:
-        from common.cli import UsageError
-
         raise UsageError(f"cannot write {args.out}: {exc.strerror}") from None
     with rec, Bus(t, "record") as bus:
         bus.announce()
@@ -165,7 +114,6 @@ def cmd_record(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from common.cli import UsageError
     from common.recording import RecordingError, read, replay
 
     setup_logging(None, "replay")

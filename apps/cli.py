@@ -1,6 +1,6 @@
 """The ``medgest`` command: one entry point, a subcommand per service and tool.
 
-Each ``services/<name>/cli.py`` (and the tool modules here) exposes
+Each ``services/<name>/cli.py`` (and each app module: tools, secure, dataset, demo) exposes
 ``register(subparsers)``; those modules import only the standard library and
 common/ at the top, so ``medgest --help`` stays fast and heavy models load only
 when a command runs. Every handler returns an exit code; expected errors print one
@@ -13,6 +13,8 @@ import argparse
 import importlib
 import sys
 
+from common.cliargs import UsageError
+
 #: (module with register()) in the order they appear in --help
 COMMAND_MODULES = (
     "services.asr.cli",
@@ -20,13 +22,11 @@ COMMAND_MODULES = (
     "services.mimic.cli",
     "services.sgen.cli",
     "services.motion.cli",
-    "common.tools",
-    "common.demo",
+    "apps.dataset",
+    "apps.tools",
+    "apps.secure",
+    "apps.demo.cli",
 )
-
-
-class UsageError(Exception):
-    """Raised by a handler for bad input; printed as one line, exit 2."""
 
 
 def build_parser() -> argparse.ArgumentParser:

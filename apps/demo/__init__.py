@@ -1,0 +1,1 @@
+"""The sample consultation run on one machine: ``medgest demo``."""

@@ -1,0 +1,51 @@
+"""What every command line of medgest shares: the usage error a handler raises, the bus
+flags with ``--settings HOST.toml``, and the transport they make. Standard library at the
+top, so ``medgest --help`` stays fast.
+
+A handler raises :class:`UsageError` for bad input; ``medgest`` prints it as one line
+and exits 2, never with a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+class UsageError(Exception):
+    """Raised by a handler for bad input; printed as one line, exit 2."""
+
+
+def add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
+    from common.bus import add_transport_args
+
+    add_transport_args(p)
+    p.add_argument(
+        "--settings",
+        default=None,
+        metavar="FILE",
+        help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it",
+    )
+
+
+def host_transport(args: argparse.Namespace, table: str = "transport"):
+    """The transport of a tool: its ``table`` of ``--settings`` (if given), then flags."""
+    from pydantic import ValidationError
+
+    from common.bus import TransportConfig, transport_from_args
+    from common.settings import SettingsError, describe_error, read_host_file
+
+    settings = getattr(args, "settings", None)
+    try:
+        base = read_host_file(settings).get(table)
+    except SettingsError as exc:
+        raise UsageError(str(exc)) from None
+    if settings is not None and base is None and table == "router":
+        raise UsageError(f"{settings} has no [router] table (this host's router: deploy/hosts/)")
+    if base is not None and not isinstance(base, dict):
+        raise UsageError(f"[{table}] in {settings} must be a table")
+    if table == "router":
+        base = {"mode": "router", **(base or {})}
+    try:
+        return transport_from_args(args, base)
+    except ValidationError as exc:
+        raise UsageError(describe_error(TransportConfig, exc, table)) from None
