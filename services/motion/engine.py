@@ -12,6 +12,11 @@ a reason (inactive, estop, timed out, rejected, superseded, stale, backend fault
 A gesture that would start more than ``max_lateness_s`` after its sentence was heard
 (``on_utterance``, else its first label or trajectory) is dropped as stale.
 
+Planning happens off the control loop: a queued gesture's safety plan is made by
+``planner`` (services.motion.planner; a worker thread in the service) and ``tick()``
+starts it only once the plan is ready, adding the short blend from where the arm is.
+A late tick never steps further than one nominal period at the velocity limit.
+
 The ended utterances live in ``done`` (services.motion.journal): a Journal on disk makes
 "exactly one outcome" hold across a restart of the arbiter.
 """
@@ -30,7 +35,8 @@ from common.joints import REST_POSE, SAFE_POSE
 from common.messages import Label, Outcome, Trajectory
 from services.motion.jobs import Heard, Job, Pending, Playing, Source, TickOut, wanted_source
 from services.motion.journal import Ended
-from services.motion.safety import SafetyConfig, SafetyError, make_safe, min_jerk, track
+from services.motion.planner import Planner, Ticket
+from services.motion.safety import SafeTrajectory, SafetyConfig, SafetyError, make_safe, min_jerk, track, with_blend_in
 
 log = logging.getLogger(__name__)
 
@@ -61,6 +67,7 @@ class Engine:
         wall_offset: float | None = None,
         connected: bool = True,
         ended: Ended | None = None,
+        planner: Planner | None = None,
     ):
         self.cfg = cfg
         self.active = active
@@ -76,6 +83,8 @@ class Engine:
         )  #: utterances already answered (a Journal survives restarts)
         self.heard = Heard()  #: when each sentence was first heard (lateness counts from there)
         self.queue: deque[Job] = deque()
+        self.planner = planner if planner is not None else Planner()
+        self._tickets: dict[int, Ticket] = {}  #: id(job) -> its planning, for the jobs in the queue
         self.current: Playing | None = None
         self.fading: Playing | None = None
         self.fade_start = 0.0
@@ -200,6 +209,7 @@ class Engine:
     def shutdown(self, now: float) -> None:
         """Answer everything still open: the service is stopping."""
         self._stop_all("service stopping", now, keep_pose=True)
+        self.planner.close()
         for uid, p in list(self.pending.items()):
             del self.pending[uid]
             if p.label is not None:
@@ -248,6 +258,7 @@ class Engine:
                 self._finish(self.current, "dropped", f"superseded by {job.label.utterance_id}", now)
                 self._switch(None, now)
         self.queue.append(job)
+        self._tickets[id(job)] = self.planner.submit(lambda: self._plan(job))
         while len(self.queue) > self.cfg.max_queue:
             old = self.queue.popleft()
             self._drop_label(old.label, old.source, "superseded: queue full")
@@ -255,8 +266,10 @@ class Engine:
     # -- the tick ----------------------------------------------------------------
     def tick(self, now: float) -> TickOut:
         out, self._out = self._out, TickOut()
+        self._note_gap(now)
         self._expire(now)
         self._expire_queue(now)
+        self._cancel_unqueued()
         cur = self.current
         if (
             cur is not None
@@ -274,13 +287,13 @@ class Engine:
         cur = self.current
         if cur is not None:
             el = now - cur.t0
-            switch = cur.job is not None and self.queue and el >= cur.plan.main_end
+            switch = cur.job is not None and self._head_ready() and el >= cur.plan.main_end
             ended = el >= cur.plan.duration and (self._settled() or el >= cur.plan.duration + 1.0)
-            if ended or switch or (cur.job is None and self.queue):
+            if ended or switch or (cur.job is None and self._head_ready()):
                 if cur.job is not None:
                     self._finish(cur, "executed", "", now)
                 self._switch(None, now)
-        while self.current is None and self.queue and self.active and self.connected:
+        while self.current is None and self._head_ready() and self.active and self.connected:
             self._start(self.queue.popleft(), now)
         settling = not self._settled()
         if self.current is not None or self.fading is not None or settling:
@@ -319,7 +332,8 @@ class Engine:
             # alone (what was to replace it was refused), it plays on to its end: rest
             if w >= 1.0 and (cur is not None or now - self.fading.t0 >= self.fading.plan.duration):
                 self.fading = None
-        dt = self.cfg.dt if self.last_tick is None else min(max(now - self.last_tick, 0.0), 2 * self.cfg.dt)
+        # a late tick steps at most one nominal period's worth: the plan is caught up on later
+        dt = self.cfg.dt if self.last_tick is None else min(max(now - self.last_tick, 0.0), self.cfg.dt)
         q = self._track(q, max(dt, 1e-4))
         if cur is not None:
             cur.sent_t.append(now - cur.t0)
@@ -339,9 +353,39 @@ class Engine:
         self.pose = q
         return q
 
+    # -- planning ----------------------------------------------------------------
+    def _plan(self, job: Job) -> SafeTrajectory:
+        """The heavy part of a gesture's plan, on the planner (reads only the config)."""
+        return make_safe(job.times, job.angles, self.cfg.safety, end_pose=REST_POSE)
+
+    def _head_ready(self) -> bool:
+        return bool(self.queue) and self._tickets[id(self.queue[0])].done.is_set()
+
+    def _cancel_unqueued(self) -> None:
+        """Forget the planning of gestures that left the queue (dropped, superseded)."""
+        if len(self._tickets) > len(self.queue):
+            live = {id(j) for j in self.queue}
+            for k in [k for k in self._tickets if k not in live]:
+                self._tickets.pop(k).cancelled = True
+
+    def _note_gap(self, now: float) -> None:
+        """The longest time between two ticks, and the ticks later than 1.5 periods."""
+        if self.last_tick is None:
+            return
+        gap_ms = int((now - self.last_tick) * 1000.0)
+        if gap_ms > self.counters["tick_gap_max_ms"]:
+            self.counters["tick_gap_max_ms"] = gap_ms
+        if now - self.last_tick > 1.5 * self.cfg.dt:
+            self.counters["late_ticks"] += 1
+        self.counters["plan_busy_max_ms"] = int(self.planner.busy_max_s * 1000.0)
+
     def _start(self, job: Job, now: float) -> None:
+        ticket = self._tickets.pop(id(job))
+        if ticket.plan is None:
+            self._drop_label(job.label, job.source, f"rejected input: {ticket.error}")
+            return
         try:
-            plan = make_safe(job.times, job.angles, self.cfg.safety, start_pose=self.pose, end_pose=REST_POSE)
+            plan = with_blend_in(ticket.plan, self.pose, self.cfg.safety)
         except SafetyError as exc:
             self._drop_label(job.label, job.source, f"rejected input: {exc}")
             return

@@ -34,6 +34,9 @@ Every ended utterance id is appended (fsync'd) to a journal, ``motion-<robot>.en
 ``journal_dir`` (default $MEDGEST_STATE_DIR or ~/.local/state/medgest), before its Outcome
 goes out; a restarted arbiter reads it back and ignores labels and trajectories of those
 utterances, so history re-delivered after a crash is never performed again.
+Safety planning runs on a worker thread (services.motion.planner), never in the 50 Hz
+tick; MotionState.counters carry ``plan_busy_max_ms`` (its longest plan),
+``tick_gap_max_ms`` and ``late_ticks`` (ticks more than 1.5 periods apart).
 Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts at
 once and needs ``release`` then ``activate``. A trajectory whose source does not match
 its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
@@ -56,6 +59,7 @@ from services.motion.config import Settings
 from services.motion.controller import Controller
 from services.motion.engine import Engine, TickOut
 from services.motion.journal import Ended, Journal
+from services.motion.planner import Planner
 
 log = logging.getLogger(__name__)
 
@@ -100,7 +104,9 @@ def watch_upstream(bus: Bus, services: list[str], ctl: Controller) -> Presence |
 def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
     robot = bus.robot
     ended = Journal(settings.journal_path(robot)) if settings.journal else Ended()
-    engine = Engine(settings.engine_config(robot), active=settings.auto_activate, ended=ended)
+    engine = Engine(
+        settings.engine_config(robot), active=settings.auto_activate, ended=ended, planner=Planner(threaded=True)
+    )
     backend = backends.create(settings.backend, settings)
     outq: queue.Queue[TickOut] = queue.Queue()
     ctl = Controller(

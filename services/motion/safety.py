@@ -21,8 +21,10 @@ by ``medgest motion check`` offline. Steps, in order:
    most amax; such a corner is cut by at most |dv| * tb / 8 instead of overshot;
 8. a final check; a violation there is a bug and raises ``SafetyError``.
 
-The player (services.motion.engine) adds one more guard on what it streams: an
-acceleration- and limit-aware tracker that follows a smooth plan exactly.
+``with_blend_in`` adds step 4's blend from the start pose to a plan made without one:
+the arbiter plans a gesture off its control loop and blends in from where the arm is
+when it starts. The player (services.motion.engine) adds one more guard on what it
+streams: an acceleration- and limit-aware tracker that follows a smooth plan exactly.
 """
 
 from __future__ import annotations
@@ -371,3 +373,24 @@ def track(
     v_up = -h + np.sqrt(h * h + 2.0 * cfg.amax * np.maximum(cfg.upper - pose, 0.0))
     v_down = -h + np.sqrt(h * h + 2.0 * cfg.amax * np.maximum(pose - cfg.lower, 0.0))
     return np.clip(pose + np.clip(v, -v_down, v_up) * dt, cfg.lower, cfg.upper)
+
+
+def with_blend_in(plan: SafeTrajectory, start_pose: np.ndarray, cfg: SafetyConfig = SafetyConfig()) -> SafeTrajectory:
+    """``plan`` (made without a start pose) preceded by a blend from ``start_pose`` into
+    its first frame: the part of planning that needs where the arm is when the gesture
+    starts, a few dozen frames whatever the gesture's length. The blend ends at rest and
+    ``plan`` starts from rest (both are checked by ``make_safe``), so where they meet the
+    stream accelerates within amax as well."""
+    pre = make_safe(np.zeros(1), plan.angles[:1], cfg, start_pose=start_pose)
+    if len(pre.times) == 1:
+        return plan
+    shift = pre.duration
+    times = np.concatenate([pre.times[:-1], plan.times + shift])
+    angles = np.vstack([pre.angles[:-1], plan.angles])
+    report = dict(plan.report)
+    report.update(
+        output_frames=len(times),
+        played_duration_s=float(times[-1]),
+        blend_in_s=shift + float(plan.report.get("blend_in_s", 0.0)),
+    )
+    return SafeTrajectory(times, angles, plan.main_start + shift, plan.main_end + shift, report)
