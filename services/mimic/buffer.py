@@ -65,6 +65,11 @@ class PoseBuffer:
             self._cv.notify_all()
             return True
 
+    def clear(self) -> None:
+        """Forget every frame (the camera's timeline started again, earlier)."""
+        with self._cv:
+            self._items.clear()
+
     def stalled(self, quiet_s: float) -> bool:
         """True when frames came before but none for ``quiet_s`` seconds (camera gone)."""
         with self._cv:

@@ -51,6 +51,12 @@ class Settings(BaseModel):
     frame_slack_s: float = Field(
         0.05, ge=0.0, description="frames up to t1 minus this count as 'reached t1' (about one frame period)"
     )
+    frame_jump_s: float = Field(
+        10.0, gt=0.0, description="a frame more than this after the latest one (or not after it) is rejected"
+    )
+    reanchor_frames: int = Field(
+        15, ge=2, description="this many rejected frames in a row that agree with one another start a new timeline"
+    )
     state_period_s: float = Field(1.0, gt=0, description="how often the ServiceState is published")
 
     def neutral_pose(self) -> np.ndarray:

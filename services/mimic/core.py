@@ -17,6 +17,7 @@ from services.mimic.config import Settings
 from services.mimic.keyframes import window_trajectory
 from services.mimic.landmarks import PoseObs
 from services.mimic.pipeline import Mimic, Step
+from services.mimic.timeline import FrameOutOfLine, FrameTimeline
 
 log = logging.getLogger(__name__)
 MIMIC_LABELS = (SpeechAct.CONSENT, SpeechAct.INSTRUCTION)
@@ -35,8 +36,9 @@ class MimicCore:
         self.settings = settings
         self.estimator = estimator
         self.neutral = settings.neutral_pose()
-        self.mimic = Mimic(settings.method, self.neutral, settings.map_options(), settings.track_options())
+        self.mimic = self._new_mimic()
         self.buffer = PoseBuffer(span_s=settings.buffer_s)
+        self.timeline = FrameTimeline(settings.frame_jump_s, settings.reanchor_frames)
         self._lock = threading.Lock()  # one frame at a time through estimator + tracker
         self.frames = 0
         self.frames_with_person = 0
@@ -45,9 +47,12 @@ class MimicCore:
     def process_frame(self, frame: CameraFrame) -> Step:
         """Pose + mapping of one frame, stored in the buffer under frame.t."""
         with self._lock:
-            latest = self.buffer.latest_t
-            if latest is not None and frame.t <= latest:
-                raise FrameRejected(f"frame t={frame.t:.3f} is not after the latest buffered t={latest:.3f}")
+            try:
+                verdict = self.timeline.check(frame.t)
+            except FrameOutOfLine as exc:
+                raise FrameRejected(str(exc)) from None
+            if verdict == "reanchor":
+                self._reanchor(frame.t)
             t_start = time.perf_counter()
             obs = self.estimator.process(frame.image)
             step = self.mimic.step(frame.t, obs)
@@ -56,6 +61,19 @@ class MimicCore:
             self.frames_with_person += int(step.person)
             self.buffer.append(Entry(frame.t, step.angles, step.person, step.seen))
             return step
+
+    def _new_mimic(self) -> Mimic:
+        s = self.settings
+        return Mimic(s.method, self.neutral, s.map_options(), s.track_options())
+
+    def _reanchor(self, t: float) -> None:
+        """The camera's frames agree on a new timeline: follow it with fresh filters (and a
+        fresh buffer when it lies before the frames buffered)."""
+        latest = self.buffer.latest_t
+        log.warning("camera timeline moved from t=%s to t=%.3f: following it", latest, t)
+        self.mimic = self._new_mimic()
+        if latest is not None and t <= latest:
+            self.buffer.clear()
 
     def trajectory_for(self, label: Label, wait_s: float | None = None) -> Trajectory | None:
         """The trajectory of [t0, t1] for a CONSENT/INSTRUCTION label (None for others).
@@ -101,4 +119,6 @@ class MimicCore:
             "pose_fps": round(fps, 1),
             "buffer_frames": len(self.buffer),
             "buffer_latest_t": self.buffer.latest_t,
+            "frames_out_of_line": self.timeline.rejected,
+            "timeline_reanchored": self.timeline.reanchored,
         }

@@ -14,8 +14,11 @@ ring buffer indexed by frame time. For each CONSENT or INSTRUCTION label the
 trajectory of [t0, t1] is cut from the buffer (after waiting, bounded by
 wait_for_frames_s, for frames up to t1) and published; a window without a person
 gives a hold-the-neutral-pose trajectory with frames_with_person=0. NEITHER and
-UNKNOWN labels are ignored. Frames whose time is not after the last one are rejected
-and counted; undecodable or malformed messages are rejected by the bus.
+UNKNOWN labels are ignored. Frames whose time is not after the last one, or more than
+``frame_jump_s`` after it, are rejected and counted (services.mimic.timeline: one frame
+stamped t = 1e12 blinds nothing); ``reanchor_frames`` such frames in a row that agree
+with one another start a new timeline (a camera clock that really changed), counted as
+``timeline_reanchored``. Undecodable or malformed messages are rejected by the bus.
 """
 
 from __future__ import annotations
