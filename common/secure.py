@@ -80,6 +80,9 @@ class Role:
     publish: tuple[str, ...]
     subscribe: tuple[str, ...]
     doc: str
+    #: services (and tools) it runs: the only ones it may announce (liveliness) and
+    #: publish a ServiceState for, and only for its robots
+    services: tuple[str, ...] = ()
 
 
 _MOTION_OUT = (keys.MOTION_STATE, keys.MOTION_SENT, keys.MOTION_OUTCOME)
@@ -98,6 +101,7 @@ ROLES: dict[str, Role] = {
             *_MOTION_OUT,
         ),
         doc="robot host: audio/camera bridge, asr, mimic, motion, operator commands",
+        services=("asr", "mimic", "motion", "bridge", "asr-bridge", "camera", "record"),
     ),
     # the GPU PC: the classifier and the gesture generator (utterances carry their audio);
     # an external generator (services/sgen/HANDOFF.md), on this host or another GPU host
@@ -106,6 +110,7 @@ ROLES: dict[str, Role] = {
         publish=(keys.LABEL, keys.SGEN_TRAJECTORY, keys.SGEN_BVH),
         subscribe=(keys.UTTERANCE, keys.LABEL, keys.SGEN_BVH, keys.MOTION_OUTCOME),
         doc="GPU PC: gsd, sgen and an external gesture generator's BVH; reads sentences, never raw audio or camera",
+        services=("gsd", "sgen"),
     ),
     # a dashboard: how motions ended, nothing clinical
     "monitor": Role(
@@ -164,26 +169,47 @@ def _keys_for(robots: list[str], streams: tuple[str, ...], any_robot: bool = Fal
     return out
 
 
+def _service_keys(robots: list[str], services: tuple[str, ...]) -> list[str]:
+    """Liveliness and state keys of ``services`` for ``robots`` (a service for every
+    robot announces under ``all``, which ``*`` includes)."""
+    out = []
+    for r in robots:
+        for svc in services:
+            out += [keys.alive_key(r, svc, "*"), keys.state_key(r, svc)]
+    return out
+
+
 def acl_json(hosts: dict[str, AclHost]) -> dict[str, Any]:
     """The ``access_control`` section for a router: default deny; each host may use
-    the streams of its role for its robots; every host may announce itself
-    (liveliness) and publish/read service states (counters, no clinical data)."""
+    the streams of its role for its robots; every host may read liveliness and service
+    states (counters, no clinical data), but may announce and publish a state only for
+    the services its role runs, for its robots: a host cannot pass for another's gsd,
+    and a monitor publishes nothing."""
     rules: list[dict[str, Any]] = []
     subjects: list[dict[str, Any]] = []
     policies: list[dict[str, Any]] = []
     common_keys = [f"{keys.PREFIX}/*/{keys.ALIVE}/**", f"{keys.PREFIX}/*/{keys.SERVICE_STATE}/*"]
-    rules.append(
-        {
-            "id": "common",
-            "permission": "allow",
-            "flows": ["ingress", "egress"],
-            "messages": _ALL,
-            "key_exprs": common_keys,
-        }
-    )
+    # in: only what a reader sends; out: everything (what is read, and the readers'
+    # declarations a publisher needs to know its samples are wanted)
+    for rid, flow, messages in (("common/read-in", "ingress", _SUB_IN), ("common/read-out", "egress", _ALL)):
+        rules.append(
+            {"id": rid, "permission": "allow", "flows": [flow], "messages": messages, "key_exprs": common_keys}
+        )
     for cn, host in sorted(hosts.items()):
         role = ROLES[host.role]
-        ids = ["common"]
+        ids = ["common/read-in", "common/read-out"]
+        if role.services:
+            rid = f"{cn}/announce"
+            rules.append(
+                {
+                    "id": rid,
+                    "permission": "allow",
+                    "flows": ["ingress"],
+                    "messages": _PUB_IN,
+                    "key_exprs": _service_keys(host.robots, role.services),
+                }
+            )
+            ids.append(rid)
         for suffix, streams, flow, messages in (
             ("pub-in", role.publish, "ingress", _PUB_IN),
             ("pub-out", role.publish, "egress", _PUB_OUT),

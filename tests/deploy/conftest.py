@@ -21,6 +21,7 @@ SITE_ACL = {
     "robot-pepper1": AclHost(role="robot", robots=["pepper1"]),
     "robot-pepper2": AclHost(role="robot", robots=["pepper2"]),
     "gpu-pc": AclHost(role="gpu"),
+    "monitor-1": AclHost(role="monitor"),
 }
 
 
@@ -33,13 +34,14 @@ def make_certs(out: Path, *hosts: str, ca_cn: str = "medgest site CA") -> Path:
 
 @pytest.fixture(scope="session")
 def certs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Site CA + router (127.0.0.1 and the netns addresses), two robot hosts, gpu-pc, intruder."""
+    """Site CA + router (127.0.0.1 and the netns addresses), two robot hosts, gpu-pc, monitor-1, intruder."""
     return make_certs(
         tmp_path_factory.mktemp("certs"),
         "router:127.0.0.1,10.77.1.1,10.77.2.1,10.77.3.1",
         "robot-pepper1",
         "robot-pepper2",
         "gpu-pc",
+        "monitor-1",
         "intruder",
     )
 
