@@ -65,5 +65,6 @@ def cmd_roles(args: argparse.Namespace) -> int:
     for name, r in ROLES.items():
         print(
             f"{name}: {r.doc}\n  publish:   {', '.join(r.publish) or '-'}\n  subscribe: {', '.join(r.subscribe) or '-'}"
+            f"\n  announce:  {', '.join(r.services) or '-'}"
         )
     return 0
