@@ -7,6 +7,10 @@ when its last sample would have been captured, so the camera publisher can be st
 on the same clock with the same ``--start-at``. ``tail_silence_s`` of zeros is
 appended so the last sentence ends on its own. ``publish_mic``: the same from a
 sounddevice input stream (optional dependency, ``pip install medgest[mic]``).
+
+Both send through an ``AudioOutbox`` (services.asr.outbox) watched by ``AsrWatch``:
+audio said while ASR restarts is held (the last ``keep_s`` seconds) and re-sent when
+ASR is back; what an outage longer than that loses is logged and counted.
 """
 
 from __future__ import annotations
@@ -17,13 +21,16 @@ import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from common import keys
 from common.bus import Bus, has_subscribers
-from common.messages import AudioChunk
+from common.messages import AudioChunk, Utterance
+from common.presence import Presence
 from services.asr.audio import RATE, load_file, to_int16
+from services.asr.outbox import AudioOutbox
 
 log = logging.getLogger(__name__)
 
@@ -40,6 +47,39 @@ def file_blocks(x: np.ndarray, chunk_ms: int = 100, tail_silence_s: float = 0.0)
         pcm = np.concatenate([pcm, np.zeros(int(tail_silence_s * RATE), np.int16)])
     for i in range(0, len(pcm), step):
         yield i, pcm[i : i + step]
+
+
+class AsrWatch:
+    """Tells ``outbox`` when the robot's ASR goes (its liveliness token) and when it is
+    ready again (its first ServiceState after that: it publishes one only once it has
+    subscribed to audio), and the end of each sentence it publishes. Use with ``with``."""
+
+    def __init__(self, bus: Bus, robot: str, outbox: AudioOutbox):
+        self.bus, self.robot, self.outbox = bus, robot, outbox
+        self.presence: Presence | None = None
+
+    def __enter__(self) -> AsrWatch:
+        self.presence = Presence(self.bus, ["asr"], robot=self.robot, on_change=self._changed).start()
+        self.bus.subscribe(keys.UTTERANCE, Utterance, self.outbox.on_utterance, robot=self.robot)
+        for robot in (self.robot, "all"):  # an ASR for every robot reports under "all"
+            self.bus.subscribe_raw(keys.state_key(robot, "asr"), self._state)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        if self.presence is not None:
+            self.presence.close()
+
+    def _changed(self, service: str, up: bool) -> None:
+        if not up:
+            self.outbox.asr_gone()
+
+    def _state(self, _sample: Any) -> None:
+        if self.presence is not None and self.presence.alive("asr"):
+            self.outbox.asr_ready()
+
+
+def outbox_for(bus: Bus, keep_s: float = 30.0) -> AudioOutbox:
+    return AudioOutbox(lambda chunk: bus.publish(keys.AUDIO, chunk), keep_s)
 
 
 def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.Event) -> bool:
@@ -69,10 +109,31 @@ def publish_file(
     stop: threading.Event | None = None,
     wait_s: float = 5.0,
     samples: np.ndarray | None = None,
+    outbox: AudioOutbox | None = None,
 ) -> dict:
-    """Publish a file's audio (``samples``: already decoded by load_file); returns
-    {"chunks", "duration_s", "start", "end"}."""
+    """Publish a file's audio (``samples``: already decoded by load_file) through
+    ``outbox`` (default: one watching ASR, holding 30 s); returns
+    {"chunks", "duration_s", "start", "end", "outbox": its counters}."""
     stop = stop or threading.Event()
+    box = outbox or outbox_for(bus)
+    with AsrWatch(bus, robot, box):
+        r = _publish_file(bus, path, robot, start_at, realtime, chunk_ms, tail_silence_s, stop, wait_s, samples, box)
+    return {**r, "outbox": box.stats()}
+
+
+def _publish_file(
+    bus: Bus,
+    path: str | Path,
+    robot: str,
+    start_at: float | None,
+    realtime: bool,
+    chunk_ms: int,
+    tail_silence_s: float,
+    stop: threading.Event,
+    wait_s: float,
+    samples: np.ndarray | None,
+    outbox: AudioOutbox,
+) -> dict:
     x = load_file(path) if samples is None else samples  # AudioFileError before anything is published
     if not wait_for_subscriber(bus, robot, wait_s, stop):
         log.warning("no subscriber for %s after %.1f s; publishing anyway", keys.key(robot, keys.AUDIO), wait_s)
@@ -90,7 +151,7 @@ def publish_file(
             delay = due - time.time()
             if delay > 0 and stop.wait(delay):
                 break
-        bus.publish(keys.AUDIO, AudioChunk(robot=robot, seq=seq, t0=t0, sample_rate=RATE, samples=block, source="file"))
+        outbox.put(AudioChunk(robot=robot, seq=seq, t0=t0, sample_rate=RATE, samples=block, source="file"))
         n += 1
     duration = len(x) / RATE
     log.info("published %d chunks (%.2f s of audio) from %s", n, duration, path)
@@ -123,10 +184,13 @@ def publish_mic(
     stop: threading.Event | None = None,
     device: str | int | None = None,
     duration_s: float | None = None,
+    outbox: AudioOutbox | None = None,
 ) -> int:
-    """Publish the default (or named) microphone until ``stop`` or ``duration_s``."""
+    """Publish the default (or named) microphone until ``stop`` or ``duration_s``,
+    through ``outbox`` (default: one watching ASR, holding 30 s)."""
     stop = stop or threading.Event()
     sd = check_mic(device)
+    box = outbox or outbox_for(bus)
     blocks: queue.Queue[tuple[float, np.ndarray]] = queue.Queue(maxsize=1000)
     block = max(1, int(RATE * chunk_ms / 1000))
 
@@ -140,7 +204,10 @@ def publish_mic(
 
     n = 0
     started = time.monotonic()
-    with sd.InputStream(samplerate=RATE, channels=1, dtype="int16", blocksize=block, device=device, callback=callback):
+    with (
+        AsrWatch(bus, robot, box),
+        sd.InputStream(samplerate=RATE, channels=1, dtype="int16", blocksize=block, device=device, callback=callback),
+    ):
         log.info("publishing the microphone on %s", keys.key(robot, keys.AUDIO))
         while not stop.is_set():
             if duration_s is not None and time.monotonic() - started > duration_s:
@@ -149,8 +216,6 @@ def publish_mic(
                 t0, samples = blocks.get(timeout=0.1)
             except queue.Empty:
                 continue
-            bus.publish(
-                keys.AUDIO, AudioChunk(robot=robot, seq=n, t0=t0, sample_rate=RATE, samples=samples, source="mic")
-            )
+            box.put(AudioChunk(robot=robot, seq=n, t0=t0, sample_rate=RATE, samples=samples, source="mic"))
             n += 1
     return n

@@ -22,8 +22,9 @@ def _publish(args: argparse.Namespace) -> int:
     from pydantic import ValidationError
 
     from common.bus import Bus
+    from common.service import StatePublisher
     from services.asr.audio import AudioFileError
-    from services.asr.bridge import MicUnavailable, check_mic, publish_file, publish_mic
+    from services.asr.bridge import MicUnavailable, check_mic, outbox_for, publish_file, publish_mic
 
     setup_logging(args.log_level, "asr-bridge")
     if (args.file is None) == (not args.mic):
@@ -59,8 +60,10 @@ def _publish(args: argparse.Namespace) -> int:
     try:
         with Bus(transport, "asr-bridge") as bus:
             bus.announce()
+            box = outbox_for(bus)  # held across an ASR restart; what is dropped shows in the state
+            StatePublisher(bus, extra=box.stats).start(stop)
             if args.mic:
-                n = publish_mic(bus, transport.robot, args.chunk_ms, stop, device, duration_s=args.duration)
+                n = publish_mic(bus, transport.robot, args.chunk_ms, stop, device, duration_s=args.duration, outbox=box)
                 print(f"published {n} microphone chunks")
             else:
                 r = publish_file(
@@ -74,6 +77,7 @@ def _publish(args: argparse.Namespace) -> int:
                     stop,
                     args.wait,
                     samples,
+                    box,
                 )
                 print(json.dumps(r))
     except (AudioFileError, MicUnavailable) as exc:

@@ -1,0 +1,104 @@
+"""Audio across an ASR restart: held while ASR is gone, re-sent when it is back.
+
+Audio has no history on the bus (its QoS keeps only the latest chunk), so what is
+said while ASR restarts would reach nobody and leave no trace. The bridge sends
+every chunk through an ``AudioOutbox``, which keeps the last ``keep_s`` seconds of
+chunks. While ASR is gone (``asr_gone``: its liveliness token went), chunks are
+held instead of sent. When the restarted ASR is ready (``asr_ready``: its first
+ServiceState, which it publishes only once it has subscribed), the outbox re-sends,
+in order, every kept chunk after the end of the last sentence ASR published
+(``on_utterance``): the audio said during the outage and the sentence ASR was
+hearing when it died. An outage longer than ``keep_s`` loses its oldest audio:
+logged once per outage and counted (``chunks_dropped``, ``dropped_ms``) in the
+bridge's ServiceState. Chunks ASR already had (a token that only blipped) are
+rejected by ASR as overlapping in time, so a re-send never produces a sentence twice.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from collections import Counter, deque
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from common.messages import AudioChunk, Utterance
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class _Kept:
+    chunk: AudioChunk
+    sent: bool
+
+
+class AudioOutbox:
+    def __init__(self, send: Callable[[AudioChunk], None], keep_s: float = 30.0):
+        self.send = send
+        self.keep_s = keep_s
+        self.counters: Counter[str] = Counter()
+        self.asr_up: bool | None = None  #: None: not known yet (send as it comes)
+        self.heard_until = float("-inf")  #: end of the last sentence ASR published (audio clock)
+        self._kept: deque[_Kept] = deque()
+        self._lock = threading.Lock()
+        self._dropping = False
+
+    def put(self, chunk: AudioChunk) -> None:
+        with self._lock:
+            held = self.asr_up is False
+            self._kept.append(_Kept(chunk, sent=not held))
+            self._trim(chunk.t1)
+            if held:
+                self.counters["chunks_held"] += 1
+                return
+            self.send(chunk)
+            self.counters["chunks_sent"] += 1
+
+    def on_utterance(self, u: Utterance) -> None:
+        with self._lock:
+            self.heard_until = max(self.heard_until, u.t1)
+
+    def asr_gone(self) -> None:
+        with self._lock:
+            if self.asr_up is False:
+                return
+            self.asr_up, self._dropping = False, False
+            self.counters["asr_outages"] += 1
+        log.warning("asr is gone: holding up to %g s of audio until it is back", self.keep_s)
+
+    def asr_ready(self) -> None:
+        with self._lock:
+            if self.asr_up is not False:
+                self.asr_up = True
+                return
+            again = [k for k in self._kept if k.chunk.t1 > self.heard_until]
+            for k in again:
+                self.send(k.chunk)
+                k.sent = True
+            self.asr_up = True
+            self.counters["chunks_resent"] += len(again)
+            seconds = sum(len(k.chunk.samples) / k.chunk.sample_rate for k in again)
+            dropped_ms = self.counters["dropped_ms"]
+        log.info(
+            "asr is back: re-sent %d chunks (%.1f s) after the last sentence it published; %.1f s dropped so far",
+            len(again),
+            seconds,
+            dropped_ms / 1000.0,
+        )
+
+    def stats(self) -> dict[str, int]:
+        with self._lock:
+            names = ("chunks_sent", "chunks_held", "chunks_resent", "chunks_dropped", "dropped_ms", "asr_outages")
+            return {**{n: self.counters[n] for n in names}, "held_now": sum(not k.sent for k in self._kept)}
+
+    def _trim(self, newest_t1: float) -> None:
+        while self._kept and self._kept[0].chunk.t1 < newest_t1 - self.keep_s:
+            k = self._kept.popleft()
+            if k.sent:
+                continue
+            self.counters["chunks_dropped"] += 1
+            self.counters["dropped_ms"] += int(round(1000.0 * len(k.chunk.samples) / k.chunk.sample_rate))
+            if not self._dropping:
+                self._dropping = True
+                log.warning("asr still gone after %g s: dropping the oldest held audio (counted)", self.keep_s)
