@@ -24,7 +24,8 @@ Writes  ``medgest/<robot>/asr/utterance`` common.messages.Utterance, one per sen
                         ``sample_rate`` = 16000, exactly the samples of [t0, t1), so
                         sgen needs no second fetch (about 32 kB per second of speech)
         ``medgest/<robot>/state/asr``         common.messages.ServiceState every
-        ``state_period_s``: counters (received/published/rejected...) and info
+        ``state_period_s``: counters (received/published/rejected..., busy_max_ms: the
+        longest one chunk kept the worker) and info
         (model, vad, audio seconds, segments, transcription seconds, queue depth).
 Rejects (logged, counted in bus.counters['rejected'], the service keeps running):
         undecodable / invalid chunks and NaN or inf float samples (at decode, common.bus);
@@ -181,8 +182,12 @@ class AsrNode:
             except queue.Empty:
                 self.flush_idle()
                 continue
+            t0 = time.perf_counter()
             try:
                 self.process(chunk)
+                ms = int((time.perf_counter() - t0) * 1000.0)
+                if ms > self.bus.counters["busy_max_ms"]:  # the longest one chunk kept the worker
+                    self.bus.counters["busy_max_ms"] = ms
             except Exception:
                 self.bus.counters["handler_errors"] += 1
                 log.exception("processing a chunk from %s failed", chunk.robot)

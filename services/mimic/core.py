@@ -83,8 +83,11 @@ class MimicCore:
         s = self.settings
         t_wait = time.perf_counter()
         wait = s.wait_for_frames_s if wait_s is None else wait_s
+        latest = self.buffer.latest_t
         if self.buffer.stalled(wait):  # the camera has stopped: waiting would only delay
             wait = 0.0
+        elif latest is not None and label.t1 - s.frame_slack_s - latest > wait:
+            wait = 0.0  # frame times advance at most 1 s a second: t1 cannot be reached in time
         complete = self.buffer.wait_until(label.t1 - s.frame_slack_s, wait)
         waited_ms = (time.perf_counter() - t_wait) * 1000
         win = self.buffer.window(label.t0, label.t1)

@@ -5,14 +5,16 @@ CONTRACT
           medgest/<robot>/gsd/label      Label (utterance_id, label, t0, t1)
   writes  medgest/<robot>/mimic/trajectory  Trajectory(source="mimic", times 0..t1-t0, angles n x 12,
                                             info {method, frames, frames_with_person, keyframes, ...})
-          medgest/<robot>/state/mimic    ServiceState (counters + pose fps, buffer)
+          medgest/<robot>/state/mimic    ServiceState (counters + pose fps, buffer; busy_max_ms /
+                                         pose_max_ms: the longest one label / frame kept its worker)
   settings  services.mimic.config.Settings ([mimic] table, MEDGEST_MIMIC__*, --set)
 
 Frames are estimated continuously as they arrive (a worker takes the newest frame;
 older unprocessed ones are skipped, as the camera QoS keeps only the latest) into a
 ring buffer indexed by frame time. For each CONSENT or INSTRUCTION label the
 trajectory of [t0, t1] is cut from the buffer (after waiting, bounded by
-wait_for_frames_s, for frames up to t1) and published; a window without a person
+wait_for_frames_s, for frames up to t1; not at all when t1 lies further ahead of the
+latest frame than that) and published; a window without a person
 gives a hold-the-neutral-pose trajectory with frames_with_person=0. NEITHER and
 UNKNOWN labels are ignored. Frames whose time is not after the last one, or more than
 ``frame_jump_s`` after it, are rejected and counted (services.mimic.timeline: one frame
@@ -26,6 +28,7 @@ from __future__ import annotations
 import logging
 import queue
 import threading
+import time
 
 from common import keys
 from common.bus import Bus
@@ -59,13 +62,22 @@ class _Latest:
             return item
 
 
+def _note_busy(bus: Bus, name: str, t0: float) -> None:
+    """The longest time one message kept a worker, in the ServiceState counters."""
+    ms = int((time.perf_counter() - t0) * 1000.0)
+    if ms > bus.counters[name]:
+        bus.counters[name] = ms
+
+
 def _pose_loop(core: MimicCore, slot: _Latest, bus: Bus, stop: threading.Event) -> None:
     while not stop.is_set():
         frame = slot.take(0.1)
         if frame is None:
             continue
+        t0 = time.perf_counter()
         try:
             core.process_frame(frame)
+            _note_busy(bus, "pose_max_ms", t0)
         except FrameRejected as exc:
             bus.reject(keys.CAMERA, str(exc))
         except Exception:
@@ -79,8 +91,10 @@ def _label_loop(core: MimicCore, labels: queue.Queue, bus: Bus, stop: threading.
             label = labels.get(timeout=0.1)
         except queue.Empty:
             continue
+        t0 = time.perf_counter()
         try:
             traj = core.trajectory_for(label)
+            _note_busy(bus, "busy_max_ms", t0)
             if traj is None:
                 continue
             bus.publish(keys.MIMIC_TRAJECTORY, traj)

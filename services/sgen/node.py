@@ -14,7 +14,8 @@ CONTRACT
                                           origin, fallback...})
           medgest/<robot>/state/sgen      ServiceState (counters: received.*, published.*, rejected,
                                           labels_ignored, labels_pending, labels_expired, duplicates,
-                                          generate_failed; info: generator, cached, pending_labels)
+                                          generate_failed, busy_max_ms: the longest job; info:
+                                          generator, cached, pending_labels)
           <handoff_dir>/<id>.wav, <id>.json  (generator bvh-folder, write_requests) the request
   settings  services.sgen.config.Settings ([sgen] table, MEDGEST_SGEN__*, --set): generator
           (embedded | bvh-folder), seed, rate_hz, amplitude, max_cached_utterances,
@@ -32,6 +33,7 @@ from __future__ import annotations
 import logging
 import queue
 import threading
+import time
 
 from common import keys
 from common.bus import Bus
@@ -59,8 +61,12 @@ def _worker(
         except queue.Empty:
             continue
         uid = job.utterance.utterance_id
+        t0 = time.perf_counter()
         try:
             traj = core.trajectory(job, gen)
+            ms = int((time.perf_counter() - t0) * 1000.0)
+            if ms > bus.counters["busy_max_ms"]:  # the longest one job kept the worker
+                bus.counters["busy_max_ms"] = ms
             bus.publish(keys.SGEN_TRAJECTORY, traj)
             log.info(
                 "gesture for %s (%s, %s): %d frames over %.2f s",
