@@ -24,11 +24,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import zenoh
 
 from common import keys
 from common.bus import Bus, has_subscribers
 from common.messages import AudioChunk, Utterance
-from common.presence import Presence
 from services.asr.audio import RATE, load_file, to_int16
 from services.asr.outbox import AudioOutbox
 
@@ -50,32 +50,54 @@ def file_blocks(x: np.ndarray, chunk_ms: int = 100, tail_silence_s: float = 0.0)
 
 
 class AsrWatch:
-    """Tells ``outbox`` when the robot's ASR goes (its liveliness token) and when it is
-    ready again (its first ServiceState after that: it publishes one only once it has
-    subscribed to audio), and the end of each sentence it publishes. Use with ``with``."""
+    """Tells ``outbox`` when the robot's ASR goes (its last liveliness token goes) and
+    when it is ready again (its first ServiceState after that: it publishes one only
+    once it has subscribed to audio), whether that is a new instance (a restart: it
+    heard nothing of what was sent) or the same one back, and the end of each sentence
+    it publishes. Use with ``with``."""
 
     def __init__(self, bus: Bus, robot: str, outbox: AudioOutbox):
         self.bus, self.robot, self.outbox = bus, robot, outbox
-        self.presence: Presence | None = None
+        self._live: set[str] = set()
+        self._before: set[str] = set()  #: the instances known when ASR went
+        self._lock = threading.Lock()
+        self._subs: list[Any] = []
 
     def __enter__(self) -> AsrWatch:
-        self.presence = Presence(self.bus, ["asr"], robot=self.robot, on_change=self._changed).start()
-        self.bus.subscribe(keys.UTTERANCE, Utterance, self.outbox.on_utterance, robot=self.robot)
-        for robot in (self.robot, "all"):  # an ASR for every robot reports under "all"
+        for robot in (self.robot, "all"):  # an ASR for every robot announces and reports under "all"
+            key = keys.alive_key(robot, "asr", "*")
+            self._subs.append(self.bus.session.liveliness().declare_subscriber(key, self._token, history=True))
             self.bus.subscribe_raw(keys.state_key(robot, "asr"), self._state)
+        self.bus.subscribe(keys.UTTERANCE, Utterance, self.outbox.on_utterance, robot=self.robot)
         return self
 
     def __exit__(self, *exc: Any) -> None:
-        if self.presence is not None:
-            self.presence.close()
+        for s in self._subs:
+            s.undeclare()
+        self._subs.clear()
 
-    def _changed(self, service: str, up: bool) -> None:
-        if not up:
+    def _token(self, sample: Any) -> None:
+        parsed = keys.parse_alive(str(sample.key_expr))
+        if parsed is None:
+            return
+        with self._lock:
+            if sample.kind == zenoh.SampleKind.DELETE:
+                self._live.discard(parsed[2])
+                gone = not self._live
+                if gone:
+                    self._before.add(parsed[2])
+            else:
+                self._live.add(parsed[2])
+                gone = False
+        if gone:
             self.outbox.asr_gone()
 
     def _state(self, _sample: Any) -> None:
-        if self.presence is not None and self.presence.alive("asr"):
-            self.outbox.asr_ready()
+        with self._lock:
+            if not self._live:
+                return
+            restarted = bool(self._live - self._before)
+        self.outbox.asr_ready(restarted)
 
 
 def outbox_for(bus: Bus, keep_s: float = 30.0) -> AudioOutbox:

@@ -10,8 +10,8 @@ in order, every kept chunk after the end of the last sentence ASR published
 (``on_utterance``): the audio said during the outage and the sentence ASR was
 hearing when it died. An outage longer than ``keep_s`` loses its oldest audio:
 logged once per outage and counted (``chunks_dropped``, ``dropped_ms``) in the
-bridge's ServiceState. Chunks ASR already had (a token that only blipped) are
-rejected by ASR as overlapping in time, so a re-send never produces a sentence twice.
+bridge's ServiceState. When the same ASR instance comes back (its token only
+lapsed), it gets only what was held, so nothing is heard twice.
 """
 
 from __future__ import annotations
@@ -67,12 +67,14 @@ class AudioOutbox:
             self.counters["asr_outages"] += 1
         log.warning("asr is gone: holding up to %g s of audio until it is back", self.keep_s)
 
-    def asr_ready(self) -> None:
+    def asr_ready(self, restarted: bool = True) -> None:
+        """ASR is back: a new instance (``restarted``) gets every kept chunk after the
+        end of the last sentence published; the same one back only what was held."""
         with self._lock:
             if self.asr_up is not False:
                 self.asr_up = True
                 return
-            again = [k for k in self._kept if k.chunk.t1 > self.heard_until]
+            again = [k for k in self._kept if (k.chunk.t1 > self.heard_until if restarted else not k.sent)]
             for k in again:
                 self.send(k.chunk)
                 k.sent = True
@@ -81,7 +83,8 @@ class AudioOutbox:
             seconds = sum(len(k.chunk.samples) / k.chunk.sample_rate for k in again)
             dropped_ms = self.counters["dropped_ms"]
         log.info(
-            "asr is back: re-sent %d chunks (%.1f s) after the last sentence it published; %.1f s dropped so far",
+            "asr is back (%s): re-sent %d chunks (%.1f s); %.1f s dropped so far",
+            "restarted" if restarted else "the same instance",
             len(again),
             seconds,
             dropped_ms / 1000.0,

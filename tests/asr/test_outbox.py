@@ -101,3 +101,15 @@ def test_a_restarted_asr_on_the_bus_gets_what_was_said_meanwhile(bus_pair):
             second.close()
     assert [c.seq for c in got] == list(range(15))  # nothing published yet: all of it again
     assert box.stats()["chunks_resent"] == 15 and box.stats()["chunks_dropped"] == 0
+
+
+def test_the_same_asr_back_after_a_lapsed_token_gets_only_what_was_held():
+    sent: list[AudioChunk] = []
+    box = AudioOutbox(sent.append)
+    for i in range(5):
+        box.put(chunk(i))
+    box.asr_gone()
+    for i in range(5, 8):
+        box.put(chunk(i))
+    box.asr_ready(restarted=False)
+    assert [c.seq for c in sent] == list(range(8))  # nothing twice
