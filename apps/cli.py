@@ -26,6 +26,7 @@ COMMAND_MODULES = (
     "apps.tools",
     "apps.secure",
     "apps.demo.cli",
+    "apps.console.cli",
 )
 
 

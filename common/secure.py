@@ -112,6 +112,22 @@ ROLES: dict[str, Role] = {
         doc="GPU PC: gsd, sgen and an external gesture generator's BVH; reads sentences, never raw audio or camera",
         services=("gsd", "sgen"),
     ),
+    # the operator console (apps/console): watches the robot's streams but not the
+    # microphone's, and sends only what `medgest motion` sends
+    "console": Role(
+        publish=(keys.MOTION_COMMAND,),
+        subscribe=(
+            keys.CAMERA,
+            keys.UTTERANCE,
+            keys.LABEL,
+            keys.MIMIC_TRAJECTORY,
+            keys.SGEN_TRAJECTORY,
+            keys.MOTION_COMMAND,
+            *_MOTION_OUT,
+        ),
+        doc="operator console: reads sentences, labels, camera and motion, publishes operator commands only",
+        services=("console",),
+    ),
     # a dashboard: how motions ended, nothing clinical
     "monitor": Role(
         publish=(), subscribe=(keys.MOTION_STATE, keys.MOTION_OUTCOME), doc="dashboard: motion state and outcomes only"

@@ -4,12 +4,14 @@
 # Idempotent: a second run only checks. Usage: deploy/setup.sh [--no-test-deps]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-extras="[test,train]"  # the tests train a small model too (torch from the CPU wheel pip finds on disk)
-[ "${1:-}" = "--no-test-deps" ] && extras=""
+extras="[test,train,console]"  # the tests train a small model too (torch from the CPU wheel pip finds on disk)
+[ "${1:-}" = "--no-test-deps" ] && extras="[console]"
 
 need_apt=()
 command -v espeak-ng >/dev/null 2>&1 || need_apt+=(espeak-ng)
 command -v sox >/dev/null 2>&1 || need_apt+=(sox)
+# the console's browser tests drive Debian's chromium through playwright (never `playwright install`)
+[[ "$extras" == *test* ]] && { command -v chromium >/dev/null 2>&1 || need_apt+=(chromium); }
 if [ ${#need_apt[@]} -gt 0 ]; then
   if [ "$(id -u)" -eq 0 ]; then SUDO=""; else SUDO="sudo"; fi
   echo "setup: installing Debian packages: ${need_apt[*]}"

@@ -1,0 +1,60 @@
+"""The console against the real motion arbiter over two zenoh peers on 127.0.0.1."""
+
+from __future__ import annotations
+
+import time
+
+from common import keys
+from tests.console.conftest import Chain, wait_until
+from tests.console.helpers import label, utterance
+
+
+def arbiter(chain: Chain) -> dict:
+    return chain.state.delta(0)[1]["robots"]["pepper1"].get("arbiter", {})
+
+
+def command(chain: Chain, what: str):
+    rec = chain.state.command_sent("pepper1", what, "test", time.time())
+    assert chain.live.send("pepper1", what, "test") is None
+    # the server ticks the state every 0.1 s (overdue commands are refused); here the wait does
+    assert wait_until(chain.state, lambda: (chain.state.tick(time.time()), rec.status != "pending")[1]), what
+    return rec
+
+
+def test_the_console_follows_the_arbiter_and_its_commands_are_confirmed_or_refused(chain):
+    cs = chain.state
+    assert wait_until(cs, lambda: arbiter(chain).get("mode") == "inactive" and cs.robots["pepper1"].alive("motion"))
+    assert arbiter(chain)["backend"] == "record"
+    chain.arbiter_bus.publish(keys.UTTERANCE, utterance("u1", "Take a deep breath in for me"))
+    chain.arbiter_bus.publish(keys.LABEL, label("u1", "INSTRUCTION"))
+
+    def row():
+        return cs.robots["pepper1"].rows.get("u1")
+
+    # inactive: the arbiter drops the gesture and says why (no trajectory needed)
+    assert wait_until(cs, lambda: row() is not None and row().status == "dropped")
+    assert row().label == "INSTRUCTION" and row().text == "Take a deep breath in for me" and row().reason
+
+    assert command(chain, "activate").status == "confirmed"
+    assert arbiter(chain)["mode"] == "active"
+    rec = command(chain, "estop")
+    assert rec.status == "confirmed" and rec.detail == "arbiter reports e-stopped"
+    assert arbiter(chain)["mode"] == "e-stopped"
+    assert wait_until(cs, lambda: (cs.robots["pepper1"].last_command or {}).get("command") == "estop")
+
+    refused = command(chain, "activate")  # the arbiter ignores an activate while e-stopped
+    assert refused.status == "refused" and "release first" in refused.detail
+    assert command(chain, "release").status == "confirmed"
+    assert arbiter(chain)["mode"] == "inactive"
+
+
+def test_an_arbiter_that_goes_is_warned_about(chain):
+    cs = chain.state
+    assert wait_until(cs, lambda: cs.robots["pepper1"].alive("motion"))
+    chain.stop_arbiter()
+    chain.arbiter_bus.close()  # its liveliness token goes with its session
+    assert wait_until(cs, lambda: not cs.robots["pepper1"].alive("motion"))
+    assert cs.delta(0)[1]["robots"]["pepper1"]["services"]["motion"]["lost_at"] is not None
+    rec = cs.command_sent("pepper1", "estop", "test", time.time())
+    assert wait_until(cs, lambda: (cs.tick(time.time()), rec.status != "pending")[1])
+    assert "no motion arbiter" in rec.detail
