@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import threading
 
 from common.cliargs import UsageError
 
@@ -36,6 +37,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
     p.set_defaults(func=cmd_console)
 
+    f = sub.add_parser("foxglove", help="recordings and the live bus in Foxglove's schemas (MCAP, WebSocket)")
+    acts = f.add_subparsers(dest="action", metavar="ACTION")
+    acts.required = True
+    c = acts.add_parser("convert", help="write a medgest recording as an MCAP file Foxglove decodes")
+    c.add_argument("recording", metavar="IN.mcap", help="made by medgest record")
+    c.add_argument("--out", required=True, metavar="OUT.mcap")
+    c.set_defaults(func=cmd_foxglove_convert)
+    s = acts.add_parser(
+        "serve",
+        help="serve the live bus over the Foxglove WebSocket protocol (loopback, read-only)",
+        conflict_handler="resolve",
+    )
+    add_bus_args(s)
+    s.add_argument(
+        "--robot", action="extend", nargs="+", default=None, metavar="ID", help="robot id(s) to follow (repeatable)"
+    )
+    s.add_argument("--host", default="127.0.0.1", help="loopback address to serve on (default 127.0.0.1)")
+    s.add_argument("--port", type=int, default=8765, help="WebSocket port (default 8765, 0: any free one)")
+    s.set_defaults(func=cmd_foxglove_serve)
+
 
 def _settings(args: argparse.Namespace):
     from pydantic import ValidationError
@@ -62,9 +83,13 @@ def cmd_console(args: argparse.Namespace) -> int:
         ) from None
     from common.cliargs import host_transport
     from common.logs import setup_logging
+    from common.service import install_stop_handlers
 
     setup_logging(args.log_level, "console")
     settings = _settings(args)
+    # uvicorn stops on SIGTERM/SIGINT and then raises the signal again for the handler it found:
+    # this one, so the command ends with 0 and its finally blocks, not killed by the default handler
+    install_stop_handlers(threading.Event())
 
     def say(line: str) -> None:
         print(line, flush=True)
@@ -93,4 +118,81 @@ def cmd_console(args: argparse.Namespace) -> int:
     except ConnectionError as exc:
         print(f"medgest console: {exc}", file=sys.stderr)
         return 1
+    return 0
+
+
+def _foxglove_missing() -> UsageError | None:
+    try:
+        import foxglove  # noqa: F401
+    except ImportError:
+        return UsageError("Foxglove output needs its package: pip install -e '.[console]' (foxglove-sdk)")
+    return None
+
+
+def cmd_foxglove_convert(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from common.logs import setup_logging
+    from common.recording import RecordingError
+
+    setup_logging("WARNING", "foxglove")
+    if (err := _foxglove_missing()) is not None:
+        raise err
+    from apps.console.app import jpeg
+    from apps.console.foxglove import convert
+
+    if Path(args.out).resolve() == Path(args.recording).resolve():
+        raise UsageError("--out must not be the recording itself")
+    try:
+        n_in, n_out, bad = convert(args.recording, args.out, jpeg)
+    except RecordingError as exc:
+        raise UsageError(str(exc)) from None
+    except OSError as exc:
+        raise UsageError(f"cannot write {args.out}: {exc.strerror or exc}") from None
+    print(
+        f"{args.recording}: {n_in} messages -> {n_out} Foxglove messages in {args.out}"
+        + (f" ({bad} undecodable skipped)" if bad else "")
+    )
+    return 0
+
+
+def cmd_foxglove_serve(args: argparse.Namespace) -> int:
+    from apps.console.settings import is_loopback_host
+    from common import keys
+    from common.bus import Bus
+    from common.cliargs import host_transport
+    from common.logs import setup_logging
+    from common.service import install_stop_handlers
+
+    setup_logging(None, "foxglove")
+    if (err := _foxglove_missing()) is not None:
+        raise err
+    if not is_loopback_host(args.host):
+        raise UsageError(
+            f"--host {args.host}: the Foxglove WebSocket has no login, so it serves on loopback only; "
+            "reach it from another machine through an SSH tunnel"
+        )
+    if not 0 <= args.port < 65536:
+        raise UsageError("--port must be 0-65535")
+    robots = list(dict.fromkeys(args.robot or []))
+    for r in robots:
+        try:
+            keys.check_robot(r)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+    transport = host_transport(argparse.Namespace(**{**vars(args), "robot": robots[0] if robots else None}))
+    if transport.robot == keys.ANY_ROBOT:
+        raise UsageError("give --robot ID [ID ...], not '*'")
+    from apps.console.foxglove_live import serve
+
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    try:
+        with Bus(transport, "foxglove") as bus:
+            serve(bus, robots or [transport.robot], args.host, args.port, stop, lambda line: print(line, flush=True))
+    except ConnectionError as exc:
+        print(f"medgest foxglove: {exc}", file=sys.stderr)
+        return 1
+    except RuntimeError as exc:  # the server could not listen
+        raise UsageError(f"cannot serve on {args.host}:{args.port}: {exc}") from None
     return 0

@@ -1,0 +1,73 @@
+"""``medgest console`` from the command line: one-line errors, a token off loopback."""
+
+from __future__ import annotations
+
+import os
+import re
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import httpx
+import pytest
+
+from apps.cli import main
+from tests.conftest import free_port
+
+ROOT = Path(__file__).parents[2]
+
+
+@pytest.mark.parametrize(
+    "argv, says",
+    [
+        (["console", "--listen", "nowhere"], "HOST:PORT"),
+        (["console", "--robot", "bad/id"], "robot id"),
+        (["console", "--set", "token=short"], "at least 16"),
+        (["console", "--replay", "/nonexistent.mcap"], "no such file"),
+        (["console", "--set", "frobnicate=1"], "unknown setting"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(argv, says, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and err.startswith("medgest console:") and len(err.splitlines()) == 1
+
+
+def test_a_port_in_use_is_one_line(capsys, tmp_path):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        assert (
+            main(
+                ["console", "--replay", str(ROOT / "tests/recordings/utterances.mcap"), "--listen", f"127.0.0.1:{port}"]
+            )
+            == 2
+        )
+    err = capsys.readouterr().err.strip()
+    assert f"cannot listen on 127.0.0.1:{port}" in err and len(err.splitlines()) == 1
+
+
+def test_off_loopback_a_token_is_made_printed_and_asked_for():
+    port = free_port()
+    env = {**os.environ, "MEDGEST_LOG": "WARNING"}
+    cmd = [sys.executable, "-m", "apps.cli", "console", "--replay", "tests/recordings/utterances.mcap"]
+    proc = subprocess.Popen([*cmd, "--listen", f"0.0.0.0:{port}"], cwd=ROOT, env=env, stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        url_line = proc.stdout.readline()
+        token_line = proc.stdout.readline()
+        assert url_line.strip() == f"medgest console: http://0.0.0.0:{port}/"
+        token = re.search(r": (\S+)$", token_line.strip()).group(1)
+        assert len(token) >= 16
+        base = f"http://127.0.0.1:{port}"
+        assert httpx.get(f"{base}/api/state").status_code == 401
+        assert httpx.get(f"{base}/?token=nope").status_code == 401
+        with httpx.Client(base_url=base) as c:
+            assert c.get(f"/?token={token}", follow_redirects=True).status_code == 200
+            state = c.get("/api/state").json()
+            assert state["mode"] == "replay" and state["security"]["rejected_logins"] == 1
+    finally:
+        proc.terminate()
+        assert proc.wait(15) == 0
