@@ -110,7 +110,7 @@ class Engine:
         uid = label.utterance_id
         self.counters["labels"] += 1
         p = self.pending.get(uid)
-        if uid in self.done or (p is not None and p.label is not None):
+        if uid in self.done or (p is not None and p.label is not None) or self._in_flight(uid):
             self.counters["duplicate_labels"] += 1
             log.warning("duplicate label for %s ignored", uid)
             return
@@ -129,7 +129,7 @@ class Engine:
         if traj.source not in ("mimic", "sgen"):
             return f"trajectory source {traj.source!r} is not mimic or sgen"
         uid = traj.utterance_id
-        if uid in self.done:
+        if uid in self.done or self._in_flight(uid):
             self.counters["late_trajectories"] += 1
             log.info("trajectory %s/%s arrived after its utterance was answered", uid, traj.source)
             return None
@@ -357,6 +357,12 @@ class Engine:
     def _plan(self, job: Job) -> SafeTrajectory:
         """The heavy part of a gesture's plan, on the planner (reads only the config)."""
         return make_safe(job.times, job.angles, self.cfg.safety, end_pose=REST_POSE)
+
+    def _in_flight(self, uid: str) -> bool:
+        """Joined already: queued or playing (its label must not start a second job)."""
+        return (
+            self.current is not None and self.current.job is not None and self.current.job.label.utterance_id == uid
+        ) or any(j.label.utterance_id == uid for j in self.queue)
 
     def _head_ready(self) -> bool:
         return bool(self.queue) and self._tickets[id(self.queue[0])].done.is_set()

@@ -197,3 +197,20 @@ def test_blend_in_from_anywhere_keeps_the_limits():
         bad = violations(plan.times, plan.angles, sc.lower - 1e-9, sc.upper + 1e-9, VMAX, sc.amax * (1 + 1e-4))
         assert not any(bad.values()), bad
     assert with_blend_in(main, main.angles[0], sc) is main
+
+
+def test_a_label_repeated_while_its_gesture_waits_or_plays_gets_no_second_outcome():
+    e, clock = make(Planner())
+    for uid in ("a", "b"):
+        e.on_label(label(uid), clock[0])
+        e.on_trajectory(traj(uid, duration=2.0), clock[0])
+    outs = []
+    for i in range(3000):
+        clock[0] += DT
+        if i in (5, 60):  # "a" playing, "b" queued: both labels (and trajectories) come again
+            for uid in ("a", "b"):
+                e.on_label(label(uid), clock[0])
+                e.on_trajectory(traj(uid), clock[0])
+        outs += e.tick(clock[0]).outcomes
+    assert sorted((o.utterance_id, o.status) for o in outs) == [("a", "executed"), ("b", "executed")]
+    assert e.counters["duplicate_labels"] == 4 and not e.pending
