@@ -12,6 +12,7 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.fft
 from scipy.ndimage import median_filter
 from scipy.signal import find_peaks
 
@@ -60,10 +61,9 @@ def to_float_mono(samples: np.ndarray) -> np.ndarray:
 
 
 def _frames(x: np.ndarray, win: int, hop: int) -> np.ndarray:
-    n = 1 + max(0, (len(x) - win) // hop)
+    """(n, win) views of ``x`` every ``hop`` samples (no copy)."""
     pad = np.pad(x, (0, max(0, win - len(x))))
-    idx = np.arange(win)[None, :] + hop * np.arange(n)[:, None]
-    return pad[idx]
+    return np.lib.stride_tricks.sliding_window_view(pad, win)[::hop]
 
 
 def analyse(samples: np.ndarray, sample_rate: int, min_gap_s: float = 0.12) -> Prosody:
@@ -80,7 +80,8 @@ def analyse(samples: np.ndarray, sample_rate: int, min_gap_s: float = 0.12) -> P
     rms = np.sqrt(np.mean(fr**2, axis=1) + 1e-12)
     energy_db = 20 * np.log10(rms + 1e-9)
     nfft = 1 << int(np.ceil(np.log2(2 * win)))
-    spec = np.abs(np.fft.rfft(fr, nfft, axis=1)) ** 2
+    z = scipy.fft.rfft(fr, nfft, axis=1)  # scipy's: the same values, faster on long sentences
+    spec = z.real**2 + z.imag**2
     freqs = np.fft.rfftfreq(nfft, 1.0 / sample_rate)
     band = (freqs >= 250) & (freqs <= 4000)
     band_db = 10 * np.log10(spec[:, band].sum(axis=1) + 1e-10)
@@ -96,7 +97,7 @@ def analyse(samples: np.ndarray, sample_rate: int, min_gap_s: float = 0.12) -> P
 
 def _pitch(spec: np.ndarray, sr: int, nfft: int, energy_db: np.ndarray) -> np.ndarray:
     """F0 per frame from the autocorrelation (inverse FFT of the power spectrum)."""
-    ac = np.fft.irfft(spec, nfft, axis=1)
+    ac = scipy.fft.irfft(spec, nfft, axis=1)
     ac = ac / np.maximum(ac[:, :1], 1e-12)
     lo, hi = int(sr / 400), min(int(sr / 70), ac.shape[1] - 1)
     if hi <= lo:
