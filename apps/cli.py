@@ -27,6 +27,7 @@ COMMAND_MODULES = (
     "apps.secure",
     "apps.demo.cli",
     "apps.console.cli",
+    "apps.study.cli",
 )
 
 
