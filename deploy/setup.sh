@@ -10,6 +10,7 @@ extras="[test,train,console]"  # the tests train a small model too (torch from t
 need_apt=()
 command -v espeak-ng >/dev/null 2>&1 || need_apt+=(espeak-ng)
 command -v sox >/dev/null 2>&1 || need_apt+=(sox)
+command -v ffmpeg >/dev/null 2>&1 || need_apt+=(ffmpeg)  # the films: H.264 and AAC (services/motion/render.py)
 # the console's browser tests drive Debian's chromium through playwright (never `playwright install`)
 [[ "$extras" == *test* ]] && { command -v chromium >/dev/null 2>&1 || need_apt+=(chromium); }
 if [ ${#need_apt[@]} -gt 0 ]; then
