@@ -89,6 +89,7 @@ def test_answers_are_checked_and_appended(folder):
 
 
 @pytest.mark.slow
+@pytest.mark.browser
 def test_rating_page_in_headless_chromium(folder):
     from playwright.sync_api import sync_playwright
 
