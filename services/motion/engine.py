@@ -18,7 +18,9 @@ starts it only once the plan is ready, adding the short blend from where the arm
 A late tick never steps further than one nominal period at the velocity limit.
 
 The ended utterances live in ``done`` (services.motion.journal): a Journal on disk makes
-"exactly one outcome" hold across a restart of the arbiter.
+"exactly one outcome" hold across a restart of the arbiter; a gesture that was playing
+when the previous run stopped gets its outcome (dropped, interrupted) at start and is
+never played again.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from services.motion.planner import Planner, Ticket
 from services.motion.safety import SafeTrajectory, SafetyConfig, SafetyError, make_safe, min_jerk, track, with_blend_in
 
 log = logging.getLogger(__name__)
+INTERRUPTED = "interrupted: the arbiter stopped while it played (not played again)"
 
 
 @dataclass(frozen=True)
@@ -97,6 +100,11 @@ class Engine:
         self.idle_since = 0.0
         self._wall = (time.time() - time.monotonic()) if wall_offset is None else wall_offset
         self._out = TickOut()
+        for uid in self.done.interrupted():  # cut short by the end of the previous run
+            log.warning("%s was playing when the arbiter stopped: answered, not played again", uid)
+            self._emit(
+                Outcome(robot=cfg.robot, utterance_id=uid, status="dropped", reason=INTERRUPTED),
+            )
 
     # -- inputs ----------------------------------------------------------------
     def on_utterance(self, uid: str, now: float) -> None:
@@ -400,6 +408,7 @@ class Engine:
                 job.label, job.source, f"rejected input: {plan.duration:.1f} s after safety > max_duration_s"
             )
             return
+        self.done.start(job.label.utterance_id)  # on disk: a crash from here on cuts it short
         self.current = Playing(job, plan, now, now + self._wall)
         self.counters["started"] += 1
         log.info(

@@ -4,7 +4,11 @@ ignored instead of being performed again.
 
 ``Ended`` keeps the ids in memory (bounded); ``Journal`` also appends each id to a file,
 flushed and fsync'd before the outcome is published, reads it back at start and rewrites
-it, newest ids only, when it grows past twice its bound."""
+it, newest ids only, when it grows past twice its bound.
+
+A gesture that starts playing is marked too (a line of a tab and its id): one started
+but never ended was cut short by a crash, and ``interrupted()`` names it after the
+restart, so the arbiter answers it once and does not play it again from history."""
 
 from __future__ import annotations
 
@@ -24,6 +28,7 @@ class Ended:
             raise ValueError("keep must be >= 1")
         self.keep = keep
         self._ids: OrderedDict[str, None] = OrderedDict()
+        self._started: OrderedDict[str, None] = OrderedDict()  #: started, not yet ended
 
     def __contains__(self, uid: object) -> bool:
         return uid in self._ids
@@ -39,6 +44,21 @@ class Ended:
 
     def add(self, uid: str) -> None:
         self._remember(uid)
+        self._started.pop(uid, None)
+
+    def start(self, uid: str) -> None:
+        """``uid``'s gesture starts playing."""
+        self._started[uid] = None
+        while len(self._started) > self.keep:
+            self._started.popitem(last=False)
+
+    def interrupted(self) -> list[str]:
+        """Started and never ended (by a previous run, for a Journal), oldest first."""
+        return [u for u in self._started if u not in self._ids]
+
+
+def _clean(uid: str) -> str:
+    return uid.replace("\n", " ").replace("\t", " ")
 
 
 class Journal(Ended):
@@ -53,17 +73,32 @@ class Journal(Ended):
             with self.path.open(encoding="utf-8", errors="replace") as f:
                 for line in f:
                     uid = line.rstrip("\n")
-                    if uid:
-                        self._remember(uid)
-                        lines += 1
+                    if uid.startswith("\t"):
+                        Ended.start(self, uid[1:])
+                    elif uid:
+                        Ended.add(self, uid)
+                    lines += 1
         self._lines = lines
         self._file = self.path.open("a", encoding="utf-8")
-        log.info("journal %s: %d ended utterance(s) remembered", self.path, len(self))
+        log.info(
+            "journal %s: %d ended utterance(s) remembered, %d cut short",
+            self.path,
+            len(self),
+            len(self.interrupted()),
+        )
 
     def add(self, uid: str) -> None:
-        uid = uid.replace("\n", " ")
+        uid = _clean(uid)
         super().add(uid)
-        self._file.write(uid + "\n")
+        self._append(uid)
+
+    def start(self, uid: str) -> None:
+        uid = _clean(uid)
+        super().start(uid)
+        self._append("\t" + uid)
+
+    def _append(self, line: str) -> None:
+        self._file.write(line + "\n")
         self._file.flush()
         os.fsync(self._file.fileno())
         self._lines += 1
@@ -74,12 +109,13 @@ class Journal(Ended):
         tmp = self.path.with_name(self.path.name + ".tmp")
         with tmp.open("w", encoding="utf-8") as f:
             f.writelines(uid + "\n" for uid in self._ids)
+            f.writelines("\t" + uid + "\n" for uid in self.interrupted())
             f.flush()
             os.fsync(f.fileno())
         self._file.close()
         tmp.replace(self.path)
         self._file = self.path.open("a", encoding="utf-8")
-        self._lines = len(self._ids)
+        self._lines = len(self._ids) + len(self.interrupted())
 
     def close(self) -> None:
         self._file.close()

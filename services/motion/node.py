@@ -33,7 +33,9 @@ the safe pose; gestures are accepted again when all are back (one outage, one
 Every ended utterance id is appended (fsync'd) to a journal, ``motion-<robot>.ended`` in
 ``journal_dir`` (default $MEDGEST_STATE_DIR or ~/.local/state/medgest), before its Outcome
 goes out; a restarted arbiter reads it back and ignores labels and trajectories of those
-utterances, so history re-delivered after a crash is never performed again.
+utterances, so history re-delivered after a crash is never performed again; a gesture
+is marked there when it starts, and one cut short by a crash is answered at the next
+start (dropped, "interrupted: ...") and not played again.
 Safety planning runs on a worker thread (services.motion.planner), never in the 50 Hz
 tick; MotionState.counters carry ``plan_busy_max_ms`` (its longest plan),
 ``tick_gap_max_ms`` and ``late_ticks`` (ticks more than 1.5 periods apart).
