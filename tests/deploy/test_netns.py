@@ -226,3 +226,19 @@ def test_the_robot_host_sees_the_gpu_pc_go_within_a_lease_of_a_cut(net):
         f"(lease {net.lease_ms} ms)"
     )
     assert lost["_t"] - t_cut < 1.5 * net.lease_ms / 1000 + 0.3
+
+
+@pytest.mark.slow
+def test_a_host_announces_only_the_services_of_its_role(net):
+    """The GPU PC posing as the robot's arbiter (a liveliness token for motion) is
+    dropped by the site router; its own gsd reaches the robot host (common.secure)."""
+    robot = net.agent("robot")
+    robot.send("presence", services=["gsd", "motion"])
+    fake = net.agent("gpu", flags=["--name", "motion"])
+    real = net.agent("gpu", flags=["--name", "gsd"])
+    fake.send("announce")
+    assert fake.wait_ev("announced")
+    real.send("announce")
+    assert robot.wait(lambda evs: [e for e in evs if e["ev"] == "presence" and e["service"] == "gsd" and e["up"]], 10)
+    time.sleep(0.5)  # the forged token went first on the same link: it would be here by now
+    assert not robot.wait(lambda evs: [e for e in evs if e["ev"] == "presence" and e["service"] == "motion"], 0.1)
