@@ -60,6 +60,9 @@ def to_float_mono(samples: np.ndarray) -> np.ndarray:
     return a
 
 
+_BLOCK = 512  #: frames analysed at a time
+
+
 def _frames(x: np.ndarray, win: int, hop: int) -> np.ndarray:
     """(n, win) views of ``x`` every ``hop`` samples (no copy)."""
     pad = np.pad(x, (0, max(0, win - len(x))))
@@ -76,16 +79,23 @@ def analyse(samples: np.ndarray, sample_rate: int, min_gap_s: float = 0.12) -> P
     if len(x) < win:
         empty = np.zeros(0)
         return Prosody(HOP_S, empty, empty, empty, empty, empty, duration)
-    fr = _frames(x, win, hop) * np.hanning(win)[None, :]
-    rms = np.sqrt(np.mean(fr**2, axis=1) + 1e-12)
-    energy_db = 20 * np.log10(rms + 1e-9)
+    frames = _frames(x, win, hop)
     nfft = 1 << int(np.ceil(np.log2(2 * win)))
-    z = scipy.fft.rfft(fr, nfft, axis=1)  # scipy's: the same values, faster on long sentences
-    spec = z.real**2 + z.imag**2
     freqs = np.fft.rfftfreq(nfft, 1.0 / sample_rate)
     band = (freqs >= 250) & (freqs <= 4000)
-    band_db = 10 * np.log10(spec[:, band].sum(axis=1) + 1e-10)
-    pitch = _pitch(spec, sample_rate, nfft, energy_db)
+    hann = np.hanning(win)[None, :]
+    n = len(frames)
+    energy_db, band_db, lag, peak = np.zeros(n), np.zeros(n), np.zeros(n, int), np.zeros(n)
+    for i in range(0, n, _BLOCK):  # per frame, in blocks that stay in cache: a long sentence costs linearly
+        fr = frames[i : i + _BLOCK] * hann
+        rms = np.sqrt(np.mean(fr**2, axis=1) + 1e-12)
+        energy_db[i : i + _BLOCK] = 20 * np.log10(rms + 1e-9)
+        z = scipy.fft.rfft(fr, nfft, axis=1)
+        spec = z.real**2 + z.imag**2
+        band_db[i : i + _BLOCK] = 10 * np.log10(spec[:, band].sum(axis=1) + 1e-10)
+        lag[i : i + _BLOCK], peak[i : i + _BLOCK] = _autocorr_peak(spec, sample_rate, nfft)
+    voiced = (peak > 0.45) & (energy_db > energy_db.max() - 30.0) & (lag > 0)
+    pitch = np.where(voiced, sample_rate / np.maximum(lag, 1), 0.0)
     # onset strength: rise of band energy over 20 ms, floored at a noise gate
     floor = band_db.max() - 45.0
     gated = np.maximum(band_db, floor)
@@ -95,18 +105,17 @@ def analyse(samples: np.ndarray, sample_rate: int, min_gap_s: float = 0.12) -> P
     return Prosody(HOP_S, energy_db, pitch, strength, onsets, weights, duration)
 
 
-def _pitch(spec: np.ndarray, sr: int, nfft: int, energy_db: np.ndarray) -> np.ndarray:
-    """F0 per frame from the autocorrelation (inverse FFT of the power spectrum)."""
+def _autocorr_peak(spec: np.ndarray, sr: int, nfft: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per frame, the lag (samples) of the autocorrelation's peak for F0 in 70-400 Hz and
+    its normalised height (inverse FFT of the power spectrum); lag 0: no such range."""
     ac = scipy.fft.irfft(spec, nfft, axis=1)
     ac = ac / np.maximum(ac[:, :1], 1e-12)
     lo, hi = int(sr / 400), min(int(sr / 70), ac.shape[1] - 1)
     if hi <= lo:
-        return np.zeros(len(spec))
+        return np.zeros(len(spec), int), np.zeros(len(spec))
     seg = ac[:, lo:hi]
     lag = np.argmax(seg, axis=1) + lo
-    peak = seg[np.arange(len(seg)), lag - lo]
-    voiced = (peak > 0.45) & (energy_db > energy_db.max() - 30.0)
-    return np.where(voiced, sr / lag, 0.0)
+    return lag, seg[np.arange(len(seg)), lag - lo]
 
 
 def _pick(
