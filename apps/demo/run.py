@@ -67,7 +67,7 @@ class DemoRun:
         endpoint = f"tcp/127.0.0.1:{port}"
         py = sys.executable
         transport = ["--mode", "client", "--connect", endpoint, "--robot", self.robot]
-        self.procs.start("router", [py, "-m", "common", "router", "--listen", endpoint])
+        self.procs.start("router", [py, "-m", "apps", "router", "--listen", endpoint])
         started = time.monotonic()
         if not wait_for(lambda: _accepts(port), 30, 0.1, abort=lambda: bool(self.procs.dead())):
             return self._fail(f"the router did not start; see {self.out}/logs/router.log")
@@ -88,7 +88,7 @@ class DemoRun:
         bus.subscribe(keys.MOTION_SENT, Trajectory, self._on_sent)
         recorded = [keys.key(self.robot, s) for s in RECORDED]
         self.procs.start(
-            "recorder", [py, "-m", "common", "record", "--out", str(self.out / "recording.mcap"), *transport, *recorded]
+            "recorder", [py, "-m", "apps", "record", "--out", str(self.out / "recording.mcap"), *transport, *recorded]
         )
         extra = {"motion": ["--set", "auto_activate=true", "--set", "backend=pybullet"]}
         for name in SERVICES:
@@ -109,7 +109,7 @@ class DemoRun:
             [
                 py,
                 "-m",
-                "common",
+                "apps",
                 "camera",
                 str(self.video),
                 "--loop",
@@ -125,7 +125,7 @@ class DemoRun:
             [
                 py,
                 "-m",
-                "common",
+                "apps",
                 "asr",
                 "publish",
                 str(self.out / "consultation.wav"),
@@ -204,7 +204,6 @@ class DemoRun:
         return 0 if ok else 1
 
     def _render(self, path: Path) -> None:
-        from services.motion.render import render_video, timeline
+        from apps.demo.film import film, read_script
 
-        times, angles = timeline(self.sent)
-        render_video(times, angles, path, fps=25)
+        film(read_script(self.out / "recording.mcap"), path, camera=self.video)

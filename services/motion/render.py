@@ -17,7 +17,7 @@ import os
 import shutil
 import subprocess
 import tempfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -51,6 +51,7 @@ class View:
     target: tuple[float, float, float] = (0.0, 0.0, 0.68)
     fov: float = 40.0
     shift_x: float = 0.0
+    scale: float = 1.0  #: < 1: the robot is drawn at this fraction of the resolution and scaled up (faster)
 
 
 @dataclass
@@ -58,7 +59,7 @@ class Layer:
     """The robot's pixels in the box ``[y0:y0+h, x0:x0+w]`` of the picture."""
 
     rgb: np.ndarray  #: (h, w, 3) uint8
-    mask: np.ndarray  #: (h, w) bool, True where the robot is
+    alpha: np.ndarray  #: (h, w) uint8, 255 where the robot is, 0 where it is not, between at its edges
     x0: int
     y0: int
 
@@ -79,7 +80,7 @@ def _matrices(p, view: View, client: int) -> tuple[np.ndarray, np.ndarray]:
     )
     pr = p.computeProjectionMatrixFOV(view.fov, view.width / view.height, 0.05, 10, physicsClientId=client)
     proj = np.array(pr, float).reshape(4, 4).T  # pybullet is column-major
-    proj = _offset(view.shift_x, 0.0, 1.0, 1.0) @ proj
+    proj = _offset(-view.shift_x, 0.0, 1.0, 1.0) @ proj
     return np.array(v, float).reshape(4, 4).T, proj
 
 
@@ -136,7 +137,7 @@ class Camera:
         self._pose(q)
         box = self._box()
         if box is None:
-            out = Layer(np.zeros((1, 1, 3), np.uint8), np.zeros((1, 1), bool), 0, 0)
+            out = Layer(np.zeros((1, 1, 3), np.uint8), np.zeros((1, 1), np.uint8), 0, 0)
         else:
             out = self._draw(*box)
         self._last = (key, out)
@@ -148,9 +149,10 @@ class Camera:
         cx, sx = (x0 + x1) / view.width - 1, w / view.width
         cy, sy = 1 - (y0 + y1) / view.height, h / view.height
         proj = _offset(cx, cy, sx, sy) @ self.proj_m
+        rw, rh = (max(1, round(w * view.scale)), max(1, round(h * view.scale))) if view.scale < 1 else (w, h)
         _, _, rgba, depth, _ = p.getCameraImage(
-            w,
-            h,
+            rw,
+            rh,
             self.view_m.T.ravel().tolist(),
             proj.T.ravel().tolist(),
             lightDirection=_LIGHT,
@@ -159,9 +161,14 @@ class Camera:
             renderer=p.ER_TINY_RENDERER,
             physicsClientId=self.client,
         )
-        rgb = np.asarray(rgba, np.uint8).reshape(h, w, 4)[:, :, :3].copy()
-        mask = np.asarray(depth, np.float32).reshape(h, w) < 0.9999
-        return Layer(rgb, mask, x0, y0)
+        rgb = np.asarray(rgba, np.uint8).reshape(rh, rw, 4)[:, :, :3].copy()
+        alpha = np.where(np.asarray(depth, np.float32).reshape(rh, rw) < 0.9999, 255, 0).astype(np.uint8)
+        if (rw, rh) != (w, h):
+            import cv2
+
+            rgb = np.asarray(cv2.resize(rgb, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)
+            alpha = np.asarray(cv2.resize(alpha, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)  # soft, anti-aliased edges
+        return Layer(rgb, alpha, x0, y0)
 
     def close(self) -> None:
         self.p.disconnect(physicsClientId=self.client)
@@ -203,9 +210,14 @@ def background(view: View) -> np.ndarray:
 
 def paste(frame: np.ndarray, layer: Layer, x: int = 0, y: int = 0) -> None:
     """Draw ``layer`` into ``frame`` (in place), its picture's origin at (x, y) of the frame."""
-    h, w = layer.mask.shape
+    h, w = layer.alpha.shape
     region = frame[y + layer.y0 : y + layer.y0 + h, x + layer.x0 : x + layer.x0 + w]
-    region[layer.mask] = layer.rgb[layer.mask]
+    a = layer.alpha
+    np.copyto(region, layer.rgb, where=(a == 255)[:, :, None])
+    edge = np.nonzero((a > 0) & (a < 255))  # only the edges are mixed with the set
+    if len(edge[0]):
+        w16 = a[edge][:, None].astype(np.uint16)
+        region[edge] = ((layer.rgb[edge] * w16 + region[edge] * (255 - w16) + 127) // 255).astype(np.uint8)
 
 
 # -- workers ------------------------------------------------------------------------
@@ -254,11 +266,11 @@ class Renderer:
         for part in self._pool.imap(_work, chunks):
             yield from part
 
-    def frames(self, poses: np.ndarray) -> Iterator[np.ndarray]:
-        """Whole pictures of the robot alone on its set, one per pose."""
+    def frames(self, poses: np.ndarray, backdrop: Callable[[int], np.ndarray] | None = None) -> Iterator[np.ndarray]:
+        """Whole pictures of the robot, one per pose, on ``backdrop(i)`` (default: its empty set)."""
         bg = background(self.view)
-        for layer in self.layers(poses):
-            frame = bg.copy()
+        for i, layer in enumerate(self.layers(poses)):
+            frame = (bg if backdrop is None else backdrop(i)).copy()
             paste(frame, layer)
             yield frame
 
@@ -298,6 +310,7 @@ class Encoder:
         audio: np.ndarray | None = None,
         rate: int = 16000,
         crf: int = 20,
+        preset: str = "veryfast",
     ):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -311,7 +324,7 @@ class Encoder:
             wav = Path(self._tmp.name) / "audio.wav"
             sf.write(wav, np.asarray(audio, np.int16), rate, subtype="PCM_16")
             cmd += ["-i", str(wav), "-c:a", "aac", "-b:a", "96k", "-flags:a", "+bitexact"]
-        cmd += ["-c:v", "libx264", "-preset", "veryfast", "-crf", str(crf), "-pix_fmt", "yuv420p"]
+        cmd += ["-c:v", "libx264", "-preset", preset, "-crf", str(crf), "-pix_fmt", "yuv420p"]
         cmd += ["-flags:v", "+bitexact", "-fflags", "+bitexact", "-map_metadata", "-1", "-movflags", "+faststart"]
         cmd += [str(self.path)]
         self._proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
