@@ -273,6 +273,9 @@ class Outcome(Message):
     source: Literal["mimic", "sgen", "rest"] | None = None
     latency_ms: float | None = None  #: utterance published -> motion started
     duration_s: float = 0.0
+    speech_start: float | None = None  #: unix s the robot began saying the sentence (None: it did not speak)
+    gesture_start: float | None = None  #: unix s the gesture's first frame was reached, when it spoke
+    speech_offset_ms: float | None = None  #: speech_start - gesture_start
 
 
 class MotionCommand(Message):
