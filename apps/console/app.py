@@ -142,7 +142,7 @@ def run_live(
     try:
         with Bus(transport, "console") as bus:
             bus.announce(robots[0] if len(robots) == 1 else "all")
-            live = LiveBus(bus, state).start()
+            live = LiveBus(bus, state, settings.camera_fps).start()
             try:
                 server = ConsoleServer(settings, state, auth, sender=live, sock=sock)
                 announce(server, auth, made, say)

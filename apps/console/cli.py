@@ -32,6 +32,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--replay", default=None, metavar="F.mcap", help="show a recording on a timeline instead of the bus")
     p.add_argument(
+        "--demo",
+        default=None,
+        metavar="DIR",
+        help="run the one-machine demo chain into DIR with the console on it, both kept up after the sentences",
+    )
+    p.add_argument(
         "--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE", help="override one setting"
     )
     p.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
@@ -94,6 +100,8 @@ def cmd_console(args: argparse.Namespace) -> int:
     def say(line: str) -> None:
         print(line, flush=True)
 
+    if args.demo:
+        return _demo(args, settings)
     try:
         if args.replay:
             from apps.console.replay import load, robots_in
@@ -108,7 +116,10 @@ def cmd_console(args: argparse.Namespace) -> int:
             robots = settings.robots or robots_in(entries) or ["pepper1"]
             app.run_replay(settings, entries, skipped, args.replay, robots, say)
             return 0
-        first = argparse.Namespace(**{**vars(args), "robot": settings.robots[0] if settings.robots else None})
+        # --listen and --robot are the page's and the robots followed; the bus gets neither
+        first = argparse.Namespace(
+            **{**vars(args), "listen": None, "robot": settings.robots[0] if settings.robots else None}
+        )
         transport = host_transport(first)
         if transport.robot == "*":
             raise UsageError("the console follows named robots: give --robot ID [ID ...], not '*'")
@@ -196,3 +207,34 @@ def cmd_foxglove_serve(args: argparse.Namespace) -> int:
     except RuntimeError as exc:  # the server could not listen
         raise UsageError(f"cannot serve on {args.host}:{args.port}: {exc}") from None
     return 0
+
+
+def _demo(args: argparse.Namespace, settings) -> int:
+    from pathlib import Path
+
+    from apps.console.demo import ConsoleDemo, DemoProcs
+    from apps.demo.consultation import ConsultationError, build_track, load_lines
+    from common.paths import shared_dir
+    from common.service import install_stop_handlers
+
+    if args.replay:
+        raise UsageError("--demo and --replay exclude each other")
+    if settings.needs_token or settings.tls:
+        raise UsageError("--demo serves the console on loopback only (its --listen), without a token or TLS")
+    shared = shared_dir()
+    video = shared / "data" / "video" / "raise_arm_thumbs_up.mp4"
+    if not video.is_file():
+        raise UsageError(f"camera clip {video} does not exist (the shared data folder: ../shared or $MEDGEST_SHARED)")
+    out = Path(args.demo)
+    (out / "logs").mkdir(parents=True, exist_ok=True)
+    try:
+        lines = build_track(load_lines(shared), out / "consultation.wav")
+    except ConsultationError as exc:
+        raise UsageError(str(exc)) from None
+    stop = threading.Event()
+    install_stop_handlers(stop)
+    robot = settings.robots[0] if settings.robots else "pepper1"
+    run = ConsoleDemo(
+        out, robot, video, DemoProcs(out / "logs"), settings.listen, stop, lambda line: print(line, flush=True)
+    )
+    return run.execute(lines, 180.0)

@@ -5,7 +5,8 @@ motion/command (whoever sent it), camera/frame, the service states
 (medgest/<robot>/state/*) and liveliness (medgest/<robot>/alive/**, and ``all``).
 Writes: motion/command, a ``MotionCommand`` built from a validated page message --
 exactly what ``medgest motion`` sends. Callbacks only decode and hand over: a slow
-page never slows a zenoh thread, and JPEG encoding runs in the server's own thread.
+page never slows a zenoh thread, and JPEG encoding runs in the server's own thread;
+camera frames beyond ``camera_fps`` per robot are dropped before they are decoded.
 The console never sends anything by itself: closing it or its page moves nothing.
 """
 
@@ -44,19 +45,41 @@ STREAMS: tuple[tuple[str, type[Message]], ...] = (
 )
 
 
+class FrameGate:
+    """Lets one camera frame per robot through every ``1 / fps`` seconds; the others are
+    dropped before they are decoded (a 640x480 frame is ~1 MB of msgpack)."""
+
+    def __init__(self, fps: float, clock=time.monotonic):
+        self.period = 1.0 / fps
+        self.clock = clock
+        self._last: dict[str, float] = {}
+        self._lock = threading.Lock()
+
+    def admit(self, robot: str) -> bool:
+        now = self.clock()
+        with self._lock:
+            if now - self._last.get(robot, -self.period) < self.period:
+                return False
+            self._last[robot] = now
+            return True
+
+
 class LiveBus:
     """Feeds ``state`` from ``bus`` and sends operator commands; use ``start()`` then ``close()``."""
 
-    def __init__(self, bus: Bus, state: ConsoleState):
+    def __init__(self, bus: Bus, state: ConsoleState, camera_fps: float = 5.0):
         self.bus = bus
         self.state = state
+        self.frames = FrameGate(camera_fps)
         self._liveliness: list = []
         self._lock = threading.Lock()
 
     def start(self) -> LiveBus:
         for robot in self.state.robots:
             for stream, model in STREAMS:
-                self.bus.subscribe(stream, model, self._handler(), robot=robot)
+                if stream != keys.CAMERA:
+                    self.bus.subscribe(stream, model, self._handler(), robot=robot)
+            self.bus.subscribe_raw(keys.key(robot, keys.CAMERA), self._on_frame(robot))
             self.bus.subscribe_raw(keys.state_key(robot, "*"), self._on_service_state)
         self.bus.subscribe_raw(keys.state_key(ALL_ROBOTS, "*"), self._on_service_state)
         for robot in {*self.state.robots, ALL_ROBOTS}:
@@ -79,6 +102,22 @@ class LiveBus:
             self.state.on_message(msg, time.time())
 
         return on_msg
+
+    def _on_frame(self, robot: str):
+        def on_sample(sample: zenoh.Sample) -> None:
+            if not self.frames.admit(robot):
+                return
+            try:
+                msg = decode(sample.payload.to_bytes(), CameraFrame)
+            except DecodeError as exc:
+                self.bus.reject(keys.CAMERA, str(exc))
+                return
+            if msg.robot != robot:
+                self.bus.reject(keys.CAMERA, f"robot {msg.robot!r} in a frame on {sample.key_expr}")
+                return
+            self.state.on_message(msg, time.time())
+
+        return on_sample
 
     def _on_service_state(self, sample: zenoh.Sample) -> None:
         try:

@@ -46,11 +46,20 @@ class PlayIn(_In):
     speed: float = Field(ge=0, le=16, allow_inf_nan=False)
 
 
-PageMessage = Annotated[CommandIn | SeekIn | PlayIn, Field(discriminator="type")]
-_ADAPTER: TypeAdapter[CommandIn | SeekIn | PlayIn] = TypeAdapter(PageMessage)
+class AckIn(_In):
+    """The page has drawn update ``rev``: the server sends the next one only then, so a
+    slow page gets the newest state when it is ready, never a queue of old ones."""
+
+    type: Literal["ack"]
+    rev: int = Field(ge=0)
 
 
-def parse(text: str | bytes) -> CommandIn | SeekIn | PlayIn:
+PageIn = CommandIn | SeekIn | PlayIn | AckIn
+PageMessage = Annotated[PageIn, Field(discriminator="type")]
+_ADAPTER: TypeAdapter[PageIn] = TypeAdapter(PageMessage)
+
+
+def parse(text: str | bytes) -> PageIn:
     if len(text) > MAX_MESSAGE_BYTES:
         raise ProtocolError(f"message of {len(text)} bytes is over {MAX_MESSAGE_BYTES}")
     try:
@@ -58,7 +67,7 @@ def parse(text: str | bytes) -> CommandIn | SeekIn | PlayIn:
     except (ValueError, UnicodeDecodeError):
         raise ProtocolError("message is not JSON") from None
     if not isinstance(data, dict) or "type" not in data:
-        raise ProtocolError('message must be a JSON object with a "type" (command, seek or play)')
+        raise ProtocolError('message must be a JSON object with a "type" (command, seek, play or ack)')
     try:
         return _ADAPTER.validate_python(data)
     except ValidationError as exc:
@@ -66,7 +75,9 @@ def parse(text: str | bytes) -> CommandIn | SeekIn | PlayIn:
         loc = [str(p) for p in err.get("loc", ())][1:]  # the first is the message's type
         where = ".".join(loc) or "message"
         if err.get("type") == "union_tag_invalid":
-            raise ProtocolError(f"unknown message type {data.get('type')!r}; accepted: command, seek, play") from None
+            raise ProtocolError(
+                f"unknown message type {data.get('type')!r}; accepted: command, seek, play, ack"
+            ) from None
         if err.get("type") == "extra_forbidden":
             why = f"{where}: unknown field"
         else:

@@ -31,7 +31,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from apps.console.auth import COOKIE, Auth
 from apps.console.model import ConsoleState
-from apps.console.protocol import CommandIn, PlayIn, ProtocolError, SeekIn, parse
+from apps.console.protocol import AckIn, CommandIn, PlayIn, ProtocolError, SeekIn, parse
 
 log = logging.getLogger(__name__)
 STATIC = Path(__file__).parent / "static"
@@ -145,19 +145,23 @@ def make_app(
         def wake() -> None:
             loop.call_soon_threadsafe(changed.set)
 
+        acked = asyncio.Event()
+        acked.set()
         state.add_listener(wake)
-        sender_task = asyncio.create_task(_push(ws, changed))
+        sender_task = asyncio.create_task(_push(ws, changed, acked))
         try:
             while True:
                 message = await ws.receive()
                 if message["type"] == "websocket.disconnect":
                     break
                 text = message.get("text")
+                reply: dict[str, Any] | None
                 if text is None:
                     reply = _malformed(_client(ws.client), "binary messages are not accepted; send JSON text")
                 else:
-                    reply = await _handle(text, _client(ws.client))
-                await ws.send_text(json.dumps(reply))
+                    reply = await _handle(text, _client(ws.client), acked)
+                if reply is not None:
+                    await ws.send_text(json.dumps(reply))
         except (WebSocketDisconnect, RuntimeError):
             pass
         finally:
@@ -166,24 +170,36 @@ def make_app(
             with contextlib.suppress(asyncio.CancelledError, Exception):
                 await sender_task
 
-    async def _push(ws: WebSocket, changed: asyncio.Event) -> None:
+    async def _push(ws: WebSocket, changed: asyncio.Event, acked: asyncio.Event) -> None:
+        """One update in flight: the next goes when the page has acked the last, with
+        everything that changed meanwhile. The first change goes out at once, more
+        within min_interval wait and go as one."""
         since = 0
+        last = 0.0
         while True:
+            await acked.wait()
             rev, delta = state.delta(since)
             if since == 0 or delta["robots"] or "security" in delta or timeline is not None:
+                acked.clear()
                 await ws.send_text(json.dumps(_update(rev, delta)))
+                last = time.monotonic()
             since = rev
             await changed.wait()
             changed.clear()
-            await asyncio.sleep(min_interval)
+            gap = min_interval - (time.monotonic() - last)
+            if gap > 0:
+                await asyncio.sleep(gap)
 
-    async def _handle(text: str, who: str) -> dict[str, Any]:
+    async def _handle(text: str, who: str, acked: asyncio.Event) -> dict[str, Any] | None:
         try:
             msg = parse(text)
         except ProtocolError as exc:
             log.warning("malformed message from %s: %s", who, exc)
             state.count("malformed_messages", f"malformed message from {who}: {exc}")
             return {"type": "error", "message": str(exc)}
+        if isinstance(msg, AckIn):
+            acked.set()
+            return None
         if isinstance(msg, CommandIn):
             return await _command(msg, who)
         if timeline is None:

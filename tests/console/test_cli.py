@@ -71,3 +71,36 @@ def test_off_loopback_a_token_is_made_printed_and_asked_for():
     finally:
         proc.terminate()
         assert proc.wait(15) == 0
+
+
+def test_live_console_joins_the_bus_and_stops_cleanly(endpoint):
+    import threading
+    import time
+
+    from common import keys
+    from common.bus import Bus, TransportConfig
+    from tests.console.helpers import state
+
+    port = free_port()
+    with Bus(TransportConfig(listen=[endpoint]), "test") as bus:
+        cmd = [sys.executable, "-m", "apps", "console", "--connect", endpoint, "--robot", "pepper1", "pepper2"]
+        env = {**os.environ, "MEDGEST_LOG": "WARNING"}
+        proc = subprocess.Popen(
+            [*cmd, "--listen", f"127.0.0.1:{port}"], cwd=ROOT, env=env, stdout=subprocess.PIPE, text=True
+        )
+        try:
+            assert proc.stdout is not None
+            assert proc.stdout.readline().strip() == f"medgest console: http://127.0.0.1:{port}/"
+            got = threading.Event()
+            deadline = time.monotonic() + 20
+            while not got.is_set() and time.monotonic() < deadline:
+                bus.publish(keys.MOTION_STATE, state(estop=True))
+                robots = httpx.get(f"http://127.0.0.1:{port}/api/state").json()["robots"]
+                assert set(robots) == {"pepper1", "pepper2"}
+                if robots["pepper1"].get("arbiter", {}).get("mode") == "e-stopped":
+                    got.set()
+                got.wait(0.2)
+            assert got.is_set(), "the console never showed the published state"
+        finally:
+            proc.terminate()
+            assert proc.wait(15) == 0

@@ -58,3 +58,15 @@ def test_an_arbiter_that_goes_is_warned_about(chain):
     rec = cs.command_sent("pepper1", "estop", "test", time.time())
     assert wait_until(cs, lambda: (cs.tick(time.time()), rec.status != "pending")[1])
     assert "no motion arbiter" in rec.detail
+
+
+def test_frame_gate_lets_one_frame_per_period_and_robot_through():
+    from apps.console.live import FrameGate
+
+    now = [0.0]
+    gate = FrameGate(5.0, clock=lambda: now[0])
+    assert gate.admit("pepper1") and not gate.admit("pepper1") and gate.admit("pepper2")
+    now[0] = 0.19
+    assert not gate.admit("pepper1")
+    now[0] = 0.2
+    assert gate.admit("pepper1")

@@ -32,9 +32,11 @@ def client(token: str = "", sender=None, timeline=None) -> tuple[TestClient, Con
 
 
 def next_update(ws) -> dict:
+    """The next update, acked as the page does (the server sends one at a time)."""
     while True:
         m = json.loads(ws.receive_text())
         if m["type"] == "update":
+            ws.send_text(json.dumps({"type": "ack", "rev": m["rev"]}))
             return m
 
 
@@ -172,3 +174,16 @@ def test_a_replay_takes_seek_and_play_and_refuses_commands():
         ws.send_text('{"type": "command", "robot": "pepper1", "command": "estop"}')
         assert "replay sends no commands" in reply(ws)["message"]
     assert tl.calls == [("seek", 4.5), ("play", 2.0)]
+
+
+def test_a_page_that_does_not_ack_gets_no_queue_then_the_newest_state():
+    c, cs = client()
+    with c, c.websocket_connect("/ws") as ws:
+        first = json.loads(ws.receive_text())  # not acked
+        for i in range(20):
+            cs.on_message(utterance(f"u{i}", seq=i), float(i))
+        ws.send_text('{"type": "ping"}')  # the replies still come; updates wait for the ack
+        assert reply(ws)["type"] == "error"
+        ws.send_text(json.dumps({"type": "ack", "rev": first["rev"]}))
+        m = json.loads(ws.receive_text())
+        assert m["type"] == "update" and len(m["robots"]["pepper1"]["utterances"]) == 20

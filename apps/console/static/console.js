@@ -64,7 +64,7 @@ function robotView(id) {
         return;
       }
       view.pending = command;
-      render(id);
+      renderArbiter(id);
       send({ type: "command", robot: id, command, reason: "console", id: `c${nextId++}` });
     });
   });
@@ -106,7 +106,17 @@ function merge(id, part) {
   }
 }
 
-function render(id) {
+// parts: the sections an update changed (none: the once-a-second refresh of the ages)
+function render(id, parts) {
+  const all = !parts;
+  renderArbiter(id);
+  if (all || parts.services) renderServices(id);
+  if (parts && parts.figure) renderFigure(id);
+  if (all || parts.camera || parts.services) renderCamera(id);
+  if (parts && parts.utterances) renderRows(id);
+}
+
+function renderArbiter(id) {
   const v = robots[id];
   const d = v.data;
   const s = v.el;
@@ -138,10 +148,6 @@ function render(id) {
     const li = el(cmds, "li", `${c.command}: ${c.status}${c.detail ? ` (${c.detail})` : ""}${c.confirm_ms !== null ? ` in ${c.confirm_ms} ms` : ""}`, c.status);
     li.dataset.command = c.command;
   });
-  renderServices(id);
-  renderFigure(id);
-  renderCamera(id);
-  renderRows(id);
 }
 
 function renderServices(id) {
@@ -259,9 +265,11 @@ function onUpdate(u) {
   window.medgest.updates += 1;
   offset = u.sent_at - Date.now() / 1000;
   if (u.timeline) renderTimeline(u.timeline);
-  for (const [id, part] of Object.entries(u.robots || {})) merge(id, part);
+  for (const [id, part] of Object.entries(u.robots || {})) {
+    merge(id, part);
+    render(id, part);
+  }
   if (u.security) renderSecurity(u.security, u.notices);
-  for (const id of Object.keys(robots)) render(id);
 }
 
 function connect() {
@@ -271,7 +279,13 @@ function connect() {
   ws.onmessage = (ev) => {
     let m;
     try { m = JSON.parse(ev.data); } catch (e) { showError("the console sent something that is not JSON"); return; }
-    if (m.type === "update") onUpdate(m);
+    if (m.type === "update") {
+      onUpdate(m);
+      // drawn: ask for the next (the server holds later changes until then, and sends them as one)
+      requestAnimationFrame(() => {
+        if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify({ type: "ack", rev: m.rev }));
+      });
+    }
     else if (m.type === "error") showError(m.message);
   };
   ws.onclose = (ev) => {
