@@ -43,6 +43,7 @@ from services.motion.backends.naoqi import NaoqiBackend  # noqa: E402
 from services.motion.config import Settings  # noqa: E402
 from services.motion.controller import Controller  # noqa: E402
 from services.motion.engine import Engine  # noqa: E402
+from services.motion.planner import Planner  # noqa: E402
 from services.motion.safety import make_safe  # noqa: E402
 
 
@@ -69,7 +70,7 @@ def gesture(uid: str, duration: float, amp: float = 0.6) -> tuple[Label, Traject
 class Rig:
     def __init__(self, backend, rt_priority: int = 0, **settings):
         self.settings = Settings(auto_activate=True, **settings)
-        self.engine = Engine(self.settings.engine_config("pepper1"), active=True)
+        self.engine = Engine(self.settings.engine_config("pepper1"), active=True, planner=Planner(threaded=True))
         self.outs = []
         self.cv = threading.Condition()
         self.sent_at: list[tuple[float, np.ndarray]] = []
