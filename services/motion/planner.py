@@ -57,10 +57,6 @@ class Planner:
         self._inbox.put(t)
         return t
 
-    @property
-    def pending(self) -> int:
-        return self._inbox.qsize()
-
     def close(self, timeout: float = 2.0) -> None:
         """Stop the worker (what it has not begun is cancelled) and wait for it."""
         self._closed = True
