@@ -79,6 +79,12 @@ class Settings(BaseModel):
         1.0, gt=0, le=1, description="fractionMaxSpeed of setAngles (commands are already limited)"
     )
     record_path: str = Field("motion-record.jsonl", description="file the record backend appends commands to")
+    speech: Literal["off", "espeak", "utterance", "naoqi", "naoqi-animated"] = Field(
+        "off",
+        description="the robot says each sentence as its gesture starts, the gesture fitted to the speech: "
+        "espeak (simulator, espeak-ng) | utterance (simulator, the sentence's own audio) | naoqi "
+        "(ALTextToSpeech) | naoqi-animated (ALAnimatedSpeech, its own gestures off) | off",
+    )
 
     def journal_path(self, robot: str) -> Path:
         return (Path(self.journal_dir) if self.journal_dir else state_dir()) / f"motion-{robot}.ended"

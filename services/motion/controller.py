@@ -25,6 +25,7 @@ import numpy as np
 from common.messages import Label, MotionCommand, Trajectory, Utterance
 from services.motion.backends.base import Backend, BackendError, call_with_deadline
 from services.motion.engine import Engine, TickOut
+from services.motion.speech import SpeechSync
 
 log = logging.getLogger(__name__)
 
@@ -40,8 +41,10 @@ class Controller:
         reconnect_s: float = 2.0,
         clock: Callable[[], float] = time.monotonic,
         rt_priority: int = 0,
+        speech: SpeechSync | None = None,
     ):
         self.engine, self.backend, self.sink = engine, backend, sink
+        self.speech = speech  #: the robot says each sentence as its gesture starts (None: silent)
         engine.connected = False  # set on the first successful connect
         self.dt = engine.cfg.dt
         self.connect_timeout_s, self.watchdog_s, self.reconnect_s = connect_timeout_s, watchdog_s, reconnect_s
@@ -62,6 +65,8 @@ class Controller:
 
     # -- inputs (bus threads) -----------------------------------------------------
     def on_utterance(self, msg: Utterance) -> None:
+        if self.speech is not None:
+            self.speech.on_utterance(msg.utterance_id, msg.text, msg.audio, msg.sample_rate)
         with self.lock:
             self.engine.on_utterance(msg.utterance_id, self.clock())
 
@@ -70,6 +75,8 @@ class Controller:
             self.engine.on_label(msg, self.clock())
 
     def on_trajectory(self, msg: Trajectory) -> str | None:
+        if self.speech is not None:
+            msg = self.speech.fit(msg)  # lasts as long as its speech (the safety stage still limits it)
         with self.lock:
             return self.engine.on_trajectory(msg, self.clock())
 
@@ -167,6 +174,8 @@ class Controller:
                 with self.lock:
                     out = self.engine.tick(self.clock())
                     estop = self.engine.estop
+                    if self.speech is not None:
+                        self.speech.on_tick(self.engine.current, self.clock(), self.dt)
                 if estop:
                     self._halt_once()
                 else:

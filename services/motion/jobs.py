@@ -65,6 +65,7 @@ class Playing:
     t_start_wall: float
     sent_t: list[float] = field(default_factory=list)
     sent_q: list[np.ndarray] = field(default_factory=list)
+    speech: dict[str, float] | None = None  #: speech_start, gesture_start, speech_offset_ms (services.motion.speech)
 
     def result(
         self, robot: str, status: str, reason: str, now: float, overlap: str
@@ -105,6 +106,7 @@ class Playing:
             source=job.source,
             latency_ms=lat,
             duration_s=max(0.0, now - self.t0),
+            **(self.speech or {}),
         )
 
 

@@ -62,6 +62,7 @@ from services.motion.controller import Controller
 from services.motion.engine import Engine, TickOut
 from services.motion.journal import Ended, Journal
 from services.motion.planner import Planner
+from services.motion.speech import SpeechSync, speaker_from_settings
 
 log = logging.getLogger(__name__)
 
@@ -103,6 +104,11 @@ def watch_upstream(bus: Bus, services: list[str], ctl: Controller) -> Presence |
     return presence
 
 
+def speech_sync(settings: Settings, engine: Engine) -> SpeechSync | None:
+    speaker = speaker_from_settings(settings)
+    return None if speaker is None else SpeechSync(speaker, engine.cfg.safety)
+
+
 def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
     robot = bus.robot
     ended = Journal(settings.journal_path(robot)) if settings.journal else Ended()
@@ -119,6 +125,7 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
         watchdog_s=settings.watchdog_s,
         reconnect_s=settings.reconnect_s,
         rt_priority=settings.rt_priority,
+        speech=speech_sync(settings, engine),
     )
 
     def on_traj(stream: str, expected: str):

@@ -167,7 +167,7 @@ class Camera:
             import cv2
 
             rgb = np.asarray(cv2.resize(rgb, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)
-            alpha = np.asarray(cv2.resize(alpha, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)  # soft, anti-aliased edges
+            alpha = np.asarray(cv2.resize(alpha, (w, h), interpolation=cv2.INTER_LINEAR), np.uint8)  # soft edges
         return Layer(rgb, alpha, x0, y0)
 
     def close(self) -> None:

@@ -142,18 +142,28 @@ class ALTextToSpeechLike(Protocol):
 
 class NaoqiSpeaker:
     """Pepper's voice through a qi proxy: ALTextToSpeech, or ALAnimatedSpeech with its
-    own body language off. ``say`` is called with ``_async=True``: the control loop
-    never waits for the robot to finish talking."""
+    own body language off. ``say`` is called with ``_async=True`` under a deadline: the
+    control loop never waits for the robot to talk. ``connect`` makes the proxy on first use."""
 
     name = "naoqi"
     ANIMATED_CONFIG = {"bodyLanguageMode": "disabled"}
 
-    def __init__(self, tts: ALTextToSpeechLike, animated: bool = False):
-        self.tts, self.animated = tts, animated
+    def __init__(
+        self,
+        tts: ALTextToSpeechLike | None = None,
+        animated: bool = False,
+        connect: Callable[[], ALTextToSpeechLike] | None = None,
+        call_timeout_s: float = 0.2,
+    ):
+        self.tts, self.animated, self._connect, self.call_timeout_s = tts, animated, connect, call_timeout_s
         self._text: OrderedDict[str, str] = OrderedDict()
         self.futures: list[Any] = []
 
     def prepare(self, uid: str, text: str, audio: np.ndarray | None, rate: int) -> float:
+        from services.motion.backends.base import call_with_deadline
+
+        if self.tts is None and self._connect is not None:
+            self.tts = call_with_deadline(self._connect, timeout=3.0, what="NAOqi speech connect")
         self._text[uid] = text
         while len(self._text) > 64:
             self._text.popitem(last=False)
@@ -162,16 +172,21 @@ class NaoqiSpeaker:
         return max(0.5, 0.38 * len(text.split()))  # ~155 words a minute, as the robot's default
 
     def start(self, uid: str) -> float:
+        from services.motion.backends.base import BackendError, call_with_deadline
+
         text = self._text.get(uid)
-        if text is None:
+        if text is None or self.tts is None:
             raise SpeechError(f"no speech prepared for {uid}")
+        tts = self.tts
         t = time.time()
         try:
             if self.animated:
-                fut = self.tts.say(text, self.ANIMATED_CONFIG, _async=True)
+                fut = call_with_deadline(
+                    lambda: tts.say(text, self.ANIMATED_CONFIG, _async=True), timeout=self.call_timeout_s, what="say"
+                )
             else:
-                fut = self.tts.say(text, _async=True)
-        except Exception as exc:
+                fut = call_with_deadline(lambda: tts.say(text, _async=True), timeout=self.call_timeout_s, what="say")
+        except BackendError as exc:
             raise SpeechError(f"NAOqi say failed: {exc}") from exc
         self.futures = [f for f in self.futures[-8:] if not _done(f)] + [fut]
         return t
@@ -184,13 +199,24 @@ def _done(fut: Any) -> bool:
         return True
 
 
-def naoqi_speaker(url: str, animated: bool) -> NaoqiSpeaker:
-    from services.motion.backends.naoqi import qi_connect
+def speaker_from_settings(settings: Any) -> Speaker | None:
+    """The speaker ``settings.speech`` names (None for "off"); NAOqi connects on first use."""
+    kind = settings.speech
+    if kind == "off":
+        return None
+    if kind in ("espeak", "utterance"):
+        return SimSpeaker(kind)
+    animated = kind == "naoqi-animated"
 
-    session = qi_connect(url)
-    proxy = session.service("ALAnimatedSpeech" if animated else "ALTextToSpeech")
-    spk = NaoqiSpeaker(proxy, animated)
-    spk.session = session  # type: ignore[attr-defined]  # kept alive with the speaker
+    def connect() -> ALTextToSpeechLike:
+        from services.motion.backends.naoqi import qi_connect
+
+        session = qi_connect(settings.naoqi_url)
+        proxy = session.service("ALAnimatedSpeech" if animated else "ALTextToSpeech")
+        spk.session = session  # type: ignore[attr-defined]  # kept alive with the speaker
+        return proxy
+
+    spk = NaoqiSpeaker(None, animated, connect, settings.naoqi_call_timeout_s)
     return spk
 
 
@@ -248,6 +274,18 @@ class SpeechSync:
             fit.planned_s,
         )
         return traj.model_copy(update={"times": times, "info": {**traj.info, "speech_fit": fit.info()}})
+
+    def on_tick(self, playing: Any, now: float, dt: float) -> None:
+        """Called after each control tick with the engine's current ``Playing``: on the
+        tick its first trajectory frame is reached, say its sentence and keep the marks
+        on it (``playing.speech``) for its Outcome."""
+        if playing is None or playing.job is None or playing.speech is not None:
+            return
+        main = float(getattr(playing.plan, "main_start", 0.0))
+        if now - playing.t0 < main - dt / 2:
+            return
+        marks = self.start(playing.job.label.utterance_id, playing.t_start_wall + main)
+        playing.speech = marks or {}
 
     def start(self, uid: str, gesture_start: float) -> dict[str, float] | None:
         """Say ``uid`` now; the marks for its Outcome (None when it has no speech)."""
