@@ -11,6 +11,7 @@ state, never a queue. Every change bumps one revision counter; listeners
 from __future__ import annotations
 
 import base64
+import logging
 import threading
 from collections import OrderedDict
 from collections.abc import Callable
@@ -34,6 +35,7 @@ from common.messages import (
     Utterance,
 )
 
+log = logging.getLogger(__name__)
 #: a pose within this many radians of the safe (rest) pose on every joint is "at" it
 POSE_TOL = 0.05
 GESTURE_PATH = {SpeechAct.CONSENT: "mimic", SpeechAct.INSTRUCTION: "mimic"}
@@ -303,18 +305,23 @@ class ConsoleState:
             v.commands.undelivered(rec, why, at)
             self.security["refused_commands"] += 1
             self.security_rev = self._bump(v, "commands")
+        log.warning("%s for %s refused: %s", rec.command, robot, why)
         self._notify()
 
     def tick(self, at: float) -> None:
         """Refuse overdue commands (called a few times a second)."""
-        changed = False
+        refused: list[tuple[str, CommandRecord]] = []
         with self._lock:
             for v in self.robots.values():
+                before = set(map(id, v.commands.pending))
                 if v.commands.expire(at, v.flags, v.alive("motion")):
-                    self.security["refused_commands"] += 1
+                    gone = [r for r in v.commands.ended if id(r) in before]
+                    self.security["refused_commands"] += len(gone)
                     self.security_rev = self._bump(v, "commands")
-                    changed = True
-        if changed:
+                    refused += [(v.robot, r) for r in gone]
+        for robot, r in refused:
+            log.warning("%s for %s refused: %s", r.command, robot, r.detail)
+        if refused:
             self._notify()
 
     def count(self, what: str, message: str) -> None:

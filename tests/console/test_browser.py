@@ -3,6 +3,9 @@ console's bus adapter and web server, and the page clicked as an operator would.
 
 from __future__ import annotations
 
+import time
+
+import numpy as np
 import pytest
 from playwright.sync_api import expect
 
@@ -12,7 +15,7 @@ from apps.console.model import ConsoleState
 from apps.console.replay import Replay, load
 from apps.console.settings import ConsoleSettings
 from common import keys
-from common.messages import MotionState
+from common.messages import CameraFrame, MotionState
 from common.recording import read
 from tests.conftest import Collector
 from tests.console.conftest import artifact
@@ -57,6 +60,12 @@ def test_live_page_shows_the_chain_and_its_estop_stops_the_arbiter(chain, browse
             row = robot.locator(f'.utt-table tr[data-id="{lab.utterance_id}"]')
             row.locator("td.label", has_text=lab.label.value).wait_for(timeout=TIMEOUT_MS)
             row.locator("td.outcome", has_text="dropped").wait_for(timeout=TIMEOUT_MS)  # inactive arbiter
+
+        frame = np.zeros((120, 160, 3), np.uint8)
+        frame[:, 80:] = (40, 160, 220)
+        chain.arbiter_bus.publish(keys.CAMERA, CameraFrame(robot="pepper1", seq=7, t=time.time(), image=frame))
+        robot.locator(".camera-img").wait_for(state="visible", timeout=TIMEOUT_MS)
+        robot.locator(".camera-note", has_text="mimic is not running").wait_for(timeout=TIMEOUT_MS)
 
         robot.locator('button[data-command="activate"]').click()
         mode.filter(has_text="active").wait_for(timeout=TIMEOUT_MS)

@@ -104,3 +104,34 @@ def test_live_console_joins_the_bus_and_stops_cleanly(endpoint):
         finally:
             proc.terminate()
             assert proc.wait(15) == 0
+
+
+def test_a_host_files_console_table_sets_listen_token_and_robots(tmp_path):
+    import argparse
+
+    from apps.console.cli import _settings
+
+    host = tmp_path / "host.toml"
+    host.write_text('[console]\nlisten = "0.0.0.0:8443"\ntoken = "from-the-host-file-0123"\nrobots = ["pepper2"]\n')
+    args = argparse.Namespace(settings=str(host), overrides=[], listen=None, robot=None)
+    s = _settings(args)
+    assert (s.listen, s.token, s.robots, s.needs_token) == (
+        "0.0.0.0:8443",
+        "from-the-host-file-0123",
+        ["pepper2"],
+        True,
+    )
+    flags = argparse.Namespace(settings=str(host), overrides=["max_rows=50"], listen="127.0.0.1:9", robot=["pepper3"])
+    s = _settings(flags)
+    assert (s.listen, s.robots, s.max_rows, s.token) == ("127.0.0.1:9", ["pepper3"], 50, "from-the-host-file-0123")
+
+
+def test_the_demo_starts_its_tools_through_the_medgest_command(tmp_path, monkeypatch):
+    from apps.console.demo import DemoProcs
+    from apps.demo import procs
+
+    started = []
+    monkeypatch.setattr(procs.Procs, "start", lambda self, name, argv: started.append(argv))
+    DemoProcs(tmp_path).start("router", ["py", "-m", "common", "router", "--listen", "tcp/127.0.0.1:1"])
+    DemoProcs(tmp_path).start("motion", ["py", "-m", "services.motion"])
+    assert started == [["py", "-m", "apps", "router", "--listen", "tcp/127.0.0.1:1"], ["py", "-m", "services.motion"]]
