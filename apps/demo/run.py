@@ -90,7 +90,8 @@ class DemoRun:
         self.procs.start(
             "recorder", [py, "-m", "apps", "record", "--out", str(self.out / "recording.mcap"), *transport, *recorded]
         )
-        extra = {"motion": ["--set", "auto_activate=true", "--set", "backend=pybullet"]}
+        # the simulated robot says each sentence (its own audio) as it gestures: the film's sound track
+        extra = {"motion": ["--set", "auto_activate=true", "--set", "backend=pybullet", "--set", "speech=utterance"]}
         for name in SERVICES:
             self.procs.start(name, [py, "-m", f"services.{name}", *transport, *extra.get(name, [])])
         want = set(SERVICES) | {"record"}
