@@ -44,6 +44,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "'*' for every robot; what a site router's ACL lets this host read)",
     )
     p.add_argument("--duration", type=float, default=None, help="stop after S seconds (default: on signal)")
+    p.add_argument(
+        "--foxglove",
+        default=None,
+        metavar="F.mcap",
+        help="also write the recording in Foxglove's schemas here when it ends (apps/console/README.md)",
+    )
     p.set_defaults(func=cmd_record)
 
     p = sub.add_parser("replay", help="publish an MCAP recording back with its original timing")
@@ -97,6 +103,10 @@ def cmd_record(args: argparse.Namespace) -> int:
     setup_logging(None, "record")
     t = host_transport(args)
     exprs = args.keyexprs or record_keys(t.robot)
+    if args.foxglove:
+        from apps.console.cli import check_foxglove_out, foxglove_copy
+
+        check_foxglove_out(args.out, args.foxglove)
     stop = threading.Event()
     install_stop_handlers(stop)
     try:
@@ -110,6 +120,8 @@ def cmd_record(args: argparse.Namespace) -> int:
         log.info("recording %s into %s", ", ".join(exprs), args.out)
         stop.wait(args.duration)
     log.info("recorded %d messages into %s", rec.count, args.out)
+    if args.foxglove:
+        log.info("%s", foxglove_copy(args.out, args.foxglove))
     return 0
 
 

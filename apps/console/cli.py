@@ -140,30 +140,38 @@ def _foxglove_missing() -> UsageError | None:
     return None
 
 
-def cmd_foxglove_convert(args: argparse.Namespace) -> int:
+def check_foxglove_out(recording: str, out: str) -> None:
+    """Before a conversion (or a recording with --foxglove): UsageError if it cannot be done."""
     from pathlib import Path
 
-    from common.logs import setup_logging
-    from common.recording import RecordingError
-
-    setup_logging("WARNING", "foxglove")
     if (err := _foxglove_missing()) is not None:
         raise err
+    if Path(out).resolve() == Path(recording).resolve():
+        raise UsageError("the Foxglove file must not be the recording itself")
+
+
+def foxglove_copy(recording: str, out: str) -> str:
+    """Convert ``recording`` into ``out``; the one line to print (UsageError on failure)."""
     from apps.console.app import jpeg
     from apps.console.foxglove import convert
+    from common.recording import RecordingError
 
-    if Path(args.out).resolve() == Path(args.recording).resolve():
-        raise UsageError("--out must not be the recording itself")
+    check_foxglove_out(recording, out)
     try:
-        n_in, n_out, bad = convert(args.recording, args.out, jpeg)
+        n_in, n_out, bad = convert(recording, out, jpeg)
     except RecordingError as exc:
         raise UsageError(str(exc)) from None
     except OSError as exc:
-        raise UsageError(f"cannot write {args.out}: {exc.strerror or exc}") from None
-    print(
-        f"{args.recording}: {n_in} messages -> {n_out} Foxglove messages in {args.out}"
-        + (f" ({bad} undecodable skipped)" if bad else "")
-    )
+        raise UsageError(f"cannot write {out}: {exc.strerror or exc}") from None
+    skipped = f" ({bad} undecodable skipped)" if bad else ""
+    return f"{recording}: {n_in} messages -> {n_out} Foxglove messages in {out}{skipped}"
+
+
+def cmd_foxglove_convert(args: argparse.Namespace) -> int:
+    from common.logs import setup_logging
+
+    setup_logging("WARNING", "foxglove")
+    print(foxglove_copy(args.recording, args.out))
     return 0
 
 

@@ -183,3 +183,29 @@ def test_the_layout_names_only_topics_the_conversion_writes(recording, tmp_path)
         return [node] if isinstance(node, str) else [*panels(node["first"]), *panels(node["second"])]
 
     assert sorted(panels(layout["layout"])) == sorted(layout["configById"])
+
+
+def test_record_with_foxglove_writes_both_files(endpoint, tmp_path):
+    from common.bus import Bus, TransportConfig
+
+    raw, fox = tmp_path / "raw.mcap", tmp_path / "fox.mcap"
+    with Bus(TransportConfig(listen=[endpoint]), "test") as bus:
+        stop = threading.Event()
+
+        def publish() -> None:
+            while not stop.wait(0.05):
+                bus.publish(keys.MOTION_STATE, state(active=False))
+
+        th = threading.Thread(target=publish, daemon=True)
+        th.start()
+        try:
+            argv = ["record", "--connect", endpoint, "--out", str(raw), "--foxglove", str(fox), "--duration", "2"]
+            assert main(argv) == 0
+        finally:
+            stop.set()
+            th.join(2)
+    assert any(m.key.endswith("/motion/state") for m in read(raw))
+    with open(fox, "rb") as fh:
+        topics = {ch.topic for ch in make_reader(fh).get_summary().channels.values()}
+    assert {"/pepper1/joints", "/pepper1/figure", "/pepper1/arbiter"} <= topics
+    assert main(["record", "--out", str(raw), "--foxglove", str(raw), "--duration", "0"]) == 2
