@@ -70,3 +70,22 @@ def test_frame_gate_lets_one_frame_per_period_and_robot_through():
     assert not gate.admit("pepper1")
     now[0] = 0.2
     assert gate.admit("pepper1")
+
+
+def test_the_console_going_away_moves_and_stops_nothing(chain):
+    from common.messages import MotionState
+    from tests.conftest import Collector
+
+    cs = chain.state
+    assert wait_until(cs, lambda: arbiter(chain).get("mode") == "inactive")
+    assert command(chain, "activate").status == "confirmed"
+    states = Collector()
+    chain.arbiter_bus.subscribe(keys.MOTION_STATE, MotionState, states)
+    chain.live.close()
+    chain.console_bus.close()  # the console is gone: its session, subscriptions and token with it
+    n = len(states.wait_for(1, 5))
+    later = states.wait_for(n + 5, 10)  # the arbiter keeps publishing, half a second at 10 Hz
+    assert len(later) >= n + 5
+    assert all(s.active and not s.estop for s in later)
+    assert later[-1].counters.get("command.activate") == 1
+    assert not any(k.startswith("command.") and k != "command.activate" for k in later[-1].counters)
