@@ -75,14 +75,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--context", action="store_true", help="the model reads the previous sentence")
     ap.add_argument("--real-weight", type=float, default=2.0, help="loss weight of transcript sentences")
+    ap.add_argument("--threads", type=int, default=2, help="torch and onnxruntime threads")
     ap.add_argument("--out", default="gsd_crossval.json")
     ap.add_argument("--work", default=None, help="keep each fold's bundle here (default: a temporary folder)")
     args = ap.parse_args(argv)
     schemes = args.scheme.split(",")
-    if not set(schemes) <= {"loco", "kfold"} or args.folds < 2 or args.epochs < 1:
-        print("gsd_crossval: --scheme takes loco and/or kfold, --folds >= 2, --epochs >= 1", file=sys.stderr)
+    if not set(schemes) <= {"loco", "kfold"} or args.folds < 2 or args.epochs < 1 or args.threads < 1:
+        print("gsd_crossval: --scheme takes loco, kfold; --folds >= 2; --epochs, --threads >= 1", file=sys.stderr)
         return 2
-    cfg = TrainConfig(epochs=args.epochs, seed=args.seed, use_context=args.context, real_weight=args.real_weight)
+    cfg = TrainConfig(
+        epochs=args.epochs,
+        seed=args.seed,
+        use_context=args.context,
+        real_weight=args.real_weight,
+        threads=args.threads,
+    )
     try:
         open_, _frozen = corpus.frozen_split(corpus.transcript_examples())
         written = corpus.written_examples()
