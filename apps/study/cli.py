@@ -64,9 +64,7 @@ def _make(args: argparse.Namespace) -> int:
     if not sentences:
         raise UsageError(f"{args.sentences}: no usable sentence")
     opts = MakeOptions(args.participants, args.checks, args.seed, args.fps, args.width, args.height, args.workers)
-    made = make(sentences, Path(args.out), espeak, StudyGestures(seed=args.seed), opts, errors)
-    for e in made.errors[len(errors) :]:
-        print(f"medgest study make: {e}", file=sys.stderr)
+    made = make(sentences, Path(args.out), espeak, StudyGestures(seed=args.seed), opts, errors)  # logs its own
     print(
         f"study: {len(made.sentences)} sentences, {len(made.clips)} clips, {args.participants} participants "
         f"-> {args.out} ({len(made.errors)} problems, listed in {args.out}/private/errors.txt)"

@@ -10,14 +10,12 @@ Each bad row is one line in ``errors`` naming it; the good rows are kept.
 
 from __future__ import annotations
 
-import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from apps.demo.consultation import clean
 
-log = logging.getLogger(__name__)
 COLUMNS = ("id", "text", "video", "video_start")
 DEFAULT_VIDEO = ("video", "raise_arm_thumbs_up.mp4")
 
@@ -111,6 +109,4 @@ def load(path: Path, shared: Path) -> tuple[list[Sentence], list[str]]:
             continue
         seen.add(sid)
         out.append(Sentence(sid, text, video, start))
-    for e in errors:
-        log.warning("%s: %s", path.name, e)
     return out, errors
