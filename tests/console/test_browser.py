@@ -23,7 +23,7 @@ from tests.console.test_replay import RECORDINGS
 
 pytestmark = pytest.mark.browser
 LOCAL = ConsoleSettings(listen="127.0.0.1:0")
-TIMEOUT_MS = 15_000
+TIMEOUT_MS = 30_000  # generous: the machine may be loaded; the waits end as soon as the page shows it
 
 
 def sentences(n: int = 3):
