@@ -8,7 +8,7 @@ on the same clock with the same ``--start-at``. ``tail_silence_s`` of zeros is
 appended so the last sentence ends on its own. ``publish_mic``: the same from a
 sounddevice input stream (optional dependency, ``pip install medgest[mic]``).
 
-Both send through an ``AudioOutbox`` (services.asr.outbox) watched by ``AsrWatch``:
+Both send through an ``AudioOutbox`` watched by ``AsrWatch`` (common.outbox):
 audio said while ASR restarts is held (the last ``keep_s`` seconds) and re-sent when
 ASR is back; what an outage longer than that loses is logged and counted.
 """
@@ -21,16 +21,14 @@ import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
-import zenoh
 
 from common import keys
 from common.bus import Bus, has_subscribers
-from common.messages import AudioChunk, Utterance
+from common.messages import AudioChunk
+from common.outbox import AsrWatch, AudioOutbox, outbox_for
 from services.asr.audio import RATE, load_file, to_int16
-from services.asr.outbox import AudioOutbox
 
 log = logging.getLogger(__name__)
 
@@ -47,61 +45,6 @@ def file_blocks(x: np.ndarray, chunk_ms: int = 100, tail_silence_s: float = 0.0)
         pcm = np.concatenate([pcm, np.zeros(int(tail_silence_s * RATE), np.int16)])
     for i in range(0, len(pcm), step):
         yield i, pcm[i : i + step]
-
-
-class AsrWatch:
-    """Tells ``outbox`` when the robot's ASR goes (its last liveliness token goes) and
-    when it is ready again (its first ServiceState after that: it publishes one only
-    once it has subscribed to audio), whether that is a new instance (a restart: it
-    heard nothing of what was sent) or the same one back, and the end of each sentence
-    it publishes. Use with ``with``."""
-
-    def __init__(self, bus: Bus, robot: str, outbox: AudioOutbox):
-        self.bus, self.robot, self.outbox = bus, robot, outbox
-        self._live: set[str] = set()
-        self._before: set[str] = set()  #: the instances known when ASR went
-        self._lock = threading.Lock()
-        self._subs: list[Any] = []
-
-    def __enter__(self) -> AsrWatch:
-        for robot in (self.robot, "all"):  # an ASR for every robot announces and reports under "all"
-            key = keys.alive_key(robot, "asr", "*")
-            self._subs.append(self.bus.session.liveliness().declare_subscriber(key, self._token, history=True))
-            self.bus.subscribe_raw(keys.state_key(robot, "asr"), self._state)
-        self.bus.subscribe(keys.UTTERANCE, Utterance, self.outbox.on_utterance, robot=self.robot)
-        return self
-
-    def __exit__(self, *exc: Any) -> None:
-        for s in self._subs:
-            s.undeclare()
-        self._subs.clear()
-
-    def _token(self, sample: Any) -> None:
-        parsed = keys.parse_alive(str(sample.key_expr))
-        if parsed is None:
-            return
-        with self._lock:
-            if sample.kind == zenoh.SampleKind.DELETE:
-                self._live.discard(parsed[2])
-                gone = not self._live
-                if gone:
-                    self._before.add(parsed[2])
-            else:
-                self._live.add(parsed[2])
-                gone = False
-        if gone:
-            self.outbox.asr_gone()
-
-    def _state(self, _sample: Any) -> None:
-        with self._lock:
-            if not self._live:
-                return
-            restarted = bool(self._live - self._before)
-        self.outbox.asr_ready(restarted)
-
-
-def outbox_for(bus: Bus, keep_s: float = 30.0) -> AudioOutbox:
-    return AudioOutbox(lambda chunk: bus.publish(keys.AUDIO, chunk), keep_s)
 
 
 def wait_for_subscriber(bus: Bus, robot: str, timeout_s: float, stop: threading.Event) -> bool:

@@ -228,9 +228,11 @@ class Bridge:
 def run_bridge(settings: BridgeSettings, bus: Any, stop: threading.Event) -> None:
     """Service entry (``medgest motion bridge``): publish until stopped."""
     from common import keys
+    from common.outbox import AsrWatch, outbox_for
     from common.service import StatePublisher
 
-    bridge = Bridge(settings, bus.robot, lambda m: bus.publish(keys.AUDIO, m), lambda m: bus.publish(keys.CAMERA, m))
+    box = outbox_for(bus)  # audio held across an ASR restart; what is dropped shows in the state
+    bridge = Bridge(settings, bus.robot, box.put, lambda m: bus.publish(keys.CAMERA, m))
     StatePublisher(
         bus,
         extra=lambda: {
@@ -239,6 +241,8 @@ def run_bridge(settings: BridgeSettings, bus: Any, stop: threading.Event) -> Non
             "rejected_frames": bridge.rejected_frames,
             "rejected_audio": bridge.audio.rejected,
             "faults": bridge.faults,
+            **box.stats(),
         },
     ).start(stop)
-    bridge.run(stop)
+    with AsrWatch(bus, bus.robot, box):
+        bridge.run(stop)

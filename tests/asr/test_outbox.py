@@ -1,5 +1,5 @@
 """Audio across an ASR restart: held while ASR is gone, re-sent when it is ready again,
-and what a too-long outage loses is counted (services.asr.outbox, services.asr.bridge)."""
+and what a too-long outage loses is counted (common.outbox, used by both audio bridges)."""
 
 import threading
 
@@ -8,9 +8,8 @@ import numpy as np
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import AudioChunk, Utterance
+from common.outbox import AsrWatch, AudioOutbox, outbox_for
 from common.service import StatePublisher
-from services.asr.bridge import AsrWatch, outbox_for
-from services.asr.outbox import AudioOutbox
 from tests.conftest import Collector, wait_matched
 
 T0 = 1_700_000_000.0

@@ -1,10 +1,11 @@
 """Audio across an ASR restart: held while ASR is gone, re-sent when it is back.
 
 Audio has no history on the bus (its QoS keeps only the latest chunk), so what is
-said while ASR restarts would reach nobody and leave no trace. The bridge sends
-every chunk through an ``AudioOutbox``, which keeps the last ``keep_s`` seconds of
-chunks. While ASR is gone (``asr_gone``: its liveliness token went), chunks are
-held instead of sent. When the restarted ASR is ready (``asr_ready``: its first
+said while ASR restarts would reach nobody and leave no trace. Both audio bridges
+(``medgest asr publish``, services.asr.bridge, and the robot's ``medgest motion
+bridge``, services.motion.bridges) send every chunk through an ``AudioOutbox``,
+which keeps the last ``keep_s`` seconds of chunks. While ASR is gone (``asr_gone``:
+its liveliness token went), chunks are held instead of sent. When the restarted ASR is ready (``asr_ready``: its first
 ServiceState, which it publishes only once it has subscribed), the outbox re-sends,
 in order, every kept chunk after the end of the last sentence ASR published
 (``on_utterance``): the audio said during the outage and the sentence ASR was
@@ -21,8 +22,15 @@ import threading
 from collections import Counter, deque
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
+import zenoh
+
+from common import keys
 from common.messages import AudioChunk, Utterance
+
+if TYPE_CHECKING:
+    from common.bus import Bus
 
 log = logging.getLogger(__name__)
 
@@ -105,3 +113,58 @@ class AudioOutbox:
             if not self._dropping:
                 self._dropping = True
                 log.warning("asr still gone after %g s: dropping the oldest held audio (counted)", self.keep_s)
+
+
+class AsrWatch:
+    """Tells ``outbox`` when the robot's ASR goes (its last liveliness token goes) and
+    when it is ready again (its first ServiceState after that: it publishes one only
+    once it has subscribed to audio), whether that is a new instance (a restart: it
+    heard nothing of what was sent) or the same one back, and the end of each sentence
+    it publishes. Use with ``with``."""
+
+    def __init__(self, bus: Bus, robot: str, outbox: AudioOutbox):
+        self.bus, self.robot, self.outbox = bus, robot, outbox
+        self._live: set[str] = set()
+        self._before: set[str] = set()  #: the instances known when ASR went
+        self._lock = threading.Lock()
+        self._subs: list[Any] = []
+
+    def __enter__(self) -> AsrWatch:
+        for robot in (self.robot, "all"):  # an ASR for every robot announces and reports under "all"
+            key = keys.alive_key(robot, "asr", "*")
+            self._subs.append(self.bus.session.liveliness().declare_subscriber(key, self._token, history=True))
+            self.bus.subscribe_raw(keys.state_key(robot, "asr"), self._state)
+        self.bus.subscribe(keys.UTTERANCE, Utterance, self.outbox.on_utterance, robot=self.robot)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        for s in self._subs:
+            s.undeclare()
+        self._subs.clear()
+
+    def _token(self, sample: Any) -> None:
+        parsed = keys.parse_alive(str(sample.key_expr))
+        if parsed is None:
+            return
+        with self._lock:
+            if sample.kind == zenoh.SampleKind.DELETE:
+                self._live.discard(parsed[2])
+                gone = not self._live
+                if gone:
+                    self._before.add(parsed[2])
+            else:
+                self._live.add(parsed[2])
+                gone = False
+        if gone:
+            self.outbox.asr_gone()
+
+    def _state(self, _sample: Any) -> None:
+        with self._lock:
+            if not self._live:
+                return
+            restarted = bool(self._live - self._before)
+        self.outbox.asr_ready(restarted)
+
+
+def outbox_for(bus: Bus, keep_s: float = 30.0) -> AudioOutbox:
+    return AudioOutbox(lambda chunk: bus.publish(keys.AUDIO, chunk), keep_s)
