@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.metadata
 import sys
+import tomllib
+from pathlib import Path
 
 from common.cliargs import UsageError
 
@@ -31,8 +34,21 @@ COMMAND_MODULES = (
 )
 
 
+def version() -> str:
+    """The installed package's version; pyproject.toml's when medgest is not installed."""
+    try:
+        return importlib.metadata.version("medgest")
+    except importlib.metadata.PackageNotFoundError:
+        pyproject = Path(__file__).resolve().parents[1] / "pyproject.toml"
+        try:
+            return str(tomllib.loads(pyproject.read_text())["project"]["version"])
+        except (OSError, KeyError, tomllib.TOMLDecodeError):
+            return "unknown"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="medgest", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"medgest {version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for mod in COMMAND_MODULES:
