@@ -15,6 +15,7 @@ from apps.console.model import ConsoleState
 from apps.console.replay import Replay, load
 from apps.console.settings import ConsoleSettings
 from common import keys
+from common.codec import decode
 from common.messages import CameraFrame, MotionState
 from common.recording import read
 from tests.conftest import Collector
@@ -29,8 +30,6 @@ TIMEOUT_MS = 30_000  # generous: the machine may be loaded; the waits end as soo
 def sentences(n: int = 3):
     """The first ``n`` recorded utterances and their labels, as they travelled."""
     utts = list(read(RECORDINGS / "utterances.mcap"))[:n]
-    from common.codec import decode
-
     ids = {decode(u.payload).utterance_id for u in utts}
     labels = [m for m in read(RECORDINGS / "labels_trajectories.mcap") if m.key.endswith("/gsd/label")]
     return utts, [m for m in labels if decode(m.payload).utterance_id in ids]
@@ -54,12 +53,19 @@ def test_live_page_shows_the_chain_and_its_estop_stops_the_arbiter(chain, browse
         rows = robot.locator(".utt-table tbody tr")
         rows.nth(len(utts) - 1).wait_for(timeout=TIMEOUT_MS)
         for m in labels:
-            from common.codec import decode
-
             lab = decode(m.payload)
             row = robot.locator(f'.utt-table tr[data-id="{lab.utterance_id}"]')
             row.locator("td.label", has_text=lab.label.value).wait_for(timeout=TIMEOUT_MS)
             row.locator("td.outcome", has_text="dropped").wait_for(timeout=TIMEOUT_MS)  # inactive arbiter
+
+        labels_seen = [decode(m.payload).label.value for m in labels]
+        robot.locator(".f-label").select_option("CONSENT")
+        expect(rows).to_have_count(labels_seen.count("CONSENT"), timeout=TIMEOUT_MS)
+        robot.locator(".f-label").select_option("")
+        robot.locator(".f-outcome").select_option("executed")
+        expect(rows).to_have_count(0, timeout=TIMEOUT_MS)  # all dropped: the arbiter was inactive
+        robot.locator(".f-outcome").select_option("")
+        expect(rows).to_have_count(len(utts), timeout=TIMEOUT_MS)
 
         frame = np.zeros((120, 160, 3), np.uint8)
         frame[:, 80:] = (40, 160, 220)
