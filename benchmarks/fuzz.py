@@ -21,6 +21,8 @@ still answers. Reported:
 - outcomes: every label the arbiter got has exactly one outcome; the probes' answers.
 
     python benchmarks/fuzz.py [--rate 40] [--seed 1] [--out fuzz.json] [--keep DIR]
+
+Exits 1 when a target of issue 20 is missed (``targets`` in the results).
 """
 
 from __future__ import annotations
@@ -273,6 +275,19 @@ def _drive(bus: Bus, procs: Procs, record: Path, args: argparse.Namespace) -> di
     }
 
 
+def targets(r: dict[str, Any]) -> dict[str, bool]:
+    """Issue 20's targets for the fuzz, each met or not."""
+    busy = [v for v in r["worker_busy_max_ms"].values() if v is not None]
+    return {
+        "no_crash": r["crashed"] == 0,
+        "no_limit_violation": r["limit_violations"] == 0,
+        "stall_p100_le_40ms": r["stall_p100_ms"] <= 40,
+        "no_worker_busy_over_1s": max(busy, default=0) <= 1000,
+        "one_outcome_each": not r["utterances_with_several_outcomes"],
+        "every_probe_answered": all(v in (True, "executed") for v in r["probes"].values()),
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rate", type=float, default=40.0, help="cases per second")
@@ -282,7 +297,9 @@ def main() -> None:
     args = ap.parse_args()
     logging.basicConfig(level=logging.ERROR)  # this process hears the hostile messages too: no warning per one
     res = run(args)
-    sys.exit(emit(res, args.out))
+    res["targets"] = targets(res)
+    emit(res, args.out)
+    sys.exit(0 if all(res["targets"].values()) else 1)
 
 
 if __name__ == "__main__":
