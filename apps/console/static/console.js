@@ -145,7 +145,8 @@ function renderArbiter(id) {
   const cmds = s.querySelector(".commands");
   cmds.replaceChildren();
   (d.commands || []).slice(-5).reverse().forEach((c) => {
-    const li = el(cmds, "li", `${c.command}: ${c.status}${c.detail ? ` (${c.detail})` : ""}${c.confirm_ms !== null ? ` in ${c.confirm_ms} ms` : ""}`, c.status);
+    const when = c.confirm_ms !== null ? ` after ${c.confirm_ms} ms` : "";
+    const li = el(cmds, "li", `${c.command}: ${c.status}${when}${c.detail ? ` — ${c.detail}` : ""}`, c.status);
     li.dataset.command = c.command;
   });
 }
