@@ -39,6 +39,10 @@ start (dropped, "interrupted: ...") and not played again.
 Safety planning runs on a worker thread (services.motion.planner), never in the 50 Hz
 tick; MotionState.counters carry ``plan_busy_max_ms`` (its longest plan),
 ``tick_gap_max_ms`` and ``late_ticks`` (ticks more than 1.5 periods apart).
+With ``speech`` set (espeak | utterance in the simulator, naoqi | naoqi-animated on Pepper),
+the robot says each sentence as its gesture starts, the trajectory fitted to the speech's
+duration within the limits (services/motion/speech.py); the Outcome then carries
+speech_start, gesture_start (unix s) and speech_offset_ms.
 Nothing moves before ``activate`` (or ``--set auto_activate=true``); estop halts at
 once and needs ``release`` then ``activate``. A trajectory whose source does not match
 its key, or that the safety stage refuses, is rejected and counted; nothing moves for it.
