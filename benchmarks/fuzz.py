@@ -20,7 +20,7 @@ still answers. Reported:
   mimic, sgen from their counters; gsd from its labels' latency_ms);
 - outcomes: every label the arbiter got has exactly one outcome; the probes' answers.
 
-    python benchmarks/fuzz.py [--rate 40] [--seed 1] [--out fuzz.json] [--keep DIR]
+    python benchmarks/fuzz.py [--rate 40] [--seed 1] [--rt-priority 10] [--out fuzz.json] [--keep DIR]
 
 Exits 1 when a target of issue 20 is missed (``targets`` in the results).
 """
@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import socket
 import sys
 import tempfile
@@ -162,7 +163,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     if not wait_for(lambda: _accepts(port), 30, 0.1):
         raise SystemExit(f"the router did not start; see {work}/logs")
     motion = ["--set", "auto_activate=true", "--set", "backend=record", "--set", f"record_path={record}"]
-    motion += ["--set", f"journal_dir={work}", "--set", "state_hz=10"]
+    motion += ["--set", f"journal_dir={work}", "--set", "state_hz=10", "--set", f"rt_priority={args.rt_priority}"]
     try:
         for name in SERVICES:
             procs.start(name, [py, "-m", f"services.{name}", *transport, *(motion if name == "motion" else [])])
@@ -242,6 +243,8 @@ def _drive(bus: Bus, procs: Procs, record: Path, args: argparse.Namespace) -> di
         "tried": len(cases),
         "by_kind": {k: sum(c.kind == k for c in cases) for k in ("bytes", "field", "absurd")},
         "rate_per_s": args.rate,
+        "rt_priority": args.rt_priority,
+        "load_avg_after": [round(x, 2) for x in os.getloadavg()],
         "rejected": sum(rejected.values()),
         "rejected_by_service": rejected,
         "crashed": len(dead) + sum(errors.values()),
@@ -294,6 +297,7 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default=None)
     ap.add_argument("--keep", default=None, help="folder for the logs and the record file (default: a temp dir)")
+    ap.add_argument("--rt-priority", type=int, default=0, help="the arbiter's control loop at SCHED_FIFO (needs root)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.ERROR)  # this process hears the hostile messages too: no warning per one
     res = run(args)
