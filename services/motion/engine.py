@@ -10,7 +10,8 @@ playing, including the blend back to rest or into the next gesture) or dropped w
 a reason (inactive, estop, timed out, rejected, superseded, stale, backend fault, ...).
 
 A gesture that would start more than ``max_lateness_s`` after its sentence was heard
-(``on_utterance``, else its first label or trajectory) is dropped as stale.
+(``on_utterance``, else its first label or trajectory; by this run or, journalled, the
+previous one) is dropped as stale.
 
 Planning happens off the control loop: a queued gesture's safety plan is made by
 ``planner`` (services.motion.planner; a worker thread in the service) and ``tick()``
@@ -100,6 +101,8 @@ class Engine:
         self.idle_since = 0.0
         self._wall = (time.time() - time.monotonic()) if wall_offset is None else wall_offset
         self._out = TickOut()
+        for uid, wall in self.done.heard_times().items():  # heard by the previous run: lateness from then
+            self.heard.note(uid, wall - self._wall)
         for uid in self.done.interrupted():  # cut short by the end of the previous run
             log.warning("%s was playing when the arbiter stopped: answered, not played again", uid)
             self._emit(
@@ -110,8 +113,13 @@ class Engine:
     def on_utterance(self, uid: str, now: float) -> None:
         """ASR published a sentence: its gesture's lateness counts from now."""
         self.counters["utterances"] += 1
-        if uid not in self.done:
-            self.heard.note(uid, now)
+        self._hear(uid, now)
+
+    def _hear(self, uid: str, now: float) -> None:
+        """The first news of ``uid``: its gesture's lateness counts from now, and a
+        restarted arbiter counts it from here too (journalled)."""
+        if uid not in self.done and self.heard.note(uid, now):
+            self.done.hear(uid, now + self._wall)
 
     def on_label(self, label: Label, now: float) -> None:
         self.last_upstream = now
@@ -127,6 +135,7 @@ class Engine:
             return
         if p is None:
             p = self.pending[uid] = Pending(first_seen=now)
+        self._hear(uid, now)
         p.label, p.label_time = label, now
         self._try_join(uid, now)
 
@@ -142,6 +151,7 @@ class Engine:
             log.info("trajectory %s/%s arrived after its utterance was answered", uid, traj.source)
             return None
         p = self.pending.setdefault(uid, Pending(first_seen=now))
+        self._hear(uid, now)
         p.trajs[traj.source] = (traj, now)
         self._try_join(uid, now)
         return None

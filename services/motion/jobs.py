@@ -43,11 +43,14 @@ class Heard:
         self.size = size
         self._t: OrderedDict[str, float] = OrderedDict()
 
-    def note(self, uid: str, now: float) -> None:
-        if uid not in self._t:
-            self._t[uid] = now
-            while len(self._t) > self.size:
-                self._t.popitem(last=False)
+    def note(self, uid: str, now: float) -> bool:
+        """Remember when ``uid`` was first heard; True if this is the first time."""
+        if uid in self._t:
+            return False
+        self._t[uid] = now
+        while len(self._t) > self.size:
+            self._t.popitem(last=False)
+        return True
 
     def first(self, uid: str, default: float) -> float:
         """When ``uid`` was first heard: noted here, or ``default`` if that is earlier."""

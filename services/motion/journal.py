@@ -8,7 +8,10 @@ it, newest ids only, when it grows past twice its bound.
 
 A gesture that starts playing is marked too (a line of a tab and its id): one started
 but never ended was cut short by a crash, and ``interrupted()`` names it after the
-restart, so the arbiter answers it once and does not play it again from history."""
+restart, so the arbiter answers it once and does not play it again from history.
+So is when each utterance was first heard (two tabs, the wall time, a tab, the id;
+flushed, not fsync'd: a kill -9 keeps it, a power cut may not): after a restart its
+gesture's lateness still counts from then, on this host's clock."""
 
 from __future__ import annotations
 
@@ -29,6 +32,7 @@ class Ended:
         self.keep = keep
         self._ids: OrderedDict[str, None] = OrderedDict()
         self._started: OrderedDict[str, None] = OrderedDict()  #: started, not yet ended
+        self._heard: OrderedDict[str, float] = OrderedDict()  #: first heard (unix s), not yet ended
 
     def __contains__(self, uid: object) -> bool:
         return uid in self._ids
@@ -45,6 +49,17 @@ class Ended:
     def add(self, uid: str) -> None:
         self._remember(uid)
         self._started.pop(uid, None)
+        self._heard.pop(uid, None)
+
+    def hear(self, uid: str, wall: float) -> None:
+        """``uid`` was first heard at ``wall`` (unix s)."""
+        self._heard.setdefault(uid, wall)
+        while len(self._heard) > self.keep:
+            self._heard.popitem(last=False)
+
+    def heard_times(self) -> dict[str, float]:
+        """When each utterance not yet ended was first heard (unix s)."""
+        return {u: t for u, t in self._heard.items() if u not in self._ids}
 
     def start(self, uid: str) -> None:
         """``uid``'s gesture starts playing."""
@@ -73,7 +88,13 @@ class Journal(Ended):
             with self.path.open(encoding="utf-8", errors="replace") as f:
                 for line in f:
                     uid = line.rstrip("\n")
-                    if uid.startswith("\t"):
+                    if uid.startswith("\t\t"):
+                        wall, _, uid = uid[2:].partition("\t")
+                        try:
+                            Ended.hear(self, uid, float(wall))
+                        except ValueError:
+                            log.warning("journal %s: unreadable line %r skipped", self.path, line[:80])
+                    elif uid.startswith("\t"):
                         Ended.start(self, uid[1:])
                     elif uid:
                         Ended.add(self, uid)
@@ -97,10 +118,18 @@ class Journal(Ended):
         super().start(uid)
         self._append("\t" + uid)
 
-    def _append(self, line: str) -> None:
+    def hear(self, uid: str, wall: float) -> None:
+        uid = _clean(uid)
+        if uid in self._heard:
+            return
+        super().hear(uid, wall)
+        self._append(f"\t\t{wall:.3f}\t{uid}", sync=False)  # called under the arbiter's lock: no fsync
+
+    def _append(self, line: str, sync: bool = True) -> None:
         self._file.write(line + "\n")
         self._file.flush()
-        os.fsync(self._file.fileno())
+        if sync:
+            os.fsync(self._file.fileno())
         self._lines += 1
         if self._lines > 2 * self.keep:
             self._compact()
@@ -110,12 +139,13 @@ class Journal(Ended):
         with tmp.open("w", encoding="utf-8") as f:
             f.writelines(uid + "\n" for uid in self._ids)
             f.writelines("\t" + uid + "\n" for uid in self.interrupted())
+            f.writelines(f"\t\t{t:.3f}\t{uid}\n" for uid, t in self.heard_times().items())
             f.flush()
             os.fsync(f.fileno())
         self._file.close()
         tmp.replace(self.path)
         self._file = self.path.open("a", encoding="utf-8")
-        self._lines = len(self._ids) + len(self.interrupted())
+        self._lines = len(self._ids) + len(self.interrupted()) + len(self.heard_times())
 
     def close(self) -> None:
         self._file.close()

@@ -1,6 +1,7 @@
 """A crash of the arbiter mid-gesture: every utterance gets exactly one outcome across
-the restart, and no gesture that had started plays again (in-process, then kill -9 of
-a real arbiter process with its history re-delivered by the bus)."""
+the restart, no gesture that had started plays again, and lateness counts from when a
+sentence was first heard, before the crash (in-process, then kill -9 of a real arbiter
+process with its history re-delivered by the bus, back after 1 s and 25 s)."""
 
 from __future__ import annotations
 
@@ -60,6 +61,31 @@ def test_a_gesture_cut_short_by_a_crash_is_answered_once_and_never_played_again(
     assert not third.done.interrupted() and not third.tick(0.0).outcomes  # answered once, for good
 
 
+def test_a_sentence_heard_before_a_restart_is_late_from_when_it_was_first_heard(tmp_path):
+    path = tmp_path / "motion-pepper1.ended"
+    cfg = EngineConfig(max_lateness_s=15.0)
+    first = Engine(cfg, active=True, ended=Journal(path), wall_offset=1e9)
+    first.on_utterance("old", 100.0)  # heard at unix 1e9 + 100
+    first.on_utterance("new", 118.0)
+    first.on_utterance("new", 119.0)  # heard again: the first time counts
+    # killed at 1e9 + 120, back at 1e9 + 125 (its monotonic clock starts at 0 again)
+    again = Engine(cfg, active=True, ended=Journal(path), wall_offset=1e9 + 125.0)
+    for uid in ("old", "new"):  # the bus's history brings them back, with their labels
+        again.on_utterance(uid, 0.1)
+        again.on_label(label(uid), 0.1)
+        again.on_trajectory(traj(uid), 0.1)
+    t, got = 0.1, []
+    for _ in range(300):
+        t += DT
+        got += again.tick(t).outcomes
+    assert [(o.utterance_id, o.status, o.reason[:40]) for o in got] == [
+        ("old", "dropped", "stale: would start 25.1 s after its sent"),
+        ("new", "executed", ""),
+    ]
+    third = Journal(path)
+    assert third.heard_times() == {}  # both ended: nothing left to count from
+
+
 def _motion(ep: str, work: Path, log: Path) -> subprocess.Popen:
     argv = [sys.executable, "-m", "services.motion", "--mode", "client", "--connect", ep, "--robot", "pepper1"]
     argv += ["--set", "auto_activate=true", "--set", "backend=record", "--set", f"record_path={work / 'rec.jsonl'}"]
@@ -79,7 +105,7 @@ def _wait(pred, timeout: float) -> bool:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("down_s", [1.0, 6.0])
+@pytest.mark.parametrize("down_s", [1.0, 25.0])
 def test_kill_9_of_the_arbiter_mid_gesture_gives_one_outcome_each_and_no_replay(tmp_path, down_s):
     port = free_port()
     ep = f"tcp/127.0.0.1:{port}"
@@ -120,6 +146,11 @@ def test_kill_9_of_the_arbiter_mid_gesture_gives_one_outcome_each_and_no_replay(
     assert all(len(v) == 1 for v in by_uid.values()), by_uid  # exactly one outcome each
     assert by_uid["k0"] == [("executed", "")] and by_uid["k1"] == [("dropped", INTERRUPTED)]
     assert by_uid["k-after"] == [("executed", "")]
+    # k2, k3 waited in the queue: played after a short outage, too late (stale) after a long one
+    late = {by_uid[u][0][0] for u in ("k2", "k3")}
+    assert late == ({"executed"} if down_s < 10 else {"dropped"})
+    if down_s >= 10:
+        assert all(by_uid[u][0][1].startswith("stale") for u in ("k2", "k3"))
     logs = (tmp_path / "run1.log").read_text(errors="replace") + (tmp_path / "run2.log").read_text(errors="replace")
     starts = {u: logs.count(f"start {u} (") for u in [*uids, "k-after"]}
     assert starts["k0"] == 1 and starts["k1"] == 1  # neither played again after the restart
