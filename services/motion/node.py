@@ -21,9 +21,10 @@ overlap, blend_s, max_lateness_s, heartbeat_timeout_s, control_hz, margin, vel_s
 accel_per_s, ...).
 With ``max_lateness_s`` > 0 (default 15 s), a gesture that would start more than that
 after its sentence was heard (the Utterance's arrival; else its first label or
-trajectory) is dropped with reason "stale: ...", when joined or while it waits in the
-queue, and counted in MotionState.counters["stale"]: sentences said during a link cut
-are labelled after the return, and their gestures would come too late for the listener.
+trajectory; journalled, so a restart does not reset it) is dropped with reason
+"stale: ...", when joined or while it waits in the queue, and counted in
+MotionState.counters["stale"]: sentences said during a link cut are labelled after the
+return, and their gestures would come too late for the listener.
 15 s is about three sentences; gestures start within 1 s of being heard in normal
 speech, and 3 s after a classifier restart (tests/deploy/test_pipeline_hosts.py).
 With ``watch_services`` set, losing one of them (seen once, then its liveliness gone:
