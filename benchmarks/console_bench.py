@@ -91,6 +91,7 @@ def main() -> int:
     ap.add_argument("--estops", type=int, default=20)
     ap.add_argument("--robots", type=int, default=1, help="robots the page follows (the others stream load)")
     ap.add_argument("--load-fps", type=float, default=15.0, help="camera frames per second of each other robot")
+    ap.add_argument("--camera-fps", type=float, default=5.0, help="the console's camera_fps setting")
     ap.add_argument("--chromium", default="/usr/bin/chromium")
     args = ap.parse_args()
     from playwright.sync_api import sync_playwright
@@ -98,6 +99,7 @@ def main() -> int:
     from services.motion.config import Settings
     from services.motion.node import run
 
+    console_settings = ConsoleSettings(listen="127.0.0.1:0", camera_fps=args.camera_fps)
     robots = ["pepper1", *[f"pepper{i}" for i in range(2, args.robots + 1)]]
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     tmp = Path(tempfile.mkdtemp(prefix="console-bench-"))
@@ -111,7 +113,7 @@ def main() -> int:
         arbiter = threading.Thread(target=run, args=(settings, a, stop), daemon=True)
         arbiter.start()
         state = ConsoleState(robots)
-        live = LiveBus(b, state).start()
+        live = LiveBus(b, state, args.camera_fps).start()
         estop_stamps: list[float] = []
         a.subscribe(keys.MOTION_STATE, MotionState, lambda m: estop_stamps.append(m.stamp) if m.estop else None)
         mp = multiprocessing.get_context("spawn")
@@ -119,7 +121,7 @@ def main() -> int:
         load = mp.Process(target=others_stream, args=(endpoint, robots[1:], args.load_fps, load_stop), daemon=True)
         if len(robots) > 1:
             load.start()
-        server = ConsoleServer(ConsoleSettings(listen="127.0.0.1:0"), state, Auth(""), sender=live).start()
+        server = ConsoleServer(console_settings, state, Auth(""), sender=live).start()
         try:
             with sync_playwright() as pw:
                 ctx = pw.chromium.launch_persistent_context(

@@ -27,19 +27,26 @@ from common.bus import Bus, TransportConfig
 log = logging.getLogger(__name__)
 
 
-def jpeg(image: np.ndarray, quality: int = 70) -> bytes:
+def jpeg(image: np.ndarray, quality: int = 70, max_width: int = 0) -> bytes:
+    """JPEG of an RGB frame; wider than ``max_width`` (> 0), every n-th pixel first (a preview)."""
     import imageio.v3 as iio
 
+    if max_width > 0 and image.shape[1] > max_width:
+        step = -(-image.shape[1] // max_width)
+        image = np.ascontiguousarray(image[::step, ::step])
     return bytes(iio.imwrite("<bytes>", image, extension=".jpeg", quality=quality))
 
 
-def make_tick(state: ConsoleState, camera_fps: float) -> Callable[[float], None]:
+def make_tick(state: ConsoleState, camera_fps: float, camera_width: int = 0) -> Callable[[float], None]:
     """What runs every 0.1 s: overdue commands, and the newest camera frames at camera_fps."""
     last = [0.0]
 
+    def encode(image: np.ndarray) -> bytes:
+        return jpeg(image, max_width=camera_width)
+
     def tick(now: float) -> None:
         state.tick(now)
-        if now - last[0] >= 1.0 / camera_fps and state.encode_frames(jpeg, now):
+        if now - last[0] >= 1.0 / camera_fps and state.encode_frames(encode, now):
             last[0] = now
 
     return tick
@@ -80,7 +87,7 @@ class ConsoleServer:
             sender=sender,
             timeline=timeline,
             max_update_hz=settings.max_update_hz,
-            tick=make_tick(state, settings.camera_fps),
+            tick=make_tick(state, settings.camera_fps, settings.camera_width),
         )
         tls: dict[str, Any] = {}
         if settings.tls_cert is not None:

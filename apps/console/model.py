@@ -10,7 +10,6 @@ state, never a queue. Every change bumps one revision counter; listeners
 
 from __future__ import annotations
 
-import base64
 import logging
 import threading
 from collections import OrderedDict
@@ -76,7 +75,8 @@ class RobotView:
     arbiter: dict[str, Any] = field(default_factory=dict)
     flags: ArbiterFlags | None = None
     pose: np.ndarray | None = None
-    camera: dict[str, Any] | None = None
+    camera: dict[str, Any] | None = None  #: the newest encoded frame's seq, t, at, width
+    jpeg: bytes | None = None  #: ...and its JPEG, which travels on its own (``frames``)
     frame: CameraFrame | None = None  #: the newest frame not yet encoded
     last_command: dict[str, Any] | None = None
     state_sent_at: float = 0.0  #: when an unchanged MotionState last made an update
@@ -343,18 +343,30 @@ class ConsoleState:
         done = []
         for v, f in todo:
             assert f is not None
-            done.append((v, f, base64.b64encode(encode(f.image)).decode("ascii")))
+            done.append((v, f, encode(f.image)))
         with self._lock:
-            for v, f, b64 in done:
-                v.camera = {"seq": f.seq, "t": f.t, "at": at, "width": int(f.image.shape[1]), "jpeg": b64}
+            for v, f, jpeg in done:
+                v.camera = {"seq": f.seq, "t": f.t, "at": at, "width": int(f.image.shape[1])}
+                v.jpeg = jpeg
                 self._bump(v, "camera")
         if done:
             self._notify()
         return bool(done)
 
     # -- output ----------------------------------------------------------------
+    def frames(self, since: int) -> tuple[int, list[tuple[str, dict[str, Any], bytes]]]:
+        """(revision, [(robot, frame meta, JPEG)] of the frames encoded after ``since``)."""
+        with self._lock:
+            out = [
+                (r, dict(v.camera), v.jpeg)
+                for r, v in self.robots.items()
+                if v.jpeg is not None and v.camera is not None and (v.rev.get("camera", 0) > since or since == 0)
+            ]
+            return self._rev, out
+
     def delta(self, since: int) -> tuple[int, dict[str, Any]]:
-        """(revision, the parts of every robot changed after ``since``); since=0: everything."""
+        """(revision, the parts of every robot changed after ``since``; since=0: everything).
+        Camera frames are not in it: they go on their own (``frames``)."""
         with self._lock:
             out: dict[str, Any] = {}
             for r, v in self.robots.items():
@@ -368,8 +380,6 @@ class ConsoleState:
                     part["arbiter"] = {**v.arbiter, "last_command": v.last_command}
                 if (v.rev.get("figure", 0) > since or since == 0) and v.pose is not None:
                     part["figure"] = {"pose": [round(float(x), 4) for x in v.pose], **figure(v.pose)}
-                if (v.rev.get("camera", 0) > since or since == 0) and v.camera is not None:
-                    part["camera"] = v.camera
                 if v.rev.get("commands", 0) > since or since == 0:
                     part["commands"] = v.commands.as_json()
                 if part:

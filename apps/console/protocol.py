@@ -47,11 +47,13 @@ class PlayIn(_In):
 
 
 class AckIn(_In):
-    """The page has drawn update ``rev``: the server sends the next one only then, so a
-    slow page gets the newest state when it is ready, never a queue of old ones."""
+    """The page has drawn update ``rev`` (``what`` "update") or the last batch of camera
+    frames ("frame"): the server sends the next of that kind only then, so a slow page
+    gets the newest state when it is ready, never a queue of old ones."""
 
     type: Literal["ack"]
     rev: int = Field(ge=0)
+    what: Literal["update", "frame"] = "update"
 
 
 PageIn = CommandIn | SeekIn | PlayIn | AckIn

@@ -4,7 +4,10 @@ Routes: ``/`` the page (or the login form while a token is needed), ``/login``
 (POST token=...), ``/static/*`` (every asset is in apps/console/static: no CDN),
 ``/api/state`` (the whole state as JSON), ``/ws`` (updates out, commands in).
 Each page gets the parts that changed since its last update, at most
-``max_update_hz`` times a second: a slow page skips states, it never queues them.
+``max_update_hz`` times a second, and the newest camera frames as binary messages
+(4-byte header length, a JSON header, the JPEG) on a flow of their own; each flow has
+one message (batch) in flight until the page acks it, so a slow page skips states and
+frames, it never queues them, and text never waits behind images.
 A wrong token, a websocket from another origin and a malformed page message are
 logged, counted (shown on every page) and answered with a clear error.
 """
@@ -36,7 +39,7 @@ from apps.console.protocol import AckIn, CommandIn, PlayIn, ProtocolError, SeekI
 log = logging.getLogger(__name__)
 STATIC = Path(__file__).parent / "static"
 HEADERS = {
-    "Content-Security-Policy": "default-src 'self'; img-src 'self' data:; connect-src 'self'; frame-ancestors 'none'",
+    "Content-Security-Policy": "default-src 'self'; img-src 'self' blob:; connect-src 'self'; frame-ancestors 'none'",
     "X-Content-Type-Options": "nosniff",
     "Referrer-Policy": "no-referrer",
     "Cache-Control": "no-store",
@@ -142,13 +145,21 @@ def make_app(
         loop = asyncio.get_running_loop()
         changed = asyncio.Event()
 
+        frames_changed = asyncio.Event()
+        acked = {"update": asyncio.Event(), "frame": asyncio.Event()}
+        for ev in acked.values():
+            ev.set()
+        lock = asyncio.Lock()  # one message at a time on the socket, from three tasks
+
         def wake() -> None:
             loop.call_soon_threadsafe(changed.set)
+            loop.call_soon_threadsafe(frames_changed.set)
 
-        acked = asyncio.Event()
-        acked.set()
         state.add_listener(wake)
-        sender_task = asyncio.create_task(_push(ws, changed, acked))
+        tasks = [
+            asyncio.create_task(_push(ws, changed, acked["update"], lock)),
+            asyncio.create_task(_push_frames(ws, frames_changed, acked["frame"], lock)),
+        ]
         try:
             while True:
                 message = await ws.receive()
@@ -161,16 +172,19 @@ def make_app(
                 else:
                     reply = await _handle(text, _client(ws.client), acked)
                 if reply is not None:
-                    await ws.send_text(json.dumps(reply))
+                    async with lock:
+                        await ws.send_text(json.dumps(reply))
         except (WebSocketDisconnect, RuntimeError):
             pass
         finally:
             state.remove_listener(wake)
-            sender_task.cancel()
-            with contextlib.suppress(asyncio.CancelledError, Exception):
-                await sender_task
+            for t in tasks:
+                t.cancel()
+            for t in tasks:
+                with contextlib.suppress(asyncio.CancelledError, Exception):
+                    await t
 
-    async def _push(ws: WebSocket, changed: asyncio.Event, acked: asyncio.Event) -> None:
+    async def _push(ws: WebSocket, changed: asyncio.Event, acked: asyncio.Event, lock: asyncio.Lock) -> None:
         """One update in flight: the next goes when the page has acked the last, with
         everything that changed meanwhile. The first change goes out at once, more
         within min_interval wait and go as one."""
@@ -181,7 +195,8 @@ def make_app(
             rev, delta = state.delta(since)
             if since == 0 or delta["robots"] or "security" in delta or timeline is not None:
                 acked.clear()
-                await ws.send_text(json.dumps(_update(rev, delta)))
+                async with lock:
+                    await ws.send_text(json.dumps(_update(rev, delta)))
                 last = time.monotonic()
             since = rev
             await changed.wait()
@@ -190,7 +205,23 @@ def make_app(
             if gap > 0:
                 await asyncio.sleep(gap)
 
-    async def _handle(text: str, who: str, acked: asyncio.Event) -> dict[str, Any] | None:
+    async def _push_frames(ws: WebSocket, changed: asyncio.Event, acked: asyncio.Event, lock: asyncio.Lock) -> None:
+        """The newest frame of each robot whose camera moved, as one batch; the next batch
+        once the page acks the last frame of this one."""
+        since = 0
+        while True:
+            await acked.wait()
+            rev, frames = state.frames(since)
+            for i, (robot, meta, jpeg) in enumerate(frames):
+                acked.clear()
+                header = json.dumps({"type": "frame", "robot": robot, "rev": rev, "last": i == len(frames) - 1, **meta})
+                async with lock:
+                    await ws.send_bytes(len(header).to_bytes(4, "big") + header.encode() + jpeg)
+            since = rev
+            await changed.wait()
+            changed.clear()
+
+    async def _handle(text: str, who: str, acked: dict[str, asyncio.Event]) -> dict[str, Any] | None:
         try:
             msg = parse(text)
         except ProtocolError as exc:
@@ -198,7 +229,7 @@ def make_app(
             state.count("malformed_messages", f"malformed message from {who}: {exc}")
             return {"type": "error", "message": str(exc)}
         if isinstance(msg, AckIn):
-            acked.set()
+            acked[msg.what].set()
             return None
         if isinstance(msg, CommandIn):
             return await _command(msg, who)

@@ -51,6 +51,9 @@ class ConsoleSettings(BaseModel):
         2.0, gt=0, le=30, description="an operator command motion/state has not confirmed by then is refused"
     )
     camera_fps: float = Field(5.0, gt=0, le=30, description="camera frames sent to the page per second at most")
+    camera_width: int = Field(
+        320, ge=0, le=4096, description="frames wider than this are shown at about this width (0: as they come)"
+    )
     max_update_hz: float = Field(30.0, gt=0, le=200, description="updates sent to one page per second at most")
 
     @field_validator("listen")

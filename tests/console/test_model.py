@@ -120,8 +120,10 @@ def test_only_the_newest_camera_frame_is_encoded(cs):
     seen = []
     assert cs.encode_frames(lambda a: seen.append(a.shape) or b"jpg", 5.0)
     assert seen == [(16, 16, 3)]
-    cam = cs.delta(0)[1]["robots"]["pepper1"]["camera"]
-    assert cam["seq"] == 2 and cam["jpeg"] == "anBn"
+    rev, frames = cs.frames(0)
+    assert [(r, meta["seq"], jpeg) for r, meta, jpeg in frames] == [("pepper1", 2, b"jpg")]
+    assert "camera" not in cs.delta(0)[1]["robots"]["pepper1"]  # frames travel on their own
+    assert cs.frames(rev) == (rev, [])
     assert not cs.encode_frames(lambda a: b"", 6.0)
 
 

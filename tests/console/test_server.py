@@ -187,3 +187,32 @@ def test_a_page_that_does_not_ack_gets_no_queue_then_the_newest_state():
         ws.send_text(json.dumps({"type": "ack", "rev": first["rev"]}))
         m = json.loads(ws.receive_text())
         assert m["type"] == "update" and len(m["robots"]["pepper1"]["utterances"]) == 20
+
+
+def test_camera_frames_go_as_binary_one_batch_at_a_time():
+    import numpy as np
+
+    from common.messages import CameraFrame
+
+    c, cs = client()
+    img = np.zeros((16, 16, 3), np.uint8)
+    with c, c.websocket_connect("/ws") as ws:
+        next_update(ws)
+        cs.on_message(CameraFrame(robot="pepper1", seq=1, t=1.0, image=img), 1.0)
+        cs.encode_frames(lambda a: b"\xff\xd8first", 1.0)
+        data = ws.receive_bytes()
+        n = int.from_bytes(data[:4], "big")
+        meta = json.loads(data[4 : 4 + n])
+        assert meta["type"] == "frame" and meta["robot"] == "pepper1" and meta["seq"] == 1 and meta["last"]
+        assert data[4 + n :] == b"\xff\xd8first"
+        for seq in (2, 3):  # not acked yet: these wait, and only the newest goes
+            cs.on_message(CameraFrame(robot="pepper1", seq=seq, t=1.0, image=img), 1.0)
+            cs.encode_frames(lambda a, seq=seq: f"frame{seq}".encode(), 1.0)
+        ws.send_text(json.dumps({"type": "ack", "what": "frame", "rev": meta["rev"]}))
+        while True:
+            m = ws.receive()
+            if m.get("bytes") is not None:
+                break
+        data = m["bytes"]
+        n = int.from_bytes(data[:4], "big")
+        assert json.loads(data[4 : 4 + n])["seq"] == 3 and data[4 + n :] == b"frame3"

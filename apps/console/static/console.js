@@ -195,16 +195,32 @@ function renderFigure(id) {
   });
 }
 
+// a binary message: 4-byte big-endian header length, the JSON header, the JPEG
+function onFrame(buf) {
+  const n = new DataView(buf).getUint32(0);
+  const meta = JSON.parse(new TextDecoder().decode(new Uint8Array(buf, 4, n)));
+  const v = robotView(meta.robot);
+  const url = URL.createObjectURL(new Blob([new Uint8Array(buf, 4 + n)], { type: "image/jpeg" }));
+  const img = v.el.querySelector(".camera-img");
+  img.src = url;
+  if (v.frameUrl) URL.revokeObjectURL(v.frameUrl);
+  v.frameUrl = url;
+  const first = !v.data.camera;
+  v.data.camera = meta;
+  if (first) renderCamera(meta.robot); // the note's age is refreshed once a second with the rest
+  if (meta.last) {
+    requestAnimationFrame(() => {
+      if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify({ type: "ack", what: "frame", rev: meta.rev }));
+    });
+  }
+}
+
 function renderCamera(id) {
   const v = robots[id];
   const cam = v.data.camera;
   const mimic = (v.data.services || {}).mimic;
   const img = v.el.querySelector(".camera-img");
   const note = v.el.querySelector(".camera-note");
-  if (cam && v.shownFrame !== cam.seq) {
-    img.src = `data:image/jpeg;base64,${cam.jpeg}`;
-    v.shownFrame = cam.seq;
-  }
   img.hidden = !cam;
   note.textContent = !cam ? "no camera frame" : mimic && mimic.alive ? `frame ${cam.seq}, ${ago(cam.at)}` : `mimic is not running; last frame ${ago(cam.at)}`;
 }
@@ -276,8 +292,10 @@ function onUpdate(u) {
 function connect() {
   const link = document.getElementById("link");
   ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`);
+  ws.binaryType = "arraybuffer";
   ws.onopen = () => { link.textContent = "connected"; link.className = "badge up"; };
   ws.onmessage = (ev) => {
+    if (ev.data instanceof ArrayBuffer) { onFrame(ev.data); return; }
     let m;
     try { m = JSON.parse(ev.data); } catch (e) { showError("the console sent something that is not JSON"); return; }
     if (m.type === "update") {
