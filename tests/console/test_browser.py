@@ -111,7 +111,8 @@ def test_replay_page_scrubs_the_recording(browser):
         assert page.locator("#timeline").is_visible()
         page.locator("#tl-range").fill(str(round(entries[1].t + 0.01, 2)))
         expect(rows).to_have_count(2, timeout=TIMEOUT_MS)
-        page.locator('[data-robot="pepper1"] button.estop').click()
+        expect(page.locator('[data-robot="pepper1"] button.estop')).to_be_disabled()
+        page.evaluate("ws.send(JSON.stringify({type: 'command', robot: 'pepper1', command: 'estop'}))")
         page.locator("#errors .error", has_text="replay sends no commands").wait_for(timeout=TIMEOUT_MS)
         page.screenshot(path=str(artifact("console-replay.png")), full_page=True)
     finally:

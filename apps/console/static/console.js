@@ -57,6 +57,10 @@ function robotView(id) {
   document.getElementById("robots").appendChild(tpl);
   const view = { data: { utterance_ids: [] }, el: section, rows: new Map() };
   section.querySelectorAll("button[data-command]").forEach((b) => {
+    if (document.body.dataset.mode === "replay") {
+      b.disabled = true;
+      b.title = "a replay sends no commands to any robot";
+    }
     b.addEventListener("click", () => {
       const command = b.dataset.command;
       if (document.body.dataset.mode === "replay") {
@@ -133,7 +137,7 @@ function renderArbiter(id) {
   estop.classList.toggle("stopped", !!a.estop);
   s.querySelector(".a-mode").textContent = a.mode || "-";
   s.querySelector(".a-backend").textContent = a.backend || "-";
-  s.querySelector(".a-watchdog").textContent = a.fault ? `fault: ${a.fault}` : `ok (${a.backend_faults || 0} faults so far)`;
+  s.querySelector(".a-watchdog").textContent = a.fault ? `fault: ${a.fault}` : a.mode ? `ok (${a.backend_faults || 0} faults so far)` : "-";
   s.querySelector(".a-watchdog").classList.toggle("bad", !!a.fault);
   s.querySelector(".a-pose").textContent = a.at_safe_pose ? "at the safe pose" : a.at_rest ? "at rest" : a.mode ? "moving or held" : "-";
   s.querySelector(".a-exec").textContent = a.executing ? `${a.executing}${a.queued && a.queued.length ? ` (+${a.queued.length} queued)` : ""}` : "nothing";
