@@ -23,7 +23,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     m.add_argument("--out", required=True, metavar="DIR")
     m.add_argument("--participants", type=int, default=26, help="orders to make (default 26, as the paper)")
     m.add_argument("--checks", type=int, default=2, help="attention checks per block (default 2)")
-    m.add_argument("--seed", type=int, default=0, help="seed of names and orders (recorded in the manifest)")
+    m.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="seed of the orders and check values (recorded in the manifest; names are random)",
+    )
     m.add_argument("--width", type=int, default=1280)
     m.add_argument("--height", type=int, default=720)
     m.add_argument("--fps", type=int, default=25)

@@ -47,9 +47,11 @@ class Clip:
         return asdict(self)
 
 
-def plan(sentence_ids: list[str], checks: int, seed: int) -> list[Clip]:
-    """Every clip to build: 4 per sentence and ``checks`` per block, with random names."""
-    rng = random.Random(f"names-{seed}")
+def plan(sentence_ids: list[str], checks: int, seed: int, names: random.Random | None = None) -> list[Clip]:
+    """Every clip to build: 4 per sentence and ``checks`` per block. The names come from
+    the system's randomness (``names`` for tests), not from the seed, so knowing the seed
+    and this code does not tell which clip is which; the manifest keeps the mapping."""
+    rng = names if names is not None else random.SystemRandom()
     used: set[str] = set()
 
     def name() -> str:
@@ -110,7 +112,8 @@ def orders(clips: list[Clip], participants: int, seed: int) -> dict[str, dict]:
             rng.shuffle(second)
             trials = first + second
             for c in sorted(
-                (c for c in clips if c.condition == "check" and c.version == version), key=lambda c: c.name
+                (c for c in clips if c.condition == "check" and c.version == version),
+                key=lambda c: (c.sentence, c.gesture, c.expect or 0),
             ):
                 trials.insert(rng.randint(min(2, len(trials)), len(trials)), c.name)
             blocks.append({"question": question, "trials": trials})

@@ -1,13 +1,14 @@
 """Names reveal nothing; orders are balanced and random; the checks are where they should be."""
 
+import random
 import re
 from collections import Counter
 
 from apps.study import design
 
 
-def _clips(n=6, checks=2, seed=0):
-    return design.plan([f"s{i}" for i in range(n)], checks, seed)
+def _clips(n=6, checks=2, seed=0, names=None):
+    return design.plan([f"s{i}" for i in range(n)], checks, seed, names)
 
 
 def test_every_sentence_has_four_clips_and_names_reveal_nothing():
@@ -19,7 +20,11 @@ def test_every_sentence_has_four_clips_and_names_reveal_nothing():
     assert set(per.values()) == {1} and len(per) == 24
     checks = [c for c in clips if c.condition == "check"]
     assert all(c.expect is not None and 0 <= c.expect <= 10 for c in checks)
-    assert _clips(seed=0) == _clips(seed=0) and _clips(seed=0) != _clips(seed=1)
+    key = lambda c: (c.sentence, c.condition, c.version, c.gesture, c.expect or -1)  # noqa: E731
+    a, b = _clips(seed=0), _clips(seed=0)
+    assert sorted(map(key, a)) == sorted(map(key, b))  # the same study ...
+    assert not {c.name for c in a} & {c.name for c in b}  # ... under names the seed does not give away
+    assert _clips(names=random.Random(1)) == _clips(names=random.Random(1))
 
 
 def test_orders_are_balanced_across_participants():
