@@ -88,6 +88,7 @@ class ConsoleServer:
             timeline=timeline,
             max_update_hz=settings.max_update_hz,
             tick=make_tick(state, settings.camera_fps, settings.camera_width),
+            allowed_hosts=settings.allowed_hosts,
         )
         tls: dict[str, Any] = {}
         if settings.tls_cert is not None:

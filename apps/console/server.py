@@ -27,7 +27,7 @@ from urllib.parse import parse_qs, urlsplit
 
 from starlette.applications import Starlette
 from starlette.requests import Request
-from starlette.responses import HTMLResponse, JSONResponse, RedirectResponse, Response
+from starlette.responses import HTMLResponse, JSONResponse, PlainTextResponse, RedirectResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
@@ -69,6 +69,30 @@ def _client(scope_client: Any) -> str:
     return scope_client.host if scope_client else "?"
 
 
+class HostCheck:
+    """Refuses a request whose Host header is not one the page is served as: a page on
+    loopback without a token must not answer a site whose name was made to point at
+    127.0.0.1 (DNS rebinding). Refusals are logged and counted."""
+
+    def __init__(self, app: Any, state: ConsoleState, allowed: list[str]):
+        self.app, self.state, self.allowed = app, state, {h.lower() for h in allowed}
+
+    async def __call__(self, scope: Any, receive: Any, send: Any) -> None:
+        if scope["type"] in ("http", "websocket") and "*" not in self.allowed:
+            raw = dict(scope.get("headers") or []).get(b"host", b"").decode("latin-1")
+            host = raw.rsplit(":", 1)[0] if not raw.endswith("]") else raw
+            host = host.strip("[]").lower()
+            if host not in self.allowed:
+                log.warning("request for host %r refused (the page is %s)", raw, ", ".join(sorted(self.allowed)))
+                self.state.count("rejected_logins", f"request for host {raw!r} refused")
+                if scope["type"] == "websocket":
+                    await send({"type": "websocket.close", "code": 4400})
+                else:
+                    await PlainTextResponse("unknown host", status_code=400)(scope, receive, send)
+                return
+        await self.app(scope, receive, send)
+
+
 def make_app(
     state: ConsoleState,
     auth: Auth,
@@ -76,9 +100,11 @@ def make_app(
     timeline: Timeline | None = None,
     max_update_hz: float = 30.0,
     tick: Callable[[float], None] | None = None,
+    allowed_hosts: list[str] | None = None,
 ) -> Starlette:
     """The ASGI app. ``sender`` sends operator commands (live); ``timeline`` scrubs a
-    recording (replay); ``tick(now)`` runs every 0.1 s (camera frames, command timeouts)."""
+    recording (replay); ``tick(now)`` runs every 0.1 s (camera frames, command timeouts);
+    ``allowed_hosts``: the Host names the page answers to (None or "*": any)."""
     mode = "replay" if timeline is not None else "live"
     min_interval = 1.0 / max_update_hz
 
@@ -285,4 +311,6 @@ def make_app(
         WebSocketRoute("/ws", ws_endpoint),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),
     ]
-    return Starlette(routes=routes, lifespan=lifespan)
+    app = Starlette(routes=routes, lifespan=lifespan)
+    app.add_middleware(HostCheck, state=state, allowed=allowed_hosts or ["*"])
+    return app

@@ -46,6 +46,10 @@ class ConsoleSettings(BaseModel):
     tls_cert: Path | None = Field(None, description="PEM certificate: serve https/wss")
     tls_key: Path | None = Field(None, description="PEM private key of tls_cert")
     tls_ca: Path | None = Field(None, description="PEM CA: browsers must show a certificate it signed (mutual TLS)")
+    hostnames: list[str] = Field(
+        default_factory=list,
+        description="names the page is also reached by (a DNS name of the console host); others are refused",
+    )
     max_rows: int = Field(200, ge=10, le=5000, description="utterances kept per robot")
     command_timeout_s: float = Field(
         2.0, gt=0, le=30, description="an operator command motion/state has not confirmed by then is refused"
@@ -105,6 +109,15 @@ class ConsoleSettings(BaseModel):
     def needs_token(self) -> bool:
         """Off loopback without client certificates, the page is behind a token."""
         return not is_loopback_host(self.host) and self.tls_ca is None
+
+    @property
+    def allowed_hosts(self) -> list[str]:
+        """Host header values the page answers to: its address (loopback: every loopback
+        name) and ``hostnames``; any when it listens on every address (then behind a token)."""
+        if self.host in ("0.0.0.0", "::"):
+            return ["*"]
+        own = ["127.0.0.1", "localhost", "::1"] if is_loopback_host(self.host) else [self.host]
+        return [*own, *self.hostnames]
 
     @property
     def url(self) -> str:

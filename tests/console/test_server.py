@@ -216,3 +216,26 @@ def test_camera_frames_go_as_binary_one_batch_at_a_time():
         data = m["bytes"]
         n = int.from_bytes(data[:4], "big")
         assert json.loads(data[4 : 4 + n])["seq"] == 3 and data[4 + n :] == b"frame3"
+
+
+def test_a_loopback_page_answers_only_to_loopback_names():
+    from apps.console.settings import ConsoleSettings
+
+    cs = ConsoleState(["pepper1"])
+    hosts = ConsoleSettings().allowed_hosts
+    app = make_app(cs, Auth(""), allowed_hosts=hosts)
+    with TestClient(app, base_url="http://127.0.0.1:8080") as ok:
+        assert ok.get("/").status_code == 200
+    with TestClient(app, base_url="http://[::1]:8080") as ok6:
+        assert ok6.get("/api/state").status_code == 200
+    with TestClient(app, base_url="http://rebound.example:8080") as evil:
+        assert evil.get("/api/state").status_code == 400
+        with pytest.raises(WebSocketDisconnect) as closed, evil.websocket_connect("/ws") as ws:
+            ws.receive_text()
+        assert closed.value.code == 4400
+    assert cs.security["rejected_logins"] == 2
+    assert ConsoleSettings(listen="0.0.0.0:80").allowed_hosts == ["*"]
+    assert ConsoleSettings(listen="10.0.0.5:80", hostnames=["console.clinic"]).allowed_hosts == [
+        "10.0.0.5",
+        "console.clinic",
+    ]
