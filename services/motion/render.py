@@ -248,8 +248,8 @@ class Renderer:
     def __enter__(self) -> Renderer:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, kind: object, *exc: object) -> None:
+        self.close(abort=kind is not None)
 
     def layers(self, poses: np.ndarray) -> Iterator[Layer]:
         poses = np.asarray(poses, float).reshape(-1, N_JOINTS)
@@ -274,9 +274,13 @@ class Renderer:
             paste(frame, layer)
             yield frame
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Stop the workers: at once when ``abort`` (an error: the frames left are not wanted)."""
         if self._pool is not None:
-            self._pool.close()
+            if abort:
+                self._pool.terminate()
+            else:
+                self._pool.close()
             self._pool.join()
             self._pool = None
         if self._cam is not None:
@@ -330,6 +334,7 @@ class Encoder:
         self._proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
         assert self._proc.stdin is not None
         self._stdin: IO[bytes] = self._proc.stdin
+        self._closed = False
         self.frames = 0
 
     def write(self, frame: np.ndarray) -> None:
@@ -338,10 +343,14 @@ class Encoder:
         try:
             self._stdin.write(np.ascontiguousarray(frame[:, :, :3]).tobytes())
         except BrokenPipeError:
-            self.close()
+            self.close()  # ffmpeg is gone: raises RenderError with its last message
+            raise RenderError(f"ffmpeg stopped reading frames for {self.path}") from None
         self.frames += 1
 
     def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
         if self._proc.poll() is None or not self._stdin.closed:
             try:
                 self._stdin.close()

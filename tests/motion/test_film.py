@@ -157,3 +157,16 @@ def test_the_sound_track_is_the_speech(recording, tmp_path):
     at = lambda t: env[int((t + 0.3) * RATE) : int((t + 0.4) * RATE)].mean()  # noqa: E731  film starts 0.3 s early
     assert at(2.4) > 2 * at(0.6) > 1000  # the robot's speech (full) over the clinician's (quieter)
     assert at(0.2) < 50  # silence before anyone speaks
+
+
+def test_a_film_that_cannot_be_written_is_one_line(tmp_path):
+    from services.motion.render import Encoder, RenderError
+
+    (tmp_path / "x.mp4").mkdir()  # ffmpeg cannot write a file where a folder is
+    with pytest.raises(RenderError) as e:
+        with Encoder(tmp_path / "x.mp4", 32, 32, 25) as enc:
+            for _ in range(3):
+                enc.write(np.zeros((32, 32, 3), np.uint8))
+    assert "ffmpeg" in str(e.value) and "\n" not in str(e.value)
+    with pytest.raises(RenderError), Encoder(tmp_path / "y.mp4", 32, 32, 25) as enc:
+        enc.write(np.zeros((16, 16, 3), np.uint8))  # the wrong size
