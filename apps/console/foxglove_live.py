@@ -15,9 +15,13 @@ import threading
 import time
 from typing import Any
 
+import zenoh
+
 from apps.console.foxglove import FoxgloveSink
-from apps.console.live import STREAMS
+from apps.console.live import STREAMS, FrameGate
+from common import keys
 from common.bus import Bus
+from common.codec import DecodeError, decode
 from common.messages import CameraFrame, Message
 
 log = logging.getLogger(__name__)
@@ -26,24 +30,32 @@ log = logging.getLogger(__name__)
 class FoxgloveBridge:
     def __init__(self, bus: Bus, robots: list[str], sink: FoxgloveSink, camera_fps: float = 5.0):
         self.bus, self.robots, self.sink = bus, robots, sink
-        self.min_frame_s = 1.0 / camera_fps
-        self._last_frame: dict[str, float] = {}
-        self._lock = threading.Lock()
+        self.frames = FrameGate(camera_fps)
 
     def start(self) -> FoxgloveBridge:
         for robot in self.robots:
             for stream, model in STREAMS:
-                self.bus.subscribe(stream, model, self._on_msg, robot=robot)
+                if stream != keys.CAMERA:
+                    self.bus.subscribe(stream, model, self._on_msg, robot=robot)
+            self.bus.subscribe_raw(keys.key(robot, keys.CAMERA), self._on_frame(robot))
         return self
 
     def _on_msg(self, msg: Message) -> None:
-        now = time.time()
-        if isinstance(msg, CameraFrame):
-            with self._lock:
-                if now - self._last_frame.get(msg.robot, 0.0) < self.min_frame_s:
-                    return
-                self._last_frame[msg.robot] = now
-        self.sink.write(msg, int(now * 1e9))
+        self.sink.write(msg, time.time_ns())
+
+    def _on_frame(self, robot: str):
+        def on_sample(sample: zenoh.Sample) -> None:
+            if not self.frames.admit(robot):
+                return  # dropped before it is decoded
+            try:
+                msg = decode(sample.payload.to_bytes(), CameraFrame)
+            except DecodeError as exc:
+                self.bus.reject(keys.CAMERA, str(exc))
+                return
+            if msg.robot == robot:
+                self._on_msg(msg)
+
+        return on_sample
 
 
 def serve(bus: Bus, robots: list[str], host: str, port: int, stop: threading.Event, say: Any) -> None:

@@ -139,9 +139,14 @@ def test_the_live_bridge_advertises_over_the_foxglove_websocket(bus_pair):
         wait_matched(a, keys.key("pepper1", keys.MOTION_STATE))
         stop = threading.Event()
 
+        img = np.zeros((48, 64, 3), np.uint8)
+
         def publish() -> None:
+            seq = 0
             while not stop.wait(0.05):
                 a.publish(keys.MOTION_STATE, state())
+                a.publish(keys.CAMERA, CameraFrame(robot="pepper1", seq=seq, t=time.time(), image=img))
+                seq += 1
 
         th = threading.Thread(target=publish, daemon=True)
         th.start()
@@ -150,7 +155,7 @@ def test_the_live_bridge_advertises_over_the_foxglove_websocket(bus_pair):
             url = f"ws://127.0.0.1:{server.port}"
             async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as ws:
                 topics: set[str] = set()
-                while not {"/pepper1/joints", "/pepper1/figure", "/pepper1/arbiter"} <= topics:
+                while not {"/pepper1/joints", "/pepper1/figure", "/pepper1/arbiter", "/pepper1/camera"} <= topics:
                     msg = await asyncio.wait_for(ws.recv(), 10)
                     if isinstance(msg, str) and json.loads(msg).get("op") == "advertise":
                         topics |= {c["topic"] for c in json.loads(msg)["channels"]}
@@ -161,7 +166,7 @@ def test_the_live_bridge_advertises_over_the_foxglove_websocket(bus_pair):
         finally:
             stop.set()
             th.join(2)
-        assert {"/pepper1/joints", "/pepper1/figure", "/pepper1/arbiter"} <= topics
+        assert {"/pepper1/joints", "/pepper1/figure", "/pepper1/arbiter", "/pepper1/camera"} <= topics
     finally:
         server.stop()
 
