@@ -62,6 +62,7 @@ def bind(settings: ConsoleSettings) -> socket.socket:
     except OSError:
         sock.close()
         raise
+    sock.listen(128)  # from here a browser's connection waits for the server instead of being refused
     sock.set_inheritable(True)
     return sock
 
