@@ -220,8 +220,9 @@ def cmd_foxglove_serve(args: argparse.Namespace) -> int:
 def _demo(args: argparse.Namespace, settings) -> int:
     from pathlib import Path
 
-    from apps.console.demo import ConsoleDemo, DemoProcs
+    from apps.console.demo import ConsoleDemo
     from apps.demo.consultation import ConsultationError, build_track, load_lines
+    from apps.demo.procs import Procs
     from common.paths import shared_dir
     from common.service import install_stop_handlers
 
@@ -243,6 +244,6 @@ def _demo(args: argparse.Namespace, settings) -> int:
     install_stop_handlers(stop)
     robot = settings.robots[0] if settings.robots else "pepper1"
     run = ConsoleDemo(
-        out, robot, video, DemoProcs(out / "logs"), settings.listen, stop, lambda line: print(line, flush=True)
+        out, robot, video, Procs(out / "logs"), settings.listen, stop, lambda line: print(line, flush=True)
     )
     return run.execute(lines, 180.0)

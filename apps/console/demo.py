@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import logging
-import subprocess
 import sys
 import threading
 from collections.abc import Callable
@@ -22,17 +21,6 @@ from apps.demo.procs import Procs, wait_for
 from apps.demo.run import DemoRun, _accepts
 
 log = logging.getLogger(__name__)
-
-
-class DemoProcs(Procs):
-    """The demo's child processes. Its run starts the tools as ``python -m common TOOL``,
-    a module that no longer exists (the medgest command lives in apps/): they are
-    started as ``python -m apps TOOL``, which is the same command."""
-
-    def start(self, name: str, argv: list[str]) -> subprocess.Popen:
-        if argv[1:3] == ["-m", "common"]:
-            argv = [argv[0], "-m", "apps", *argv[3:]]
-        return super().start(name, argv)
 
 
 class ConsoleDemo(DemoRun):

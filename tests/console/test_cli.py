@@ -124,14 +124,3 @@ def test_a_host_files_console_table_sets_listen_token_and_robots(tmp_path):
     flags = argparse.Namespace(settings=str(host), overrides=["max_rows=50"], listen="127.0.0.1:9", robot=["pepper3"])
     s = _settings(flags)
     assert (s.listen, s.robots, s.max_rows, s.token) == ("127.0.0.1:9", ["pepper3"], 50, "from-the-host-file-0123")
-
-
-def test_the_demo_starts_its_tools_through_the_medgest_command(tmp_path, monkeypatch):
-    from apps.console.demo import DemoProcs
-    from apps.demo import procs
-
-    started = []
-    monkeypatch.setattr(procs.Procs, "start", lambda self, name, argv: started.append(argv))
-    DemoProcs(tmp_path).start("router", ["py", "-m", "common", "router", "--listen", "tcp/127.0.0.1:1"])
-    DemoProcs(tmp_path).start("motion", ["py", "-m", "services.motion"])
-    assert started == [["py", "-m", "apps", "router", "--listen", "tcp/127.0.0.1:1"], ["py", "-m", "services.motion"]]
