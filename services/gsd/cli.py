@@ -50,6 +50,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.set_defaults(func=_train)
 
+    r = acts.add_parser(
+        "report", help="score a bundle again on the frozen test and held-out sets; rewrite its model card"
+    )
+    r.add_argument("--model", default=None, help="bundle folder (default: the committed services/gsd/data/model)")
+    r.add_argument("--threads", type=int, default=2, help="onnxruntime threads (default 2)")
+    r.add_argument("--transcripts", default=transcripts, help="shared transcripts folder")
+    r.set_defaults(func=_report)
+
     e = acts.add_parser("eval", help="score a backend on a labelled TSV")
     e.add_argument("--input", required=True, help="TSV with header text<TAB>label[<TAB>context]")
     e.add_argument("--backend", default="embedded", choices=BACKEND_NAMES)
@@ -121,6 +129,26 @@ def _train(args: argparse.Namespace) -> int:
             },
             indent=2,
         )
+    )
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from services.gsd.corpus import CorpusError
+    from services.gsd.model import DEFAULT_BUNDLE, Bundle, ModelError
+    from services.gsd.train import report
+
+    if args.threads < 1:
+        raise UsageError("--threads must be >= 1")
+    try:
+        bundle = Bundle.load(Path(args.model) if args.model else DEFAULT_BUNDLE)
+        frozen = report(bundle, args.transcripts, args.threads)
+    except (CorpusError, ModelError, OSError) as exc:
+        raise UsageError(str(exc)) from None
+    g = frozen["gesture"]
+    print(
+        f"frozen test: gesture F1 {g['f1']:.3f} (P {g['precision']:.3f} / R {g['recall']:.3f}), "
+        f"macro F1 {frozen['macro_f1']:.3f} -> {bundle.folder / 'MODEL_CARD.md'}"
     )
     return 0
 

@@ -94,3 +94,26 @@ def test_train_command_refuses_bad_options_in_one_line(tmp_path):
         _train(argparse.Namespace(**{**ns, "epochs": 0}))
     with pytest.raises(UsageError, match="does not exist"):
         _train(argparse.Namespace(**ns))  # no transcripts there
+
+
+def test_report_scores_a_bundle_again_as_the_references_stand(tmp_path, monkeypatch):
+    from services.gsd import train as T
+    from services.gsd.cli import _report
+    from services.gsd.finetune import TrainConfig
+
+    ex = examples(2)
+    bundle = T.train_bundle(ex, ex[:21], TrainConfig(epochs=1, batch_size=8, seed=1), tmp_path / "m", progress=False)
+    frozen = [Example(e.text, "NEITHER", "aci_bench/c1", "aci_bench") for e in ex[:12]]  # references changed
+    monkeypatch.setattr(T.corpus, "transcript_examples", lambda _t: frozen)
+    monkeypatch.setattr(T.corpus, "frozen_split", lambda es: ([], list(es)))
+    monkeypatch.setattr(T.corpus, "written_examples", lambda _f: ex[:6])
+    score = T.report(bundle, tmp_path, threads=1)
+    loaded = Bundle.load(tmp_path / "m")
+    assert loaded.record["frozen_test"]["score"]["n"] == 12 == score["n"]
+    assert score["counts"] == {"CONSENT": 0, "INSTRUCTION": 0, "NEITHER": 12}
+    assert loaded.record["written_heldout"]["score"]["n"] == 6
+    assert loaded.temperature == bundle.temperature and loaded.threshold == bundle.threshold  # chooses nothing
+    assert "frozen test (1 conversations" in (tmp_path / "m" / "MODEL_CARD.md").read_text()
+    assert (tmp_path / "m" / "confusion_frozen.png").stat().st_size > 0
+    with pytest.raises(UsageError, match="no model.json"):
+        _report(argparse.Namespace(model=str(tmp_path / "none"), threads=1, transcripts=str(tmp_path)))
