@@ -9,12 +9,12 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
 import pytest
 
+from apps.demo.procs import wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import MotionState, Outcome
@@ -95,13 +95,7 @@ def _motion(ep: str, work: Path, log: Path) -> subprocess.Popen:
 
 
 def _wait(pred, timeout: float) -> bool:
-    ev = threading.Event()
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        ev.wait(0.05)
-    return pred()
+    return wait_for(pred, timeout, step=0.05)
 
 
 @pytest.mark.slow

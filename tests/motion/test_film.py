@@ -14,6 +14,7 @@ from common.joints import REST_POSE
 from common.messages import AudioChunk, Label, Outcome, SpeechAct, Trajectory, Utterance
 from common.paths import shared_data
 from common.recording import McapRecorder
+from tests.media import video_frame
 
 T0 = 1_800_000_000.0
 RATE = 16000
@@ -84,27 +85,7 @@ def _framemd5(path):
 
 
 def _frame(path, at, w=320, h=180):
-    raw = subprocess.run(
-        [
-            "ffmpeg",
-            "-v",
-            "error",
-            "-ss",
-            str(at),
-            "-i",
-            str(path),
-            "-frames:v",
-            "1",
-            "-f",
-            "rawvideo",
-            "-pix_fmt",
-            "rgb24",
-            "-",
-        ],
-        capture_output=True,
-        check=True,
-    ).stdout
-    return np.frombuffer(raw, np.uint8).reshape(h, w, 3).astype(int)
+    return video_frame(path, at, w, h)
 
 
 @pytest.fixture(scope="module")

@@ -7,13 +7,13 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from apps.demo.procs import wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import Label, Outcome, SpeechAct, Utterance
@@ -34,13 +34,7 @@ def _start(name: str, ep: str, work: Path, log: Path) -> subprocess.Popen:
 
 
 def _wait(pred, timeout: float) -> bool:
-    ev = threading.Event()
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        ev.wait(0.05)
-    return pred()
+    return wait_for(pred, timeout, step=0.05)
 
 
 def _say(bus: Bus, i: int) -> str:

@@ -10,6 +10,7 @@ from apps.study.clips import _track
 from apps.study.make import MakeOptions, make
 from apps.study.sentences import Sentence
 from common.paths import shared_data
+from tests.media import video_frame
 from tests.study import fakes
 
 VIDEO = shared_data("video", "raise_arm_thumbs_up.mp4")
@@ -27,27 +28,7 @@ def _streams(path):
 
 
 def _frame(path, at):
-    raw = subprocess.run(
-        [
-            "ffmpeg",
-            "-v",
-            "error",
-            "-ss",
-            str(at),
-            "-i",
-            str(path),
-            "-frames:v",
-            "1",
-            "-f",
-            "rawvideo",
-            "-pix_fmt",
-            "rgb24",
-            "-",
-        ],
-        capture_output=True,
-        check=True,
-    ).stdout
-    return np.frombuffer(raw, np.uint8).reshape(90, 160, 3)
+    return video_frame(path, at, 160, 90)
 
 
 @pytest.fixture(scope="module")
