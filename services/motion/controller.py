@@ -214,6 +214,8 @@ class Controller:
                 call_with_deadline(self.backend.halt, timeout=0.2, what="halt")
             except BackendError as exc:
                 log.error("halt failed: %s", exc)
+            if self.speech is not None:
+                self.speech.stop()
 
     def watchdog(self, stop: threading.Event) -> None:
         while not stop.wait(self.watchdog_s / 4):

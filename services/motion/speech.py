@@ -47,6 +47,10 @@ class Speaker(Protocol):
 
     def start(self, uid: str) -> float: ...
 
+    def stop(self) -> None:
+        """Silence at once (an e-stop); never blocks the control loop for long."""
+        ...
+
 
 @dataclass(frozen=True)
 class Fit:
@@ -98,6 +102,7 @@ class SimSpeaker:
         self.source = source
         self._synth = synth or espeak
         self.audio: OrderedDict[str, tuple[np.ndarray, int]] = OrderedDict()
+        self.stops = 0
 
     def prepare(self, uid: str, text: str, audio: np.ndarray | None, rate: int) -> float:
         if self.source == "utterance" and audio is not None and len(audio):
@@ -113,6 +118,9 @@ class SimSpeaker:
         if uid not in self.audio:
             raise SpeechError(f"no speech prepared for {uid}")
         return time.time()
+
+    def stop(self) -> None:
+        self.stops += 1  # nothing plays live in the simulator: the film takes its sound from the recording
 
 
 def espeak(text: str, voice: str = "en-us", wpm: int = 155) -> tuple[np.ndarray, int]:
@@ -139,6 +147,8 @@ def espeak(text: str, voice: str = "en-us", wpm: int = 155) -> tuple[np.ndarray,
 class ALTextToSpeechLike(Protocol):
     def say(self, text: str, *args: Any, **kw: Any) -> Any: ...
 
+    def stopAll(self) -> Any: ...  # NAOqi's name
+
 
 class NaoqiSpeaker:
     """Pepper's voice through a qi proxy: ALTextToSpeech, or ALAnimatedSpeech with its
@@ -154,8 +164,12 @@ class NaoqiSpeaker:
         animated: bool = False,
         connect: Callable[[], ALTextToSpeechLike] | None = None,
         call_timeout_s: float = 0.2,
+        stopper: Callable[[], ALTextToSpeechLike] | None = None,
     ):
         self.tts, self.animated, self._connect, self.call_timeout_s = tts, animated, connect, call_timeout_s
+        #: the ALTextToSpeech proxy whose stopAll silences plain and animated speech alike
+        #: (default: ``tts`` itself, which for animated speech is ALAnimatedSpeech)
+        self._stopper = stopper
         self._text: OrderedDict[str, str] = OrderedDict()
         self.futures: list[Any] = []
 
@@ -191,6 +205,18 @@ class NaoqiSpeaker:
         self.futures = [f for f in self.futures[-8:] if not _done(f)] + [fut]
         return t
 
+    def stop(self) -> None:
+        from services.motion.backends.base import BackendError, call_with_deadline
+
+        if self.tts is None:
+            return  # never connected: nothing was said
+        stopper, tts = self._stopper, self.tts
+        try:  # the proxy lookup is a NAOqi call too: both under the deadline
+            silence = lambda: (stopper() if stopper is not None else tts).stopAll()  # noqa: E731
+            call_with_deadline(silence, timeout=self.call_timeout_s, what="stopAll")
+        except (BackendError, RuntimeError) as exc:
+            raise SpeechError(f"NAOqi stopAll failed: {exc}") from exc
+
 
 def _done(fut: Any) -> bool:
     try:
@@ -216,7 +242,10 @@ def speaker_from_settings(settings: Any) -> Speaker | None:
         spk.session = session  # type: ignore[attr-defined]  # kept alive with the speaker
         return proxy
 
-    spk = NaoqiSpeaker(None, animated, connect, settings.naoqi_call_timeout_s)
+    def stopper() -> ALTextToSpeechLike:
+        return spk.session.service("ALTextToSpeech")  # type: ignore[attr-defined]
+
+    spk = NaoqiSpeaker(None, animated, connect, settings.naoqi_call_timeout_s, stopper)
     return spk
 
 
@@ -286,6 +315,14 @@ class SpeechSync:
             return
         marks = self.start(playing.job.label.utterance_id, playing.t_start_wall + main)
         playing.speech = marks or {}
+
+    def stop(self) -> None:
+        """An e-stop: the robot stops talking with its arm. A failure is logged and counted."""
+        try:
+            self.speaker.stop()
+        except SpeechError as exc:
+            self.failures += 1
+            log.warning("speech not stopped: %s", exc)
 
     def start(self, uid: str, gesture_start: float) -> dict[str, float] | None:
         """Say ``uid`` now; the marks for its Outcome (None when it has no speech)."""

@@ -1,6 +1,8 @@
 """Speech with the gesture: the fit to the speech's duration stays within the limits,
 both start together, and the Outcome says when each started."""
 
+import time
+
 import numpy as np
 import pytest
 
@@ -15,7 +17,7 @@ from services.motion.speech import (
     fit_to_speech,
     speaker_from_settings,
 )
-from tests.motion.helpers import gesture, label, traj
+from tests.motion.helpers import gesture, label, playing, traj, utterance
 from tests.motion.test_engine import DT, done, engine, outcomes
 
 
@@ -146,3 +148,53 @@ def test_speaker_from_settings():
     assert isinstance(spk, NaoqiSpeaker) and spk.animated and spk.tts is None  # connects on first use
     with pytest.raises(ValueError):
         Settings(speech="loud")
+
+
+class StoppableTTS(FakeTTS):
+    def __init__(self, fail=False):
+        super().__init__(fail)
+        self.stopped = 0
+
+    def stopAll(self):  # NAOqi's name
+        if self.fail:
+            raise RuntimeError("ALTextToSpeech is gone")
+        self.stopped += 1
+
+
+def test_naoqi_speaker_stops_all_speech_through_altexttospeech():
+    animated, plain = StoppableTTS(), StoppableTTS()
+    spk = NaoqiSpeaker(animated, animated=True, stopper=lambda: plain)
+    spk.stop()
+    assert plain.stopped == 1 and animated.stopped == 0  # ALAnimatedSpeech is silenced by ALTextToSpeech.stopAll
+    alone = NaoqiSpeaker(plain)
+    alone.stop()
+    assert plain.stopped == 2
+    NaoqiSpeaker(None, connect=lambda: pytest.fail("connected only to stop")).stop()  # never spoke: nothing to do
+    with pytest.raises(SpeechError, match="stopAll failed"):
+        NaoqiSpeaker(StoppableTTS(fail=True)).stop()
+
+
+def test_an_estop_silences_the_robot_with_its_arm():
+    from common.messages import MotionCommand
+    from services.motion.speech import SpeechSync
+    from tests.motion.test_backends import FlakyBackend, _wait
+
+    class Quietable(FakeSpeaker):
+        def __init__(self):
+            super().__init__(time.time)
+            self.stops = 0
+
+        def stop(self):
+            self.stops += 1
+
+    spk = Quietable()
+    b = FlakyBackend()
+    with playing(b, None, speech=SpeechSync(spk)) as (e, ctl, outs, stop):
+        ctl.on_utterance(utterance("q1"))
+        ctl.on_label(label("q1"))
+        ctl.on_trajectory(traj("q1", duration=3.0))
+        assert _wait(lambda: spk.said == ["q1"], 5.0)
+        assert spk.stops == 0
+        ctl.on_command(MotionCommand(robot="pepper1", command="estop", reason="test"))
+        assert _wait(lambda: spk.stops == 1, 2.0)
+        assert _wait(lambda: e.estop, 1.0) and spk.stops == 1  # once per e-stop, not per tick
