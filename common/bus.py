@@ -263,7 +263,7 @@ class Bus:
         self._own_session = session is None
         self._publishers: dict[str, Any] = {}
         self._handles: list[Any] = []
-        self._token: Any = None
+        self._tokens: list[Any] = []
 
     # -- lifecycle -----------------------------------------------------------
     def __enter__(self) -> Bus:
@@ -287,12 +287,12 @@ class Bus:
             except Exception:
                 pass
         self._publishers.clear()
-        if self._token is not None:
+        for t in self._tokens:
             try:
-                self._token.undeclare()
+                t.undeclare()
             except Exception:
                 pass
-            self._token = None
+        self._tokens.clear()
         if self._session is not None and self._own_session:
             self._session.close()
         self._session = None
@@ -305,9 +305,12 @@ class Bus:
 
     # -- liveliness ----------------------------------------------------------
     def announce(self, robot: str | None = None) -> None:
-        """Declare this service's liveliness token (medgest/<robot>/alive/<svc>/<id>)."""
+        """Declare this service's liveliness token (medgest/<robot>/alive/<svc>/<id>); a
+        process that serves a few named robots calls it once per robot (an ``all`` token
+        is for a host whose role serves every robot)."""
         robot = robot or (self.robot if self.robot != keys.ANY_ROBOT else "all")
-        self._token = self.session.liveliness().declare_token(keys.alive_key(robot, self.service, self.instance))
+        key = keys.alive_key(robot, self.service, self.instance)
+        self._tokens.append(self.session.liveliness().declare_token(key))
 
     # -- publish / subscribe -------------------------------------------------
     def publish(self, stream: str, msg: Message, robot: str | None = None) -> None:

@@ -150,7 +150,8 @@ def run_live(
     sock = bind(settings)  # first: a port in use fails before the bus opens
     try:
         with Bus(transport, "console") as bus:
-            bus.announce(robots[0] if len(robots) == 1 else "all")
+            for robot in robots:  # one token per robot followed: the ACL lets a console announce only those
+                bus.announce(robot)
             live = LiveBus(bus, state, settings.camera_fps).start()
             try:
                 server = ConsoleServer(settings, state, auth, sender=live, sock=sock)

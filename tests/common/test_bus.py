@@ -1,4 +1,5 @@
 import threading
+import time
 
 import numpy as np
 
@@ -82,6 +83,24 @@ def test_liveliness_lists_services_per_robot_and_drops_closed_ones(endpoint):
         gsd.close()
         assert gone.wait(5)
         assert "pepper7" not in alive_services(hub)
+
+
+def test_a_process_serving_named_robots_announces_itself_for_each(endpoint):
+    hub = Bus(TransportConfig(listen=[endpoint]), "status")
+    console = Bus(TransportConfig(connect=[endpoint], robot="pepper1"), "console")
+    with hub, console:
+        console.announce("pepper1")
+        console.announce("pepper2")
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and len(alive_services(hub, 0.5)) < 2:
+            pass
+        alive = alive_services(hub, 0.5)
+        assert alive["pepper1"]["console"] == alive["pepper2"]["console"] and "all" not in alive
+        console.close()
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and alive_services(hub, 0.5):
+            pass
+        assert alive_services(hub, 0.5) == {}
 
 
 def test_default_config_is_loopback_without_multicast():
