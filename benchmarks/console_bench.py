@@ -39,17 +39,7 @@ from common import keys
 from common.bus import Bus, TransportConfig
 from common.joints import REST_POSE
 from common.messages import CameraFrame, MotionState, Utterance
-
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
+from tests.browser import CHROMIUM_ARGS
 
 
 def pct(xs: list[float], q: float) -> float:

@@ -31,7 +31,6 @@ import argparse
 import json
 import logging
 import os
-import socket
 import sys
 import tempfile
 import threading
@@ -44,7 +43,7 @@ import numpy as np
 from _report import emit  # benchmarks/, the script's own folder
 from fuzz_cases import ROBOT, T_NOW, all_cases, gesture, label, samples
 
-from apps.demo.procs import SERVICES, Procs, free_port, wait_for
+from apps.demo.procs import SERVICES, Procs, accepts, free_port, wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.codec import DecodeError, decode
@@ -62,14 +61,6 @@ from common.presence import alive_services
 
 DT = 0.02
 ERROR_COUNTERS = ("handler_errors", "pose_errors", "trajectory_errors", "generate_failed")
-
-
-def _accepts(port: int) -> bool:
-    try:
-        with socket.create_connection(("127.0.0.1", port), timeout=0.2):
-            return True
-    except OSError:
-        return False
 
 
 class Watch:
@@ -160,7 +151,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     py = sys.executable
     transport = ["--mode", "client", "--connect", ep, "--robot", ROBOT]
     procs.start("router", [py, "-m", "apps", "router", "--listen", ep])
-    if not wait_for(lambda: _accepts(port), 30, 0.1):
+    if not wait_for(lambda: accepts(port), 30, 0.1):
         raise SystemExit(f"the router did not start; see {work}/logs")
     motion = ["--set", "auto_activate=true", "--set", "backend=record", "--set", f"record_path={record}"]
     motion += ["--set", f"journal_dir={work}", "--set", "state_hz=10", "--set", f"rt_priority={args.rt_priority}"]

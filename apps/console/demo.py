@@ -17,8 +17,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from apps.demo.consultation import Line
-from apps.demo.procs import Procs, wait_for
-from apps.demo.run import DemoRun, _accepts
+from apps.demo.procs import Procs, accepts, wait_for
+from apps.demo.run import DemoRun
 
 log = logging.getLogger(__name__)
 
@@ -46,7 +46,7 @@ class ConsoleDemo(DemoRun):
     def _run(self, bus, lines, endpoint, transport, timeout, started) -> int:
         self.procs.start("console", [sys.executable, "-m", "apps", "console", *transport, "--listen", self.listen])
         port = int(self.listen.rsplit(":", 1)[1])
-        if not wait_for(lambda: _accepts(port), 30, 0.1, abort=lambda: bool(self.procs.dead())):
+        if not wait_for(lambda: accepts(port), 30, 0.1, abort=lambda: bool(self.procs.dead())):
             return self._fail(f"the console did not start; see {self.out}/logs/console.log")
         self.say(f"console: http://{self.listen}/ (the chain starts; the sentences follow)")
         return super()._run(bus, lines, endpoint, transport, timeout, started)

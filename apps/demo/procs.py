@@ -18,6 +18,15 @@ SERVICES = ("motion", "mimic", "sgen", "gsd", "asr")
 REPO = Path(__file__).resolve().parent.parent.parent
 
 
+def accepts(port: int) -> bool:
+    """Whether something listens on loopback ``port`` (a router that is up)."""
+    try:
+        with socket.create_connection(("127.0.0.1", port), timeout=0.2):
+            return True
+    except OSError:
+        return False
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import json
 import logging
-import socket
 import sys
 import threading
 import time
 from pathlib import Path
 
 from apps.demo.consultation import Line
-from apps.demo.procs import SERVICES, Procs, free_port, wait_for
+from apps.demo.procs import SERVICES, Procs, accepts, free_port, wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import Label, Outcome, Trajectory, Utterance
@@ -31,14 +30,6 @@ RECORDED = (
     keys.MOTION_COMMAND,
 )
 QUIET_S = 4.0  #: after the audio ends, this long without news means ASR has said everything
-
-
-def _accepts(port: int) -> bool:
-    try:
-        with socket.create_connection(("127.0.0.1", port), timeout=0.2):
-            return True
-    except OSError:
-        return False
 
 
 class DemoRun:
@@ -69,7 +60,7 @@ class DemoRun:
         transport = ["--mode", "client", "--connect", endpoint, "--robot", self.robot]
         self.procs.start("router", [py, "-m", "apps", "router", "--listen", endpoint])
         started = time.monotonic()
-        if not wait_for(lambda: _accepts(port), 30, 0.1, abort=lambda: bool(self.procs.dead())):
+        if not wait_for(lambda: accepts(port), 30, 0.1, abort=lambda: bool(self.procs.dead())):
             return self._fail(f"the router did not start; see {self.out}/logs/router.log")
         try:
             with Bus(TransportConfig(mode="client", connect=[endpoint], robot=self.robot), "demo") as bus:

@@ -13,6 +13,7 @@ import pytest
 from apps.console.live import LiveBus
 from apps.console.model import ConsoleState
 from common.bus import Bus, TransportConfig
+from tests.browser import CHROMIUM, CHROMIUM_ARGS
 from tests.conftest import wait_matched
 
 
@@ -71,17 +72,6 @@ def chain(endpoint: str, tmp_path) -> Iterator[Chain]:
             th.join(10)
 
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 ARTIFACTS = Path(__file__).parents[2] / "build" / "test-artifacts" / "console"
 
 

@@ -15,20 +15,10 @@ from apps.study.make import MakeOptions, make
 from apps.study.sentences import Sentence
 from apps.study.serve import StudyServer
 from common.paths import shared_data
+from tests.browser import CHROMIUM, CHROMIUM_ARGS
 from tests.study import fakes
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--autoplay-policy=no-user-gesture-required",
-]
+ARGS = [*CHROMIUM_ARGS, "--autoplay-policy=no-user-gesture-required"]
 
 
 @pytest.fixture(scope="module")
