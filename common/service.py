@@ -1,6 +1,9 @@
 """What every service process shares: the argument parser (transport + settings
 flags), the ``main()`` that only parses, a stop event wired to SIGTERM/SIGINT,
-and a periodic ServiceState publisher.
+the worker loop every node runs (``work`` / ``start_worker``: take an item, handle
+it, keep the longest time one item took, count and log a failure and go on) with its
+two mailboxes (``queue.Queue`` via ``from_queue``, and ``Latest``), and a periodic
+ServiceState publisher.
 
 A service provides ``Settings`` (a pydantic model) and ``run(settings, bus, stop)``;
 ``service_main`` does the rest, so ``python -m services.<name>`` and
@@ -12,11 +15,13 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import queue
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable
-from typing import TypeVar
+from typing import Generic, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -34,6 +39,7 @@ from common.settings import (
 
 log = logging.getLogger(__name__)
 S = TypeVar("S", bound=BaseModel)
+T = TypeVar("T")
 RunFn = Callable[[S, Bus, threading.Event], None]
 
 
@@ -152,3 +158,91 @@ class StatePublisher:
         t = threading.Thread(target=self.loop, args=(stop,), name="state", daemon=True)
         t.start()
         return t
+
+
+def from_queue(q: queue.Queue[T]) -> Callable[[float], T | None]:
+    """``take`` for ``work``: the next item of ``q``, or None after ``timeout`` s."""
+
+    def take(timeout: float) -> T | None:
+        try:
+            return q.get(timeout=timeout)
+        except queue.Empty:
+            return None
+
+    return take
+
+
+class Latest(Generic[T]):
+    """A one-slot mailbox for streams where only the newest item matters (camera
+    frames): ``put`` replaces an unread item (counted in ``skipped``)."""
+
+    def __init__(self) -> None:
+        self._item: T | None = None
+        self._cv = threading.Condition()
+        self.skipped = 0
+
+    def put(self, item: T) -> None:
+        with self._cv:
+            if self._item is not None:
+                self.skipped += 1
+            self._item = item
+            self._cv.notify()
+
+    def take(self, timeout: float) -> T | None:
+        with self._cv:
+            self._cv.wait_for(lambda: self._item is not None, timeout)
+            item, self._item = self._item, None
+            return item
+
+
+def note_busy(bus: Bus, counter: str, t0: float) -> None:
+    """Keep in ``bus.counters[counter]`` the longest time (ms since perf_counter ``t0``)."""
+    ms = int((time.perf_counter() - t0) * 1000.0)
+    if ms > bus.counters[counter]:
+        bus.counters[counter] = ms
+
+
+def work(
+    take: Callable[[float], T | None],
+    handle: Callable[[T], None],
+    bus: Bus,
+    stop: threading.Event,
+    *,
+    describe: Callable[[T], str],
+    logger: logging.Logger = log,
+    errors: str = "handler_errors",
+    busy: str = "busy_max_ms",
+    idle: Callable[[], None] | None = None,
+    poll_s: float = 0.1,
+) -> None:
+    """Until ``stop``: take the next item (None after ``poll_s``: run ``idle``), hand it
+    to ``handle``, keep the longest time one item kept the worker in
+    ``bus.counters[busy]``; a failure is counted in ``bus.counters[errors]`` and logged
+    on ``logger`` as "<describe(item)> failed", and the loop goes on."""
+    while not stop.is_set():
+        item = take(poll_s)
+        if item is None:
+            if idle is not None:
+                try:
+                    idle()
+                except Exception:
+                    bus.counters[errors] += 1
+                    logger.exception("idle work failed")
+            continue
+        t0 = time.perf_counter()
+        try:
+            handle(item)
+        except Exception:
+            bus.counters[errors] += 1
+            logger.exception("%s failed", describe(item))
+        finally:
+            note_busy(bus, busy, t0)
+
+
+def start_worker(
+    name: str, take: Callable[[float], T | None], handle: Callable[[T], None], bus: Bus, stop: threading.Event, **kw
+) -> threading.Thread:
+    """``work`` on a daemon thread called ``name``, started."""
+    t = threading.Thread(target=work, args=(take, handle, bus, stop), kwargs=kw, name=name, daemon=True)
+    t.start()
+    return t

@@ -54,7 +54,7 @@ import time
 from common import keys
 from common.bus import Bus
 from common.messages import AudioChunk, Utterance
-from common.service import StatePublisher
+from common.service import StatePublisher, from_queue, work
 from services.asr.audio import StreamResampler, check_chunk, to_float
 from services.asr.config import Settings
 from services.asr.models import ModelError
@@ -176,21 +176,16 @@ class AsrNode:
         return info
 
     def loop(self, stop: threading.Event) -> None:
-        while not stop.is_set():
-            try:
-                chunk = self.queue.get(timeout=0.05)
-            except queue.Empty:
-                self.flush_idle()
-                continue
-            t0 = time.perf_counter()
-            try:
-                self.process(chunk)
-                ms = int((time.perf_counter() - t0) * 1000.0)
-                if ms > self.bus.counters["busy_max_ms"]:  # the longest one chunk kept the worker
-                    self.bus.counters["busy_max_ms"] = ms
-            except Exception:
-                self.bus.counters["handler_errors"] += 1
-                log.exception("processing a chunk from %s failed", chunk.robot)
+        work(
+            from_queue(self.queue),
+            self.process,
+            self.bus,
+            stop,
+            describe=lambda c: f"processing a chunk from {c.robot}",
+            logger=log,
+            idle=self.flush_idle,
+            poll_s=0.05,
+        )
 
     def close(self) -> None:
         for st in self.streams.values():

@@ -16,8 +16,9 @@ Writes  ``medgest/<utt.robot>/gsd/label``  common.messages.Label, exactly one pe
           t0, t1, text   copied from the utterance (mimic cuts its camera window from t0/t1)
           utterance_stamp  the utterance's stamp (the arbiter measures latency from it)
         ``medgest/<robot>/state/gsd``  common.messages.ServiceState every ``state_period_s``:
-        counters (received, published, rejected) and info (backend, model, backend_errors,
-        unknown answers by reason, queue).
+        counters (received, published, rejected, handler_errors, busy_max_ms: the longest
+        one sentence kept the worker) and info (backend, model, backend_errors, unknown
+        answers by reason, queue).
 Context  the previous utterance of the same robot, when it ended at most
         ``context_max_gap_s`` before this one began, is passed to the backend (the
         embedded model reads it only if it was trained to).
@@ -41,7 +42,7 @@ import threading
 from common import keys
 from common.bus import Bus
 from common.messages import Utterance
-from common.service import StatePublisher
+from common.service import StatePublisher, from_queue, work
 from services.gsd.backend import Backend, make_backend
 from services.gsd.config import Settings
 from services.gsd.core import Rejected, label_for
@@ -91,16 +92,15 @@ class GsdNode:
         )
         log.debug("%s text: %s", utt.utterance_id, utt.text[:80])
 
-    def work(self, stop: threading.Event) -> None:
-        while not stop.is_set():
-            try:
-                utt = self._queue.get(timeout=0.1)
-            except queue.Empty:
-                continue
-            try:
-                self.handle(utt)
-            except Exception:
-                log.exception("cannot label %s", utt.utterance_id)
+    def loop(self, stop: threading.Event) -> None:
+        work(
+            from_queue(self._queue),
+            self.handle,
+            self.bus,
+            stop,
+            describe=lambda u: f"labelling {u.utterance_id}",
+            logger=log,
+        )
 
     def info(self) -> dict:
         return {
@@ -125,4 +125,4 @@ def run(settings: Settings, bus: Bus, stop: threading.Event, backend: Backend | 
     bus.subscribe(keys.UTTERANCE, Utterance, node.on_utterance, robot=robot)
     StatePublisher(bus, settings.state_period_s, extra=node.info).start(stop)
     log.info("gsd labelling utterances of %s with %s (%s)", robot, backend.name, getattr(backend, "model", ""))
-    node.work(stop)
+    node.loop(stop)

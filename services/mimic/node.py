@@ -28,88 +28,38 @@ from __future__ import annotations
 import logging
 import queue
 import threading
-import time
 
 from common import keys
 from common.bus import Bus
 from common.messages import CameraFrame, Label
-from common.service import StatePublisher
+from common.service import Latest, StatePublisher, from_queue, start_worker
 from services.mimic.config import Settings
 from services.mimic.core import MIMIC_LABELS, Estimator, FrameRejected, MimicCore
 
 log = logging.getLogger(__name__)
 
 
-class _Latest:
-    """A one-slot mailbox: put replaces the unread item (counted as skipped)."""
-
-    def __init__(self) -> None:
-        self._item: CameraFrame | None = None
-        self._cv = threading.Condition()
-        self.skipped = 0
-
-    def put(self, item: CameraFrame) -> None:
-        with self._cv:
-            if self._item is not None:
-                self.skipped += 1
-            self._item = item
-            self._cv.notify()
-
-    def take(self, timeout: float) -> CameraFrame | None:
-        with self._cv:
-            self._cv.wait_for(lambda: self._item is not None, timeout)
-            item, self._item = self._item, None
-            return item
+def _pose(core: MimicCore, bus: Bus, frame: CameraFrame) -> None:
+    try:
+        core.process_frame(frame)
+    except FrameRejected as exc:
+        bus.reject(keys.CAMERA, str(exc))
 
 
-def _note_busy(bus: Bus, name: str, t0: float) -> None:
-    """The longest time one message kept a worker, in the ServiceState counters."""
-    ms = int((time.perf_counter() - t0) * 1000.0)
-    if ms > bus.counters[name]:
-        bus.counters[name] = ms
-
-
-def _pose_loop(core: MimicCore, slot: _Latest, bus: Bus, stop: threading.Event) -> None:
-    while not stop.is_set():
-        frame = slot.take(0.1)
-        if frame is None:
-            continue
-        t0 = time.perf_counter()
-        try:
-            core.process_frame(frame)
-            _note_busy(bus, "pose_max_ms", t0)
-        except FrameRejected as exc:
-            bus.reject(keys.CAMERA, str(exc))
-        except Exception:
-            bus.counters["pose_errors"] += 1
-            log.exception("pose on frame %d failed", frame.seq)
-
-
-def _label_loop(core: MimicCore, labels: queue.Queue, bus: Bus, stop: threading.Event) -> None:
-    while not stop.is_set():
-        try:
-            label = labels.get(timeout=0.1)
-        except queue.Empty:
-            continue
-        t0 = time.perf_counter()
-        try:
-            traj = core.trajectory_for(label)
-            _note_busy(bus, "busy_max_ms", t0)
-            if traj is None:
-                continue
-            bus.publish(keys.MIMIC_TRAJECTORY, traj)
-            log.info(
-                "trajectory for %s (%s): %d keyframes over %.2f s, %d/%d frames with a person",
-                label.utterance_id,
-                label.label.value,
-                len(traj.times),
-                float(traj.times[-1]),
-                traj.info["frames_with_person"],
-                traj.info["frames"],
-            )
-        except Exception:
-            bus.counters["trajectory_errors"] += 1
-            log.exception("trajectory for %s failed", label.utterance_id)
+def _trajectory(core: MimicCore, bus: Bus, label: Label) -> None:
+    traj = core.trajectory_for(label)
+    if traj is None:
+        return
+    bus.publish(keys.MIMIC_TRAJECTORY, traj)
+    log.info(
+        "trajectory for %s (%s): %d keyframes over %.2f s, %d/%d frames with a person",
+        label.utterance_id,
+        label.label.value,
+        len(traj.times),
+        float(traj.times[-1]),
+        traj.info["frames_with_person"],
+        traj.info["frames"],
+    )
 
 
 def serve(
@@ -124,7 +74,7 @@ def serve(
         if estimator is None:
             raise ValueError("serve needs an estimator or a core")
         core = MimicCore(settings, estimator)
-    slot = _Latest()
+    slot: Latest[CameraFrame] = Latest()
     labels: queue.Queue = queue.Queue()
 
     def on_label(msg: Label) -> None:
@@ -134,11 +84,28 @@ def serve(
             bus.counters["labels_ignored"] += 1
 
     workers = [
-        threading.Thread(target=_pose_loop, args=(core, slot, bus, stop), name="mimic-pose", daemon=True),
-        threading.Thread(target=_label_loop, args=(core, labels, bus, stop), name="mimic-label", daemon=True),
+        start_worker(
+            "mimic-pose",
+            slot.take,
+            lambda frame: _pose(core, bus, frame),
+            bus,
+            stop,
+            describe=lambda frame: f"pose on frame {frame.seq}",
+            logger=log,
+            errors="pose_errors",
+            busy="pose_max_ms",
+        ),
+        start_worker(
+            "mimic-label",
+            from_queue(labels),
+            lambda label: _trajectory(core, bus, label),
+            bus,
+            stop,
+            describe=lambda label: f"trajectory for {label.utterance_id}",
+            logger=log,
+            errors="trajectory_errors",
+        ),
     ]
-    for w in workers:
-        w.start()
     bus.subscribe(keys.CAMERA, CameraFrame, slot.put)
     bus.subscribe(keys.LABEL, Label, on_label)
     StatePublisher(bus, settings.state_period_s, lambda: {**core.stats(), "frames_skipped": slot.skipped}).start(stop)

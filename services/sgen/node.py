@@ -33,12 +33,11 @@ from __future__ import annotations
 import logging
 import queue
 import threading
-import time
 
 from common import keys
 from common.bus import Bus
 from common.messages import Label, Utterance
-from common.service import StatePublisher
+from common.service import StatePublisher, from_queue, start_worker
 from services.sgen.config import Settings
 from services.sgen.core import Job, SgenCore
 from services.sgen.generators import Generator, make_generator
@@ -52,34 +51,17 @@ def bvh_key(robot: str, utterance_id: str = "*") -> str:
     return f"{keys.PREFIX}/{keys.check_robot(robot, allow_any=True)}/{BVH_STREAM}/{utterance_id}"
 
 
-def _worker(
-    core: SgenCore, gen: Generator, jobs: queue.Queue, bus: Bus, lock: threading.Lock, stop: threading.Event
-) -> None:
-    while not stop.is_set():
-        try:
-            job: Job = jobs.get(timeout=0.1)
-        except queue.Empty:
-            continue
-        uid = job.utterance.utterance_id
-        t0 = time.perf_counter()
-        try:
-            traj = core.trajectory(job, gen)
-            ms = int((time.perf_counter() - t0) * 1000.0)
-            if ms > bus.counters["busy_max_ms"]:  # the longest one job kept the worker
-                bus.counters["busy_max_ms"] = ms
-            bus.publish(keys.SGEN_TRAJECTORY, traj)
-            log.info(
-                "gesture for %s (%s, %s): %d frames over %.2f s",
-                uid,
-                job.label.label.value,
-                traj.info.get("generator"),
-                len(traj.times),
-                float(traj.times[-1]),
-            )
-        except Exception:
-            with lock:
-                core.counters["generate_failed"] += 1
-            log.exception("gesture for %s failed", uid)
+def _generate(core: SgenCore, gen: Generator, bus: Bus, job: Job) -> None:
+    traj = core.trajectory(job, gen)
+    bus.publish(keys.SGEN_TRAJECTORY, traj)
+    log.info(
+        "gesture for %s (%s, %s): %d frames over %.2f s",
+        job.utterance.utterance_id,
+        job.label.label.value,
+        traj.info.get("generator"),
+        len(traj.times),
+        float(traj.times[-1]),
+    )
 
 
 def serve(settings: Settings, bus: Bus, stop: threading.Event) -> SgenCore:
@@ -125,8 +107,16 @@ def serve(settings: Settings, bus: Bus, stop: threading.Event) -> SgenCore:
         bus.counters[f"received.{BVH_STREAM}"] += 1
         inbox.put(inbox_key(robot, uid), text, origin=key)
 
-    worker = threading.Thread(target=_worker, args=(core, gen, jobs, bus, lock, stop), name="sgen-gen", daemon=True)
-    worker.start()
+    worker = start_worker(
+        "sgen-gen",
+        from_queue(jobs),
+        lambda job: _generate(core, gen, bus, job),
+        bus,
+        stop,
+        describe=lambda job: f"gesture for {job.utterance.utterance_id}",
+        logger=log,
+        errors="generate_failed",
+    )
     bus.subscribe(keys.UTTERANCE, Utterance, on_utterance)
     bus.subscribe(keys.LABEL, Label, on_label)
     if settings.generator == "bvh-folder" and settings.bvh_bus:
