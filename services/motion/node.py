@@ -161,6 +161,12 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
                 **dict(engine.counters),
             }
 
+    def publish(out: TickOut) -> None:
+        for sent in out.sent:
+            bus.publish(keys.MOTION_SENT, sent)
+        for outcome in out.outcomes:
+            bus.publish(keys.MOTION_OUTCOME, outcome)
+
     StatePublisher(bus, extra=extra).start(stop)
     presence = watch_upstream(bus, settings.watch_services, ctl)
     threads = ctl.start(stop)
@@ -174,10 +180,7 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
             except queue.Empty:
                 out = None
             if out is not None:
-                for sent in out.sent:
-                    bus.publish(keys.MOTION_SENT, sent)
-                for outcome in out.outcomes:
-                    bus.publish(keys.MOTION_OUTCOME, outcome)
+                publish(out)
             now = time.monotonic()
             if (out is not None and out.changed) or now - last_state >= period:
                 last_state = now
@@ -194,8 +197,4 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
             t.join(timeout=5.0)
         # whatever the loop produced while stopping
         while not outq.empty():
-            out = outq.get_nowait()
-            for sent in out.sent:
-                bus.publish(keys.MOTION_SENT, sent)
-            for outcome in out.outcomes:
-                bus.publish(keys.MOTION_OUTCOME, outcome)
+            publish(outq.get_nowait())
