@@ -8,7 +8,7 @@ import argparse
 import json
 import sys
 
-from common.cliargs import UsageError
+from common.cliargs import UsageError, add_set_arg
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,14 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     b.add_argument("--asr-model", default="tiny.en", help="Whisper model for transcription (default tiny.en)")
     b.add_argument("--no-clips", action="store_true", help="do not cut a clip per sentence")
-    b.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="FIELD=VALUE",
-        help="a gsd setting for the labellers, e.g. ollama_host=http://gpu-pc:11434",
-    )
+    add_set_arg(b, "a gsd setting for the labellers, e.g. ollama_host=http://gpu-pc:11434 (repeatable)")
     b.set_defaults(func=_build)
     r = steps.add_parser("resolve", help="read the human-resolved disagreements.tsv; write dataset.tsv + report.json")
     r.add_argument("--dir", required=True, help="the folder build wrote")

@@ -1,5 +1,6 @@
-"""What every command line of medgest shares: the usage error a handler raises, the bus
-flags with ``--settings HOST.toml``, and the transport they make. Standard library at the
+"""What every command line of medgest shares: the usage error a handler raises, the
+``--settings HOST.toml`` and ``--set FIELD=VALUE`` flags (declared here only), the bus
+flags, and the transport they make. Standard library at the
 top, so ``medgest --help`` stays fast.
 
 A handler raises :class:`UsageError` for bad input; ``medgest`` prints it as one line
@@ -15,16 +16,21 @@ class UsageError(Exception):
     """Raised by a handler for bad input; printed as one line, exit 2."""
 
 
+def add_settings_file_arg(p: argparse.ArgumentParser, sets: str) -> None:
+    """``--settings FILE``: a TOML host file (deploy/hosts/); ``sets`` says what it sets."""
+    p.add_argument("--settings", default=None, metavar="FILE", help=f"TOML host file (deploy/hosts/); {sets}")
+
+
+def add_set_arg(p: argparse.ArgumentParser, help: str = "override one setting (repeatable)") -> None:
+    """``--set FIELD=VALUE`` (repeatable), collected in ``args.overrides``."""
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE", help=help)
+
+
 def add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:
     from common.bus import add_transport_args
 
     add_transport_args(p)
-    p.add_argument(
-        "--settings",
-        default=None,
-        metavar="FILE",
-        help=f"TOML host file (deploy/hosts/); its [{table}] table sets the transport, flags override it",
-    )
+    add_settings_file_arg(p, f"its [{table}] table sets the transport, flags override it")
 
 
 def host_transport(args: argparse.Namespace, table: str = "transport"):

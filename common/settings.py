@@ -18,6 +18,8 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
+from common.cliargs import add_set_arg, add_settings_file_arg
+
 S = TypeVar("S", bound=BaseModel)
 
 
@@ -25,18 +27,10 @@ class SettingsError(ValueError):
     """A settings file, variable or flag that cannot be used; one line."""
 
 
-def add_settings_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--settings", default=None, metavar="FILE", help="TOML host file; its [<service>] table sets this service"
-    )
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="FIELD=VALUE",
-        help="override one setting (repeatable)",
-    )
+def add_settings_args(parser: argparse.ArgumentParser, table: str = "<service>") -> None:
+    """``--settings FILE`` (its ``[table]`` sets this command) and ``--set FIELD=VALUE``."""
+    add_settings_file_arg(parser, f"its [{table}] table sets this service")
+    add_set_arg(parser)
 
 
 def read_host_file(path: str | Path | None) -> dict[str, Any]:

@@ -12,7 +12,7 @@ from common.cliargs import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from common.cliargs import add_bus_args
+    from common.cliargs import add_bus_args, add_set_arg
 
     p = sub.add_parser(
         "console",
@@ -37,9 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="DIR",
         help="run the one-machine demo chain into DIR with the console on it, both kept up after the sentences",
     )
-    p.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE", help="override one setting"
-    )
+    add_set_arg(p, "override one [console] setting (repeatable)")
     p.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
     p.set_defaults(func=cmd_console)
 

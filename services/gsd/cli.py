@@ -12,6 +12,7 @@ from pathlib import Path
 from common.cliargs import UsageError
 from common.paths import shared_data
 from common.service import add_service_parser
+from common.settings import add_settings_args
 
 BACKEND_NAMES = ("embedded", "ollama", "cascade")  # services.gsd.config.BACKENDS, without importing it
 PARTS = ("frozen", "open", "all")
@@ -64,15 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--json", required=True, dest="json_out", help="where to write the metrics JSON")
     e.add_argument("--plot", default=None, help="confusion-matrix PNG")
     e.add_argument("--predictions", default=None, help="also write each sentence's prediction (JSON lines)")
-    e.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="FIELD=VALUE",
-        help="a gsd setting for the backend, e.g. ollama_model=qwen3:0.6b (repeatable)",
-    )
-    e.add_argument("--settings", default=None, help="TOML host file whose [gsd] table sets the backend")
+    add_settings_args(e, "gsd")
     e.add_argument("--no-progress", action="store_true", help="no progress bar")
     e.set_defaults(func=_eval)
 
