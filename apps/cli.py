@@ -1,6 +1,6 @@
 """The ``medgest`` command: one entry point, a subcommand per service and tool.
 
-Each ``services/<name>/cli.py`` (and each app module: tools, secure, dataset, demo) exposes
+Each ``services/<name>/cli.py`` (and each app module: bridges, tools, secure, dataset, demo) exposes
 ``register(subparsers)``; those modules import only the standard library and
 common/ at the top, so ``medgest --help`` stays fast and heavy models load only
 when a command runs. Every handler returns an exit code; expected errors print one
@@ -25,6 +25,7 @@ COMMAND_MODULES = (
     "services.mimic.cli",
     "services.sgen.cli",
     "services.motion.cli",
+    "apps.bridges.cli",
     "apps.dataset",
     "apps.tools",
     "apps.secure",

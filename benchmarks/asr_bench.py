@@ -150,10 +150,10 @@ def summary(values: list[float]) -> dict:
 def streaming(path: Path, jfk_at: float, voiced: np.ndarray, settings: Settings, chunk_ms: int = 100) -> dict:
     import socket
 
+    from apps.bridges.audio import publish_file
     from common import keys
     from common.bus import Bus, TransportConfig
     from common.messages import Utterance
-    from services.asr.bridge import publish_file
     from services.asr.node import run
 
     with socket.socket() as s:

@@ -2,8 +2,8 @@
 
 Audio has no history on the bus (its QoS keeps only the latest chunk), so what is
 said while ASR restarts would reach nobody and leave no trace. Both audio bridges
-(``medgest asr publish``, services.asr.bridge, and the robot's ``medgest motion
-bridge``, services.motion.bridges) send every chunk through an ``AudioOutbox``,
+(``medgest bridge audio``, apps.bridges.audio, and the robot's ``medgest bridge
+naoqi``, apps.bridges.naoqi) send every chunk through an ``AudioOutbox``,
 which keeps the last ``keep_s`` seconds of chunks. While ASR is gone (``asr_gone``:
 its liveliness token went), chunks are held instead of sent. When the restarted ASR is ready (``asr_ready``: its first
 ServiceState, which it publishes only once it has subscribed), the outbox re-sends,

@@ -1,11 +1,9 @@
-"""``medgest mimic run | video | picture`` and ``medgest camera`` (stdlib + common at the top)."""
+"""``medgest mimic run | video | picture`` (stdlib + common at the top)."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
-import sys
 from pathlib import Path
 
 from common.cliargs import UsageError
@@ -14,7 +12,6 @@ METHODS = ("world-3d", "reference-2d")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from common.bus import add_transport_args
     from common.service import add_service_parser
 
     acts = add_service_parser(
@@ -43,23 +40,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     v.add_argument("--max-width", type=int, default=640, metavar="W", help="downscale wider frames before pose")
     v.add_argument("--no-best", action="store_true", help="skip the best-reachable search in the report (faster)")
     v.set_defaults(func=_video)
-
-    c = sub.add_parser("camera", help="publish a video file or camera device as camera frames on the bus")
-    c.add_argument("source", metavar="FILE|DEVICE", help="video file, device index (0) or /dev/videoN")
-    c.add_argument("--fps", type=float, default=None, help="frame rate (default: the file's; 30 for a device)")
-    c.add_argument("--loop", action="store_true", help="repeat the file until --duration or a signal")
-    c.add_argument(
-        "--start-at",
-        type=float,
-        default=None,
-        metavar="EPOCH",
-        help="Unix time of frame 0 (default now); share it with the audio publisher",
-    )
-    c.add_argument("--width", type=int, default=None, metavar="W", help="resize frames to this width")
-    c.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds of video")
-    c.add_argument("--log-level", default=None)
-    add_transport_args(c)
-    c.set_defaults(func=_camera)
 
 
 def _open(spec: str):
@@ -157,47 +137,3 @@ def _picture(args: argparse.Namespace, res) -> None:
         res.steps[k].angles,
         f"{Path(args.file).name} frame {k} ({args.method})",
     )
-
-
-def _camera(args: argparse.Namespace) -> int:
-    import threading
-
-    from pydantic import ValidationError
-
-    from common.bus import transport_from_args
-    from common.logs import setup_logging
-    from common.service import install_stop_handlers
-
-    for name in ("fps", "width", "duration"):
-        v = getattr(args, name)
-        if v is not None and not (math.isfinite(v) and v > 0):
-            raise UsageError(f"--{name} must be a positive number")
-    if args.start_at is not None and not math.isfinite(args.start_at):
-        raise UsageError("--start-at must be a Unix time")
-    try:
-        transport = transport_from_args(args)
-    except ValidationError as exc:
-        raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
-    setup_logging(args.log_level, "camera")
-    src = _open(args.source)
-    from services.mimic.camera import run_camera
-
-    stop = threading.Event()
-    install_stop_handlers(stop)
-    with src:
-        try:
-            n = run_camera(
-                src,
-                transport,
-                stop,
-                fps=args.fps,
-                loop=args.loop,
-                start_at=args.start_at,
-                width=int(args.width) if args.width else None,
-                duration=args.duration,
-            )
-        except ConnectionError as exc:
-            print(f"medgest camera: {exc}", file=sys.stderr)
-            return 1
-    print(f"camera: {n} frames published")
-    return 0

@@ -1,4 +1,4 @@
-"""``medgest motion run | check | render | bridge | command`` (stdlib + common at the top).
+"""``medgest motion run | check | render | command`` (stdlib + common at the top).
 
 ``command`` and its one-word forms (``medgest motion activate``...) join the bus like
 every tool: transport flags, or ``--settings HOST.toml`` whose [transport] table sets
@@ -22,7 +22,7 @@ COMMANDS = {
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from common.service import add_service_args, add_service_parser
+    from common.service import add_service_parser
 
     acts = add_service_parser(
         sub,
@@ -51,10 +51,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     _safety_args(v)
     v.set_defaults(func=_render)
 
-    g = acts.add_parser("bridge", help="publish Pepper's front microphone and top camera (NAOqi) on the bus")
-    add_service_args(g)
-    g.set_defaults(func=_bridge)
-
     # the transport flags and --settings HOST.toml ([transport]) of every bus tool
     from common.cliargs import add_bus_args
 
@@ -75,13 +71,6 @@ def _safety_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--margin", type=float, default=0.02, help="rad kept clear of every limit (default 0.02)")
     p.add_argument("--vel-scale", type=float, default=0.9, help="fraction of max velocity used (default 0.9)")
     p.add_argument("--accel-per-s", type=float, default=5.0, help="max accel = vmax * this (default 5)")
-
-
-def _bridge(args: argparse.Namespace) -> int:
-    from common.service import run_from_args
-    from services.motion.bridges import BridgeSettings, run_bridge
-
-    return run_from_args(args, "bridge", BridgeSettings, run_bridge)
 
 
 def _safety(args: argparse.Namespace):

@@ -1,4 +1,4 @@
-"""File decoding, stream resampling, chunk vetting, bridge blocks."""
+"""File decoding, stream resampling, chunk vetting."""
 
 from __future__ import annotations
 
@@ -14,7 +14,6 @@ from services.asr.audio import (
     resample,
     to_int16,
 )
-from services.asr.bridge import file_blocks
 
 R = 16000
 
@@ -102,13 +101,3 @@ def test_check_chunk_rejects_clipping_only():
     one_peak = ok.copy()
     one_peak[5] = 32767
     assert check_chunk(one_peak) is None
-
-
-def test_file_blocks_cover_the_file_and_the_tail_silence():
-    x = np.linspace(-0.5, 0.5, 2500).astype(np.float32)
-    blocks = list(file_blocks(x, chunk_ms=100, tail_silence_s=0.1))
-    assert [o for o, _ in blocks] == [0, 1600, 3200]
-    pcm = np.concatenate([b for _, b in blocks])
-    assert pcm.dtype == np.int16 and len(pcm) == 2500 + 1600
-    assert np.all(pcm[2500:] == 0)
-    assert np.array_equal(pcm[:2500], to_int16(x))

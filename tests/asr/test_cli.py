@@ -36,10 +36,7 @@ def test_transcribe_bad_file_is_one_line_and_exit_2(tmp_path, capsys, content):
     assert not (tmp_path / "o.json").exists()
 
 
-def test_publish_and_transcribe_refuse_bad_flags(tmp_path, capsys):
-    assert medgest("publish") == 2
-    assert medgest("publish", str(tmp_path / "none.wav")) == 2
-    assert "no such file" in capsys.readouterr().out
+def test_transcribe_refuses_bad_flags(tmp_path, capsys):
     assert medgest("transcribe", str(JFK), "--json", str(tmp_path / "o.json"), "--model", "huge") == 2
     assert "accepted: tiny.en, base" in capsys.readouterr().out
     assert medgest("transcribe", str(JFK), "--json", str(tmp_path / "o.json"), "--set", "hold_s=-1") == 2

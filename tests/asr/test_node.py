@@ -13,7 +13,6 @@ from common import keys
 from common.codec import decode, encode
 from common.messages import AudioChunk, ServiceState, Utterance
 from services.asr.audio import StreamResampler, to_int16
-from services.asr.bridge import publish_file
 from services.asr.config import Settings
 from services.asr.node import run
 from tests.asr.conftest import similarity
@@ -97,25 +96,6 @@ def test_chunks_in_utterances_out_and_bad_chunks_rejected(bus_pair, collector, c
     assert counters["rejected.audio/chunk"] == 3
     assert counters["published.asr/utterance"] == 5
     assert counters["received.audio/chunk"] == len(sent) + 1  # + the clipped one, decoded then refused
-
-
-def test_bridge_publishes_a_file_on_the_given_clock(bus_pair, collector, tmp_path):
-    import soundfile as sf
-
-    a, b = bus_pair
-    x = 0.2 * np.sin(2 * np.pi * 200 * np.arange(8000 + 300) / 16000)
-    sf.write(tmp_path / "x.wav", x, 16000, subtype="PCM_16")
-    a.subscribe(keys.AUDIO, AudioChunk, collector)
-    r = publish_file(
-        b, tmp_path / "x.wav", "pepper1", start_at=T0, realtime=False, chunk_ms=100, tail_silence_s=0.2, wait_s=5
-    )
-    got = collector.wait_for(r["chunks"], timeout=10)
-    assert r["chunks"] == 8 and len(got) == 8
-    assert [c.seq for c in got] == list(range(8))
-    assert [round(c.t0 - T0, 4) for c in got] == [round(0.1 * i, 4) for i in range(8)]
-    assert all(c.sample_rate == 16000 and c.source == "file" and c.samples.dtype == np.int16 for c in got)
-    pcm = np.concatenate([c.samples for c in got])
-    assert len(pcm) == 8300 + 3200 and np.all(pcm[8300:] == 0)
 
 
 def test_stream_resampler_is_used_per_chunk_rate():

@@ -1,19 +1,14 @@
-"""The commands: medgest mimic video, medgest camera (registered on a fresh parser)."""
+"""The commands: medgest mimic video (registered on a fresh parser)."""
 
 import argparse
 import json
-import threading
-import time
 
-import numpy as np
 import pytest
 
-from common import keys, trajfile
+from common import trajfile
 from common.cliargs import UsageError
 from common.joints import within_limits
-from common.messages import CameraFrame
 from services.mimic import cli
-from tests.conftest import wait_matched
 from tests.mimic.conftest import DANCE, RAISE, need
 
 
@@ -28,21 +23,16 @@ def medgest(*argv: str) -> int:
         return 2
 
 
-def test_register_adds_mimic_and_camera():
+def test_register_adds_mimic():
     p = argparse.ArgumentParser()
     sub = p.add_subparsers(dest="command")
     cli.register(sub)
-    assert {"mimic", "camera"} <= set(sub.choices)
-    a = p.parse_args(["camera", "x.mp4", "--fps", "10", "--loop", "--start-at", "5", "--connect", "tcp/1.2.3.4:7447"])
-    assert a.loop and a.start_at == 5.0 and a.connect == ["tcp/1.2.3.4:7447"]
+    assert "mimic" in sub.choices
 
 
 def test_bad_inputs_exit_2(tmp_path, capsys):
     junk = tmp_path / "junk.mp4"
     junk.write_bytes(b"not a video at all")
-    assert medgest("camera", str(tmp_path / "missing.mp4")) == 2
-    assert medgest("camera", str(junk)) == 2
-    assert medgest("camera", str(junk), "--fps", "0") == 2
     assert medgest("mimic", "video", str(junk), "--out", str(tmp_path / "t.json")) == 2
     assert medgest("mimic", "video", str(junk), "--out", str(tmp_path / "no" / "t.json")) == 2
     assert medgest("mimic", "video", str(junk), "--out", str(tmp_path / "t.json"), "--every", "0") == 2
@@ -112,58 +102,6 @@ def test_world3d_beats_reference2d_on_the_same_frames(tmp_path):
         res[m] = json.loads(rep.read_text())["fidelity_deg"]
     assert res["world-3d"]["samples"] == res["reference-2d"]["samples"] > 0
     assert res["world-3d"]["mean"] + 5 < res["reference-2d"]["mean"]
-
-
-@pytest.mark.slow
-def test_camera_publishes_paced_frames_on_the_bus(bus_pair, collector):
-    from services.mimic.camera import publish
-    from services.mimic.frames import open_source
-
-    listener, cam = bus_pair
-    listener.subscribe(keys.CAMERA, CameraFrame, collector)
-    wait_matched(cam, keys.key("pepper1", keys.CAMERA))
-    start = time.time() + 0.2
-    with open_source(str(need(DANCE))) as src:
-        n = publish(src, cam, threading.Event(), fps=20.0, start_at=start, width=160, duration=0.5)
-    assert n == 10
-    got = collector.wait_for(10, timeout=10)
-    assert len(got) >= 8  # latest-only QoS may drop under load, but not on an idle loopback
-    for f in got:
-        assert f.image.dtype == np.uint8 and f.image.shape == (160, 160, 3)
-        assert f.t == pytest.approx(start + f.seq / 20.0)
-    assert time.time() >= start + 0.45  # paced in real time, not dumped at once
-
-
-def _tiny_clip(path, n=5, fps=50.0, size=(1280, 720)):
-    import cv2
-
-    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
-    for i in range(n):
-        w.write(np.full((size[1], size[0], 3), 40 * i, np.uint8))
-    w.release()
-    return path
-
-
-def test_camera_loops_with_increasing_times_at_full_size(tmp_path, bus_pair, collector):
-    """--loop keeps counting frames (t keeps increasing) until --duration; full-size
-    1280x720 frames (2.7 MB each) cross the loopback bus."""
-    from services.mimic.camera import publish
-    from services.mimic.frames import open_source
-
-    clip = _tiny_clip(tmp_path / "tiny.mp4")
-    listener, cam = bus_pair
-    listener.subscribe(keys.CAMERA, CameraFrame, collector)
-    wait_matched(cam, keys.key("pepper1", keys.CAMERA))
-    start = time.time()
-    with open_source(str(clip)) as src:
-        assert src.fps == pytest.approx(50.0)
-        n = publish(src, cam, threading.Event(), loop=True, start_at=start, duration=0.29)
-    assert n == 15  # three passes over the 5-frame clip
-    got = collector.wait_for(1, timeout=10)
-    assert got and got[0].image.shape == (720, 1280, 3)
-    ts = [f.t for f in collector.wait_for(n, timeout=5)]
-    assert all(b > a for a, b in zip(ts, ts[1:]))
-    assert max(f.seq for f in collector.items) <= 14
 
 
 def test_service_rejects_bad_settings():

@@ -1,4 +1,4 @@
-"""``medgest camera FILE|DEVICE``: publish frames as CameraFrame on keys.CAMERA.
+"""``medgest bridge camera FILE|DEVICE``: publish frames as CameraFrame on keys.CAMERA.
 
 Frame i of a file gets t = start + i / fps and is sent at that wall-clock time
 (so several publishers started with the same --start-at share one clock); frames

@@ -1,4 +1,5 @@
-"""The audio bridge for files and microphones: AudioChunks onto the bus.
+"""The audio bridge for files and microphones (``medgest bridge audio FILE | --mic``):
+AudioChunks onto the bus.
 
 ``publish_file``: decode a file (services.asr.audio.load_file), cut it into
 ``chunk_ms`` blocks of int16 16 kHz and publish each as an AudioChunk

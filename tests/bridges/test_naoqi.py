@@ -1,10 +1,10 @@
+"""The NAOqi bridge (`medgest bridge naoqi`) against fake ALAudioDevice and ALVideoDevice."""
+
 import threading
 
 import numpy as np
 
-from common import keys
-from common.messages import AudioChunk, CameraFrame
-from services.motion.bridges import (
+from apps.bridges.naoqi import (
     RGB,
     ALAudioDeviceLike,
     ALVideoDeviceLike,
@@ -13,6 +13,8 @@ from services.motion.bridges import (
     BridgeSettings,
     image_to_frame,
 )
+from common import keys
+from common.messages import AudioChunk, CameraFrame
 from tests.conftest import Collector, wait_matched
 
 

@@ -1,4 +1,4 @@
-"""The live microphone source (`medgest asr publish --mic`): sounddevice is optional.
+"""The live microphone source (`medgest bridge audio --mic`): sounddevice is optional.
 
 A fake sounddevice module stands in for the sound card (hardware) in sys.modules."""
 
@@ -11,10 +11,10 @@ import types
 import numpy as np
 import pytest
 
+from apps.bridges.audio import MicUnavailable, check_mic, publish_mic
 from common import keys
 from common.messages import AudioChunk
-from services.asr.bridge import MicUnavailable, check_mic, publish_mic
-from tests.asr.test_cli import medgest
+from tests.bridges.helpers import medgest
 from tests.conftest import wait_matched
 
 
@@ -83,18 +83,18 @@ def test_without_sounddevice_the_microphone_is_a_one_line_error_and_exit_2(monke
     with pytest.raises(MicUnavailable, match="sounddevice is not usable") as e:
         check_mic()
     assert "\n" not in str(e.value) and "medgest[mic]" in str(e.value)
-    assert medgest("publish", "--mic") == 2
+    assert medgest("audio", "--mic") == 2
     out = capsys.readouterr().out.strip()
-    assert out.startswith("medgest asr: no microphone support") and "\n" not in out
+    assert out.startswith("medgest bridge: no microphone support") and "\n" not in out
     assert "Traceback" not in out
 
 
 def test_a_missing_input_device_is_a_one_line_error(monkeypatch, capsys):
     sd = FakeSoundDevice(fail=ValueError("No input device matching 'usb'\nmore detail"))
     monkeypatch.setitem(sys.modules, "sounddevice", sd)
-    assert medgest("publish", "--mic", "--mic-device", "usb") == 2
+    assert medgest("audio", "--mic", "--mic-device", "usb") == 2
     out = capsys.readouterr().out.strip()
-    assert out == "medgest asr: no usable microphone 'usb': No input device matching 'usb'"
+    assert out == "medgest bridge: no usable microphone 'usb': No input device matching 'usb'"
     assert sd.checked[0]["device"] == "usb" and sd.opened == []
-    assert medgest("publish", "talk.wav", "--mic-device", "2") == 2  # a device without --mic
+    assert medgest("audio", "talk.wav", "--mic-device", "2") == 2  # a device without --mic
     assert "--mic-device needs --mic" in capsys.readouterr().out

@@ -1,11 +1,11 @@
-"""Robot-side bridges: Pepper's front microphone (ALAudioDevice) and top camera
+"""The NAOqi bridge: Pepper's front microphone (ALAudioDevice) and top camera
 (ALVideoDevice) onto the bus as AudioChunk / CameraFrame. CONTRACT:
 
 Writes ``keys.AUDIO`` (medgest/<robot>/audio/chunk): AudioChunk, int16 mono 16 kHz
 from the front microphone, t0 = the robot's timestamp of the block; ``keys.CAMERA``
 (camera/frame): CameraFrame, RGB from the top camera, t = the image timestamp.
 Both use the robot's clock, so audio and video times agree. Settings: BridgeSettings
-(``[bridge]`` table). Run: ``medgest motion bridge --set naoqi_url=tcp://pepper:9559``.
+(``[bridge]`` table). Run: ``medgest bridge naoqi --set naoqi_url=tcp://pepper:9559``.
 
 As for ALMotion, the SDK is described by the methods called (``ALAudioDeviceLike``,
 ``ALVideoDeviceLike``); every call runs under a deadline, a silent robot is
@@ -226,7 +226,7 @@ class Bridge:
 
 
 def run_bridge(settings: BridgeSettings, bus: Any, stop: threading.Event) -> None:
-    """Service entry (``medgest motion bridge``): publish until stopped."""
+    """Service entry (``medgest bridge naoqi``): publish until stopped."""
     from common import keys
     from common.outbox import AsrWatch, outbox_for
     from common.service import StatePublisher
