@@ -13,6 +13,7 @@ from pathlib import Path
 from common.cliargs import UsageError
 from common.logs import setup_logging
 from common.service import add_service_parser
+from common.settings import add_settings_args
 
 
 def _transcribe(args: argparse.Namespace) -> int:
@@ -81,8 +82,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--device", default=None, choices=["cpu", "cuda", "auto"])
     t.add_argument("--compute-type", dest="compute_type", default=None)
     t.add_argument("--chunk-ms", type=int, default=100)
-    t.add_argument("--settings", default=None, metavar="FILE", help="TOML host file ([asr] table)")
-    t.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE")
+    add_settings_args(t, "asr")
     t.add_argument("--log-level", default=None)
     t.set_defaults(func=_transcribe)
 
