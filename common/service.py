@@ -43,9 +43,10 @@ T = TypeVar("T")
 RunFn = Callable[[S, Bus, threading.Event], None]
 
 
-def add_service_args(parser: argparse.ArgumentParser) -> None:
+def add_service_args(parser: argparse.ArgumentParser, table: str = "<service>") -> None:
+    """The transport flags, ``--settings``/``--set`` (``table``: the settings table) and ``--log-level``."""
     add_transport_args(parser)
-    add_settings_args(parser)
+    add_settings_args(parser, table)
     parser.add_argument("--log-level", default=None, help="DEBUG, INFO, WARNING (default INFO)")
 
 
@@ -59,7 +60,7 @@ def add_service_parser(
     acts = p.add_subparsers(dest="action", metavar="ACTION")
     acts.required = True
     r = acts.add_parser("run", help=run_help or f"run the {name} service on the bus")
-    add_service_args(r)
+    add_service_args(r, name)
     r.set_defaults(func=lambda args: run_service(args, name))
     return acts
 
@@ -72,7 +73,7 @@ def run_service(args: argparse.Namespace, name: str) -> int:
 
 def build_parser(name: str, description: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=f"medgest {name} run", description=description)
-    add_service_args(p)
+    add_service_args(p, name)
     return p
 
 

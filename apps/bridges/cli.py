@@ -79,7 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.set_defaults(func=_camera)
 
     n = acts.add_parser("naoqi", help="publish Pepper's front microphone and top camera (NAOqi) on the bus")
-    add_service_args(n)
+    add_service_args(n, "bridge")
     n.set_defaults(func=_naoqi)
 
 
