@@ -1,6 +1,6 @@
 """ASR benchmark: real-time factor, streaming latency, word error rate, sentence count.
 
-    python benchmarks/asr_bench.py [--model tiny.en|base|DIR] [--out asr_bench.json]
+    python -m benchmarks.asr_bench [--model tiny.en|base|DIR] [--out asr_bench.json]
                                    [--no-stream | --stream-only] [--runs 3] [--set FIELD=VALUE]
 
 1. Offline (the streaming core fed a file as fast as it goes, `medgest asr transcribe`,

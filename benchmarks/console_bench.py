@@ -1,6 +1,6 @@
 """Console latency, measured in a real headless chromium (Debian's, driven by playwright).
 
-    .venv/bin/python benchmarks/console_bench.py [--sentences 60] [--estops 20] [--robots 4]
+    .venv/bin/python -m benchmarks.console_bench [--sentences 60] [--estops 20] [--robots 4]
 
 - bus -> page: an utterance published on the bus until its row is on the page (the
   page's own mark, window.medgest.rows, on the same host clock);
@@ -28,13 +28,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
 from apps.console.app import ConsoleServer
 from apps.console.auth import Auth
 from apps.console.live import LiveBus
 from apps.console.model import ConsoleState
 from apps.console.settings import ConsoleSettings
+from apps.demo.procs import free_port
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.joints import REST_POSE
@@ -48,14 +47,6 @@ def pct(xs: list[float], q: float) -> float:
 
 def summary(xs: list[float]) -> dict[str, float]:
     return {"n": len(xs), "p50": round(pct(xs, 50), 1), "p95": round(pct(xs, 95), 1), "max": round(max(xs), 1)}
-
-
-def free_port() -> int:
-    import socket
-
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def others_stream(endpoint: str, robots: list[str], fps: float, stop) -> None:

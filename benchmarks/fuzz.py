@@ -20,7 +20,7 @@ still answers. Reported:
   mimic, sgen from their counters; gsd from its labels' latency_ms);
 - outcomes: every label the arbiter got has exactly one outcome; the probes' answers.
 
-    python benchmarks/fuzz.py [--rate 40] [--seed 1] [--rt-priority 10] [--out fuzz.json] [--keep DIR]
+    python -m benchmarks.fuzz [--rate 40] [--seed 1] [--rt-priority 10] [--out fuzz.json] [--keep DIR]
 
 Exits 1 when a target of issue 20 is missed (``targets`` in the results).
 """
@@ -40,10 +40,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from _report import emit  # benchmarks/, the script's own folder
-from fuzz_cases import ROBOT, T_NOW, all_cases, gesture, label, samples
 
 from apps.demo.procs import SERVICES, Procs, accepts, free_port, wait_for
+from benchmarks._report import emit
+from benchmarks.fuzz_cases import ROBOT, T_NOW, all_cases, gesture, label, samples
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.codec import DecodeError, decode

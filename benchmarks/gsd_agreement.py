@@ -1,6 +1,6 @@
 """How reliable the gsd references are, and how far the classifier is from a second labeller.
 
-    python benchmarks/gsd_agreement.py [--backend embedded] [--out gsd_agreement.json]
+    python -m benchmarks.gsd_agreement [--backend embedded] [--out gsd_agreement.json]
 
 Some eval sets were labelled again, blind, by independent labellers
 (services/gsd/data/agreement_refs.tsv). For each such set this prints each labeller against

@@ -1,6 +1,6 @@
 """Gesture sentence detection on sentences the committed model never trained on.
 
-    python benchmarks/gsd_bench.py [--backends embedded] [--out gsd_bench.json] [--plots DIR]
+    python -m benchmarks.gsd_bench [--backends embedded] [--out gsd_bench.json] [--plots DIR]
 
 1. Writes the frozen test conversations' labelled sentences (``medgest gsd eval-set
    --part frozen``; whole conversations no model trains on or is tuned on), as a whole

@@ -1,6 +1,6 @@
 """How the trained classifier does on conversations and corpora it never saw.
 
-    .venv/bin/python benchmarks/gsd_crossval.py [--scheme loco,kfold] [--folds 5] [--epochs 2]
+    .venv/bin/python -m benchmarks.gsd_crossval [--scheme loco,kfold] [--folds 5] [--epochs 2]
                                                 [--context] [--out gsd_crossval.json]
 
 Each fold fine-tunes a fresh model exactly as ``medgest gsd train`` does (written sets

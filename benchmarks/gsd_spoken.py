@@ -1,6 +1,6 @@
 """Spoken, not only written: the gesture path of frozen-test sentences after ASR.
 
-    python benchmarks/gsd_spoken.py [--models tiny.en,base] [--per-class 40] [--out gsd_spoken.json]
+    python -m benchmarks.gsd_spoken [--models tiny.en,base] [--per-class 40] [--out gsd_spoken.json]
 
 Draws ``--per-class`` sentences of each label from the frozen test conversations (the
 first by a hash of their id, so the draw is fixed), speaks each with espeak-ng, runs the

@@ -1,7 +1,7 @@
 """mimic benchmark: pose + mapping frames/s on one core, fidelity of world-3d vs
 reference-2d, and label -> trajectory latency (in the core and over a loopback bus).
 
-    python benchmarks/mimic_bench.py [--out results.json] [--cores 0] [--latency-runs 30]
+    python -m benchmarks.mimic_bench [--out results.json] [--cores 0] [--latency-runs 30]
 
 Targets (issue 5): >= 30 frames/s on one core on raise_arm_thumbs_up.mp4; mean
 limb-direction error within 10 deg of the best Pepper can reach and clearly better
@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import socket
 import statistics
 import sys
 import threading
@@ -22,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from apps.demo.procs import free_port
 from common.paths import shared_data
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -73,12 +73,6 @@ def fidelity_cmp(frames: list[np.ndarray], fps: float) -> dict:
         _, steps = throughput(frames, fps, 640, method)
         out[method] = fidelity(steps, with_best=True)
     return out
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def latency(frames: list[np.ndarray], fps: float, runs: int) -> dict:

@@ -1,6 +1,6 @@
 """Motion benchmark: control-loop timing, watchdog / estop latency, safety-stage cost.
 
-    python benchmarks/motion_bench.py [--seconds 20] [--out motion_bench.json]
+    python -m benchmarks.motion_bench [--seconds 20] [--out motion_bench.json]
 
 1. Control loop: the arbiter's Controller driving the PyBullet Pepper at 50 Hz while
    gestures play back to back for ``--seconds``; tick period jitter = |period - 20 ms|
@@ -34,17 +34,17 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+from common.joints import REST_POSE, SAFE_POSE
+from common.messages import Label, MotionCommand, SpeechAct, Trajectory
+from services.motion import backends
+from services.motion.backends.naoqi import NaoqiBackend
+from services.motion.config import Settings
+from services.motion.controller import Controller
+from services.motion.engine import Engine
+from services.motion.planner import Planner
+from services.motion.safety import make_safe
 
-from common.joints import REST_POSE, SAFE_POSE  # noqa: E402
-from common.messages import Label, MotionCommand, SpeechAct, Trajectory  # noqa: E402
-from services.motion import backends  # noqa: E402
-from services.motion.backends.naoqi import NaoqiBackend  # noqa: E402
-from services.motion.config import Settings  # noqa: E402
-from services.motion.controller import Controller  # noqa: E402
-from services.motion.engine import Engine  # noqa: E402
-from services.motion.planner import Planner  # noqa: E402
-from services.motion.safety import make_safe  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def gesture(uid: str, duration: float, amp: float = 0.6) -> tuple[Label, Trajectory]:

@@ -1,7 +1,7 @@
 """Sentences said during a link cut: after the return, are their gestures dropped as
 stale or played late?
 
-    sudo .venv/bin/python benchmarks/motion_stale.py [--cut-s 30] [--every 4] [--max-lateness S] [--out FILE.json]
+    sudo .venv/bin/python -m benchmarks.motion_stale [--cut-s 30] [--every 4] [--max-lateness S] [--out FILE.json]
 
 The rig of tests/deploy/cutrig.py (root, ``ip netns``): the site router with TLS and
 ACL, a robot host running the real motion arbiter (record backend, the deployed
@@ -23,10 +23,9 @@ import sys
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))  # the network rig these runs drive lives under tests/, which is not installed
+from benchmarks._report import emit
 
-from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
+REPO = Path(__file__).resolve().parent.parent
 
 #: our own sentences (not from the shared transcripts)
 SENTENCES = (

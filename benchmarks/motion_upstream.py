@@ -5,7 +5,7 @@ itself as gsd closes mid-gesture (as a crash does: its liveliness token goes). M
 loss -> gesture dropped (Outcome), and loss -> safe pose reached (MotionState at 50 Hz).
 Across a LAN add the session lease (lease_ms in deploy/hosts, 800 ms) to both.
 
-    python benchmarks/motion_upstream.py [--runs 5] [--out motion_upstream.json]
+    python -m benchmarks.motion_upstream [--runs 5] [--out motion_upstream.json]
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """A link cut, repeated: how fast the robot reaches its safe pose and comes back.
 
-    sudo .venv/bin/python benchmarks/net_cut.py [--runs 5] [--cut-s 30] [--out FILE.json]
-    .venv/bin/python benchmarks/net_cut.py --moves-only      # no root: the move times alone
+    sudo .venv/bin/python -m benchmarks.net_cut [--runs 5] [--cut-s 30] [--out FILE.json]
+    .venv/bin/python -m benchmarks.net_cut --moves-only      # no root: the move times alone
 
 Network part (root, ``ip netns``): the site router, a robot host running the real
 motion arbiter (record backend, the deployed [motion] table) and a GPU PC running the
@@ -32,13 +32,11 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks._report import emit
+from common.joints import INDEX, REST_POSE
+from common.messages import Trajectory
+
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))  # the network rig these runs drive lives under tests/, which is not installed
-
-from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
-
-from common.joints import INDEX, REST_POSE  # noqa: E402
-from common.messages import Trajectory  # noqa: E402
 
 RECORDING = REPO / "tests" / "recordings" / "labels_trajectories.mcap"
 

@@ -1,6 +1,6 @@
 """What mutual TLS adds to one hop, against plain TCP, on loopback.
 
-    .venv/bin/python benchmarks/net_tls.py [--n 2000] [--size 1024] [--rounds 3] [--out FILE.json]
+    .venv/bin/python -m benchmarks.net_tls [--n 2000] [--size 1024] [--rounds 3] [--out FILE.json]
 
 An echo process and this one are two zenoh peers on 127.0.0.1 (the echo listens,
 this one connects), configured by common.bus exactly as a deployed host would be:
@@ -14,7 +14,6 @@ the same machine load. Prints one JSON object: per transport p50/p90/p99 of the 
 from __future__ import annotations
 
 import argparse
-import socket
 import subprocess
 import sys
 import tempfile
@@ -24,20 +23,14 @@ from pathlib import Path
 
 import numpy as np
 
+from apps.demo.procs import free_port
+from benchmarks._report import emit
+from common.bus import TransportConfig, zenoh_config
+from common.secure import TlsFiles
+
 REPO = Path(__file__).resolve().parent.parent
 
-from _report import emit  # noqa: E402  (benchmarks/, the script's own folder)
-
-from common.bus import TransportConfig, zenoh_config  # noqa: E402
-from common.secure import TlsFiles  # noqa: E402
-
 PING, PONG = "bench/net_tls/ping", "bench/net_tls/pong"
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def transport(kind: str, port: int, certs: Path, name: str, listen: bool) -> TransportConfig:

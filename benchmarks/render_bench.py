@@ -1,7 +1,7 @@
 """Film benchmark: the demo's film (1280x720, 25 fps, captions, clinician camera, sound)
 rendered from a demo recording, against the recording's own length.
 
-    python benchmarks/render_bench.py [--recording demo-out/recording.mcap] [--workers 2] [--runs 2]
+    python -m benchmarks.render_bench [--recording demo-out/recording.mcap] [--workers 2] [--runs 2]
 
 The recording is what ``deploy/demo.sh`` leaves in demo-out/ (nine sentences). Reports per
 run the wall time, the film's length, the real-time factor (film s / wall s; target
@@ -18,8 +18,6 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from benchmarks._report import emit
 

@@ -1,7 +1,7 @@
 """sgen benchmark: embedded generator time per sentence, beat alignment against a
 random-timing baseline, limit / velocity fractions; retarget time per shared BVH.
 
-    python benchmarks/sgen_bench.py [--out sgen_bench.json] [--repeat 5]
+    python -m benchmarks.sgen_bench [--out sgen_bench.json] [--repeat 5]
 
 Speech is made here with espeak-ng from the sentences below (written for this
 benchmark, not from the shared transcripts), resampled to 16 kHz like ASR's output.

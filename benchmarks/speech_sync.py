@@ -1,7 +1,7 @@
 """Speech with the gesture, in the simulator: how far apart the robot's speech and its
 gesture start, and how well the gesture's length fits the speech.
 
-    python benchmarks/speech_sync.py [--sentences 30] [--source espeak] [--out speech_sync.json]
+    python -m benchmarks.speech_sync [--sentences 30] [--source espeak] [--out speech_sync.json]
 
 The arbiter's Controller drives the PyBullet Pepper at 50 Hz (planning on its worker
 thread, as the service does) with a SimSpeaker: espeak-ng renders each sentence (the
@@ -24,8 +24,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from benchmarks._report import emit
 from common.joints import REST_POSE

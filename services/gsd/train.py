@@ -182,7 +182,7 @@ def write_card(bundle: Bundle) -> Path:
             *[f"| {name} {score_cells(s)}" for name, s in rows],
             "",
             "Leave-one-corpus-out and grouped cross-validation scores: services/gsd/README.md "
-            "(`python benchmarks/gsd_crossval.py`).",
+            "(`python -m benchmarks.gsd_crossval`).",
             "",
         ]
     )
