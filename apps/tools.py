@@ -9,7 +9,6 @@ table: endpoints, TLS, access control, lease). Flags override the file.
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import sys
 import threading
@@ -17,7 +16,7 @@ import time
 
 from common import keys
 from common.bus import Bus, has_subscribers
-from common.cliargs import UsageError, add_bus_args, host_transport
+from common.cliargs import UsageError, add_bus_args, add_json_arg, host_transport, write_json
 from common.logs import setup_logging
 from common.presence import alive_services
 from common.service import install_stop_handlers
@@ -28,7 +27,7 @@ log = logging.getLogger(__name__)
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("status", help="list the medgest services alive on the bus, per robot")
     add_bus_args(p)
-    p.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_arg(p, "the services alive per robot")
     p.add_argument("--timeout", type=float, default=1.5, help="seconds to wait for answers")
     p.set_defaults(func=cmd_status)
 
@@ -84,9 +83,11 @@ def cmd_status(args: argparse.Namespace) -> int:
     t = host_transport(args)
     with Bus(t, "status") as bus:
         alive = alive_services(bus, args.timeout, robot=args.robot or keys.ANY_ROBOT)
-    if args.json:
-        print(json.dumps({"robots": alive}, indent=2, sort_keys=True))
-    elif not alive:
+    if args.json_out:
+        write_json(args.json_out, {"robots": alive})
+    if args.json_out == "-":
+        return 0
+    if not alive:
         print("no medgest service is alive on the bus")
     else:
         for robot in sorted(alive):

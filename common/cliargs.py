@@ -1,6 +1,7 @@
 """What every command line of medgest shares: the usage error a handler raises, the
-``--settings HOST.toml`` and ``--set FIELD=VALUE`` flags (declared here only), the bus
-flags, and the transport they make. Standard library at the
+``--settings HOST.toml``, ``--set FIELD=VALUE`` and ``--json OUT`` flags (declared here
+only; ``--json`` means the same everywhere: the command's result as JSON, to the file OUT
+or to standard output for ``-``), the bus flags, and the transport they make. Standard library at the
 top, so ``medgest --help`` stays fast.
 
 A handler raises :class:`UsageError` for bad input; ``medgest`` prints it as one line
@@ -10,6 +11,10 @@ and exits 2, never with a traceback.
 from __future__ import annotations
 
 import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
 
 
 class UsageError(Exception):
@@ -24,6 +29,29 @@ def add_settings_file_arg(p: argparse.ArgumentParser, sets: str) -> None:
 def add_set_arg(p: argparse.ArgumentParser, help: str = "override one setting (repeatable)") -> None:
     """``--set FIELD=VALUE`` (repeatable), collected in ``args.overrides``."""
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE", help=help)
+
+
+def add_json_arg(p: argparse.ArgumentParser, what: str, required: bool = False) -> None:
+    """``--json OUT`` into ``args.json_out``; optional ones default to ``-`` when given bare."""
+    help = f"write {what} as JSON to OUT (-: standard output, instead of the text)"
+    if required:
+        p.add_argument("--json", dest="json_out", metavar="OUT", required=True, help=help)
+    else:
+        p.add_argument("--json", dest="json_out", metavar="OUT", nargs="?", const="-", default=None, help=help)
+
+
+def write_json(out: str, obj: Any) -> None:
+    """``obj`` as indented JSON to the file ``out`` (its folder made), or stdout for ``-``."""
+    text = json.dumps(obj, indent=2) + "\n"
+    if out == "-":
+        sys.stdout.write(text)
+        return
+    try:
+        path = Path(out)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    except OSError as exc:
+        raise UsageError(f"cannot write {out}: {exc.strerror or exc}") from None
 
 
 def add_bus_args(p: argparse.ArgumentParser, table: str = "transport") -> None:

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
-from common.cliargs import UsageError
+from common.cliargs import UsageError, add_json_arg, write_json
 from common.logs import setup_logging
 from common.service import add_service_parser
 from common.settings import add_settings_args
@@ -38,15 +37,12 @@ def _transcribe(args: argparse.Namespace) -> int:
         result = transcribe_file(args.file, settings, args.chunk_ms)
     except (AudioFileError, ModelError) as exc:
         raise UsageError(str(exc)) from None
-    out = Path(args.json)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(result, indent=2) + "\n")
-    except OSError as exc:
-        raise UsageError(f"cannot write {out}: {exc.strerror or exc}") from None
+    write_json(args.json_out, result)
+    if args.json_out == "-":
+        return 0
     for s in result["sentences"]:
         print(f"[{s['t0']:7.2f} {s['t1']:7.2f}] {s['text']}")
-    print(f"{len(result['sentences'])} sentences, model {result['model']}, rtf {result['rtf']:.3f} -> {out}")
+    print(f"{len(result['sentences'])} sentences, model {result['model']}, rtf {result['rtf']:.3f} -> {args.json_out}")
     return 0
 
 
@@ -75,7 +71,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     t = acts.add_parser("transcribe", help="transcribe a file offline with the streaming core")
     t.add_argument("file", help="wav/flac/mp3 or a video file")
-    t.add_argument("--json", required=True, metavar="OUT", help="write the result here")
+    add_json_arg(t, "the sentences with their times", required=True)
     t.add_argument("--model", default=None, help="tiny.en (default), base, or a CTranslate2 directory")
     t.add_argument("--vad", default=None, choices=["silero", "energy"])
     t.add_argument("--models-dir", dest="models_dir", default=None)

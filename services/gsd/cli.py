@@ -9,7 +9,7 @@ import json
 import sys
 from pathlib import Path
 
-from common.cliargs import UsageError
+from common.cliargs import UsageError, add_json_arg, write_json
 from common.paths import shared_data
 from common.service import add_service_parser
 from common.settings import add_settings_args
@@ -62,7 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     e = acts.add_parser("eval", help="score a backend on a labelled TSV")
     e.add_argument("--input", required=True, help="TSV with header text<TAB>label[<TAB>context]")
     e.add_argument("--backend", default="embedded", choices=BACKEND_NAMES)
-    e.add_argument("--json", required=True, dest="json_out", help="where to write the metrics JSON")
+    add_json_arg(e, "the metrics", required=True)
     e.add_argument("--plot", default=None, help="confusion-matrix PNG")
     e.add_argument("--predictions", default=None, help="also write each sentence's prediction (JSON lines)")
     add_settings_args(e, "gsd")
@@ -174,9 +174,8 @@ def _eval(args: argparse.Namespace) -> int:
         print(f"medgest gsd eval: {exc}", file=sys.stderr)
         return 1
     result["input"] = str(args.input)
+    write_json(args.json_out, result)
     try:
-        Path(args.json_out).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json_out).write_text(json.dumps(result, indent=2))
         if args.predictions:
             Path(args.predictions).write_text("".join(json.dumps(r) + "\n" for r in records))
         if args.plot:
@@ -187,7 +186,8 @@ def _eval(args: argparse.Namespace) -> int:
     summary = {k: round(result[k], 4) if isinstance(result[k], float) else result[k] for k in keys}
     summary["gesture_f1"] = round(result["gesture"]["f1"], 4)
     summary["ci95"] = {k: [round(x, 3) for x in v] for k, v in result["ci95"].items()}
-    print(json.dumps(summary))
+    if args.json_out != "-":
+        print(json.dumps(summary))
     return 0
 
 

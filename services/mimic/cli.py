@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
-from common.cliargs import UsageError
+from common.cliargs import UsageError, add_json_arg, write_json
 
 METHODS = ("world-3d", "reference-2d")
 
@@ -25,7 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     v.add_argument("file", metavar="FILE", help="video file")
     v.add_argument("--out", required=True, metavar="TRAJ.json", help="trajectory file (times from the clip start)")
     v.add_argument("--method", choices=METHODS, default="world-3d", help="mapping method (default world-3d)")
-    v.add_argument("--json", dest="report", metavar="REPORT", help="write frames, fps, fidelity_deg here")
+    add_json_arg(v, "the report (frames, fps, fidelity_deg)")
     v.add_argument("--plot", metavar="PNG", help="plot the 12 angles over time")
     v.add_argument("--every", type=int, default=12, metavar="N", help="keep every Nth frame + the last (default 12)")
     v.add_argument("--picture", metavar="PNG", help="side-by-side image: frame + landmarks | robot in that pose")
@@ -63,7 +62,7 @@ def _video(args: argparse.Namespace) -> int:
         raise UsageError("--max-frames must be >= 1")
     for path, what in (
         (args.out, "--out"),
-        (args.report, "--json"),
+        (None if args.json_out == "-" else args.json_out, "--json"),
         (args.plot, "--plot"),
         (args.picture, "--picture"),
     ):
@@ -97,14 +96,16 @@ def _video(args: argparse.Namespace) -> int:
             "frames_with_person": rep["frames_with_person"],
         },
     )
-    if args.report:
-        Path(args.report).write_text(json.dumps(rep, indent=2))
+    if args.json_out:
+        write_json(args.json_out, rep)
     if args.plot:
         from services.mimic.video import plot_angles
 
         plot_angles(args.plot, res, times, angles, f"{Path(args.file).name} - {args.method}, every {args.every}")
     if args.picture:
         _picture(args, res)
+    if args.json_out == "-":
+        return 0
     fid = rep["fidelity_deg"]
     best = (fid.get("best_reachable") or {}).get("mean")
     print(

@@ -7,11 +7,9 @@ them (deploy/hosts/robot.toml on the robot host), flags overriding the file."""
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-from pathlib import Path
 
-from common.cliargs import UsageError
+from common.cliargs import UsageError, add_json_arg, write_json
 
 COMMANDS = {
     "activate": "let the arbiter move the robot",
@@ -34,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     c = acts.add_parser("check", help="run the safety stage offline on a trajectory file")
     c.add_argument("traj", metavar="TRAJ.json")
     c.add_argument("--out", required=True, metavar="SAFE.json", help="the trajectory that would be sent")
-    c.add_argument("--json", dest="report", metavar="REPORT", help="write the report as JSON here")
+    add_json_arg(c, "the report")
     c.add_argument("--from-rest", action="store_true", help="start from the rest pose (default: the first frame)")
     c.add_argument("--to-rest", action="store_true", help="end with the blend back to rest, as the arbiter does")
     _safety_args(c)
@@ -136,10 +134,12 @@ def _check(args: argparse.Namespace) -> int:
     safe, report = check_report(args.traj, data.times, data.angles, cfg, args.from_rest, args.to_rest)
     try:
         save(args.out, safe.times, safe.angles, info={"safety": report})
-        if args.report:
-            Path(args.report).write_text(json.dumps(report, indent=2))
     except OSError as exc:
         raise UsageError(f"cannot write output: {exc}") from None
+    if args.json_out:
+        write_json(args.json_out, report)
+        if args.json_out == "-":
+            return 0
     iv, ov = report["input_violations"], report["output_violations"]
     print(
         f"{args.traj}: input violations position={iv['position']} velocity={iv['velocity']} "

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
-from common.cliargs import UsageError
+from common.cliargs import UsageError, add_json_arg, write_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -52,7 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     rep = acts.add_parser("report", help="objective measures of a trajectory (beat alignment needs --audio)")
     rep.add_argument("traj", metavar="TRAJ.json")
     rep.add_argument("--audio", metavar="WAV", help="the speech the trajectory goes with (for beat alignment)")
-    rep.add_argument("--json", dest="json_out", metavar="OUT", help="also write the report here")
+    add_json_arg(rep, "the report")
     rep.set_defaults(func=_report)
 
 
@@ -147,10 +146,9 @@ def _report(args: argparse.Namespace) -> int:
             raise UsageError(f"{args.audio}: {exc}") from None
     rep = {"trajectory": args.traj, **report(data.times, data.angles, onsets)}
     if args.json_out:
-        try:
-            Path(args.json_out).write_text(json.dumps(rep, indent=1))
-        except OSError as exc:
-            raise UsageError(f"cannot write {args.json_out}: {exc}") from None
+        write_json(args.json_out, rep)
+        if args.json_out == "-":
+            return 0
     ba = rep.get("beat_alignment")
     lines = [
         f"{args.traj}: {rep['frames']} frames over {rep['duration_s']:.2f} s",

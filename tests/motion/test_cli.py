@@ -38,6 +38,17 @@ def test_check_reports_and_writes_a_safe_trajectory(medgest, tmp_path, capsys):
     assert "output violations 0" in capsys.readouterr().out
 
 
+def test_a_bare_json_flag_prints_the_report_as_json_and_nothing_else(medgest, tmp_path, capsys):
+    t, a = gesture(1.0, 26, amp=0.3)
+    src, out = tmp_path / "t.json", tmp_path / "safe.json"
+    save(src, t, a)
+    capsys.readouterr()
+    assert medgest(["motion", "check", str(src), "--out", str(out), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)  # only the JSON: it parses whole
+    assert printed["output_violations"] and sum(printed["output_violations"].values()) == 0
+    assert out.exists()
+
+
 def test_check_leaves_a_slow_trajectory_alone(medgest, tmp_path):
     t, a = gesture(3.0, 76, amp=0.4)
     src, out = tmp_path / "t.json", tmp_path / "s.json"
