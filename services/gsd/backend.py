@@ -8,6 +8,8 @@ import importlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
+from services.gsd import BACKENDS
+
 if TYPE_CHECKING:
     from services.gsd.config import Settings
 
@@ -38,18 +40,10 @@ class BackendError(RuntimeError):
     """A backend cannot answer (server unreachable, model missing); one line."""
 
 
-#: name -> "module:factory"; each factory takes Settings and returns a Backend
-_FACTORIES = {
-    "embedded": "services.gsd.embedded:from_settings",
-    "ollama": "services.gsd.llm:from_settings",
-    "cascade": "services.gsd.cascade:from_settings",
-}
-
-
 def make_backend(name: str, settings: Settings) -> Backend:
     try:
-        target = _FACTORIES[name]
+        target = BACKENDS[name]
     except KeyError:
-        raise ValueError(f"unknown backend {name!r}; accepted: {', '.join(_FACTORIES)}") from None
+        raise ValueError(f"unknown backend {name!r}; accepted: {', '.join(BACKENDS)}") from None
     module, func = target.split(":")
     return getattr(importlib.import_module(module), func)(settings)

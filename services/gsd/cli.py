@@ -13,8 +13,8 @@ from common.cliargs import UsageError, add_json_arg, write_json
 from common.paths import shared_data
 from common.service import add_service_parser
 from common.settings import add_settings_args
+from services.gsd import BACKENDS
 
-BACKEND_NAMES = ("embedded", "ollama", "cascade")  # services.gsd.config.BACKENDS, without importing it
 PARTS = ("frozen", "open", "all")
 
 
@@ -61,7 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     e = acts.add_parser("eval", help="score a backend on a labelled TSV")
     e.add_argument("--input", required=True, help="TSV with header text<TAB>label[<TAB>context]")
-    e.add_argument("--backend", default="embedded", choices=BACKEND_NAMES)
+    e.add_argument("--backend", default="embedded", choices=list(BACKENDS))
     add_json_arg(e, "the metrics", required=True)
     e.add_argument("--plot", default=None, help="confusion-matrix PNG")
     e.add_argument("--predictions", default=None, help="also write each sentence's prediction (JSON lines)")

@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from services.gsd import BACKENDS
 from services.gsd.model import DEFAULT_BUNDLE
-
-BACKENDS = ("embedded", "ollama", "cascade")
 
 
 class Settings(BaseModel):
@@ -17,9 +15,7 @@ class Settings(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    backend: Literal["embedded", "ollama", "cascade"] = Field(
-        "embedded", description="which classifier decides: embedded (CPU, default), ollama, cascade"
-    )
+    backend: str = Field("embedded", description="which classifier decides: embedded (CPU, default), ollama, cascade")
     all_robots: bool = Field(False, description="subscribe to the utterances of every robot (medgest/*/asr/utterance)")
     model_path: Path = Field(
         DEFAULT_BUNDLE,
@@ -61,3 +57,10 @@ class Settings(BaseModel):
         64, ge=1, le=10_000, description="utterances waiting to be labelled before new ones are rejected"
     )
     state_period_s: float = Field(1.0, gt=0, description="how often the ServiceState is published")
+
+    @field_validator("backend")
+    @classmethod
+    def _known_backend(cls, v: str) -> str:
+        if v not in BACKENDS:
+            raise ValueError(f"accepted: {', '.join(BACKENDS)}")
+        return v
