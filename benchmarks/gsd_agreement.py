@@ -58,8 +58,8 @@ def main() -> int:
         return 2
     system = None
     if args.backend != "none":
-        from services.gsd.backend import make_backend
         from services.gsd.config import Settings
+        from services.gsd.factory import make_backend
 
         backend = make_backend(args.backend, Settings(backend=args.backend))
         system = {k: backend.classify(t).label for k, t in texts.items() if is_frozen(conversation(k[1]))}

@@ -31,6 +31,12 @@ def add_set_arg(p: argparse.ArgumentParser, help: str = "override one setting (r
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE", help=help)
 
 
+def add_settings_args(p: argparse.ArgumentParser, table: str = "<service>") -> None:
+    """``--settings FILE`` (its ``[table]`` sets this command) and ``--set FIELD=VALUE``."""
+    add_settings_file_arg(p, f"its [{table}] table sets this service")
+    add_set_arg(p)
+
+
 def add_json_arg(p: argparse.ArgumentParser, what: str, required: bool = False) -> None:
     """``--json OUT`` into ``args.json_out``; optional ones default to ``-`` when given bare."""
     help = f"write {what} as JSON to OUT (-: standard output, instead of the text)"

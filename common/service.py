@@ -27,11 +27,11 @@ from pydantic import BaseModel, ValidationError
 
 from common import keys
 from common.bus import Bus, TransportConfig, add_transport_args, transport_from_args
+from common.cliargs import add_settings_args
 from common.logs import setup_logging
 from common.messages import ServiceState
 from common.settings import (
     SettingsError,
-    add_settings_args,
     describe_error,
     load_settings,
     read_host_file,

@@ -9,7 +9,6 @@ A bad value raises ``SettingsError`` whose one line says what is accepted.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import tomllib
@@ -18,19 +17,11 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from common.cliargs import add_set_arg, add_settings_file_arg
-
 S = TypeVar("S", bound=BaseModel)
 
 
 class SettingsError(ValueError):
     """A settings file, variable or flag that cannot be used; one line."""
-
-
-def add_settings_args(parser: argparse.ArgumentParser, table: str = "<service>") -> None:
-    """``--settings FILE`` (its ``[table]`` sets this command) and ``--set FIELD=VALUE``."""
-    add_settings_file_arg(parser, f"its [{table}] table sets this service")
-    add_set_arg(parser)
 
 
 def read_host_file(path: str | Path | None) -> dict[str, Any]:

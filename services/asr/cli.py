@@ -9,10 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 
-from common.cliargs import UsageError, add_json_arg, write_json
+from common.cliargs import UsageError, add_json_arg, add_settings_args, write_json
 from common.logs import setup_logging
 from common.service import add_service_parser
-from common.settings import add_settings_args
 
 
 def _transcribe(args: argparse.Namespace) -> int:

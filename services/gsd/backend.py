@@ -1,17 +1,10 @@
-"""The one small interface every classifier implements, and the factory that picks
-one by name from Settings (style.md #1). Backends are imported late, so the embedded
-one never imports ollama and the ollama one never loads onnxruntime."""
+"""The one small interface every classifier implements (style.md #1); services.gsd.factory
+picks one by name."""
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
-
-from services.gsd import BACKENDS
-
-if TYPE_CHECKING:
-    from services.gsd.config import Settings
+from typing import Protocol, runtime_checkable
 
 LABELS = ("CONSENT", "INSTRUCTION", "NEITHER")
 UNKNOWN = "UNKNOWN"
@@ -39,11 +32,3 @@ class Backend(Protocol):
 class BackendError(RuntimeError):
     """A backend cannot answer (server unreachable, model missing); one line."""
 
-
-def make_backend(name: str, settings: Settings) -> Backend:
-    try:
-        target = BACKENDS[name]
-    except KeyError:
-        raise ValueError(f"unknown backend {name!r}; accepted: {', '.join(BACKENDS)}") from None
-    module, func = target.split(":")
-    return getattr(importlib.import_module(module), func)(settings)

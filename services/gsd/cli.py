@@ -9,10 +9,9 @@ import json
 import sys
 from pathlib import Path
 
-from common.cliargs import UsageError, add_json_arg, write_json
+from common.cliargs import UsageError, add_json_arg, add_settings_args, write_json
 from common.paths import shared_data
 from common.service import add_service_parser
-from common.settings import add_settings_args
 from services.gsd import BACKENDS
 
 PARTS = ("frozen", "open", "all")
@@ -148,8 +147,8 @@ def _report(args: argparse.Namespace) -> int:
 
 def _backend(args: argparse.Namespace):
     from common.settings import SettingsError, load_settings
-    from services.gsd.backend import make_backend
     from services.gsd.config import Settings
+    from services.gsd.factory import make_backend
 
     try:
         settings = load_settings(Settings, "gsd", args.settings, [*args.overrides, f"backend={args.backend}"])

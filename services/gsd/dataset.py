@@ -47,7 +47,7 @@ def find_media(folder: str | Path) -> list[Path]:
 
 def make_labellers(specs: list[str], settings) -> dict[str, Backend]:
     """``name`` or ``ollama:MODEL`` -> backend; at least two, all distinct."""
-    from services.gsd.backend import make_backend
+    from services.gsd.factory import make_backend
 
     if len(specs) < 2 or len(set(specs)) != len(specs):
         raise DatasetError(f"need at least two different labellers, got {specs}")

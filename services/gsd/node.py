@@ -43,9 +43,10 @@ from common import keys
 from common.bus import Bus
 from common.messages import Utterance
 from common.service import StatePublisher, from_queue, work
-from services.gsd.backend import Backend, make_backend
+from services.gsd.backend import Backend
 from services.gsd.config import Settings
 from services.gsd.core import Rejected, label_for
+from services.gsd.factory import make_backend
 
 log = logging.getLogger(__name__)
 

@@ -29,6 +29,7 @@ import time
 
 from common import keys
 from common.bus import Bus, add_transport_args, transport_from_args
+from common.cliargs import add_settings_args
 from common.messages import (
     AudioChunk,
     CameraFrame,
@@ -39,7 +40,7 @@ from common.messages import (
     Trajectory,
     Utterance,
 )
-from common.settings import add_settings_args, read_host_file
+from common.settings import read_host_file
 from tests.deploy import helpers as h
 
 MODELS = {
