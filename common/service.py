@@ -28,6 +28,7 @@ from pydantic import BaseModel, ValidationError
 from common import keys
 from common.bus import Bus, TransportConfig, add_transport_args, transport_from_args
 from common.cliargs import add_settings_args
+from common.codec import encode
 from common.logs import setup_logging
 from common.messages import ServiceState
 from common.settings import (
@@ -142,7 +143,6 @@ class StatePublisher:
             last_reject=self.bus.last_reject,
             info=(self.extra() if self.extra else {}),
         )
-        from common.codec import encode  # local: avoid a cycle at import time
 
         self.bus.session.put(keys.state_key(self._robot, self.bus.service), encode(msg))
 
