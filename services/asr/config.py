@@ -117,7 +117,7 @@ class Settings(BaseModel):
         600,
         ge=10,
         le=100000,
-        description="chunks buffered while Whisper runs (600 x 100 ms = 60 s); beyond it the oldest are rejected",
+        description="chunks buffered while Whisper runs (600 x 100 ms = 60 s); a chunk that finds it full is rejected",
     )
     state_period_s: float = Field(1.0, gt=0.0, le=60.0, description="ServiceState period")
 

@@ -41,7 +41,7 @@ Settings  services.asr.config.Settings (table [asr]): model=tiny.en, device=cpu,
         compute_type=float16 (window_s=0 there: decoding is fast, keep Whisper's full
         window); without a CUDA GPU the service exits 2 with one line.
 The model loads in ``run()`` (never at import), from disk only. When no audio has come
-for ``idle_flush_s`` the sentence in progress is finished (the source stopped).
+for ``IDLE_FLUSH_S`` (1 s) the sentence in progress is finished (the source stopped).
 """
 
 from __future__ import annotations

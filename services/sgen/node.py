@@ -13,9 +13,9 @@ CONTRACT
                                           info {generator, seed, label, strokes/gestures or skeleton,
                                           origin, fallback...})
           medgest/<robot>/state/sgen      ServiceState (counters: received.*, published.*, rejected,
-                                          labels_ignored, labels_pending, labels_expired, duplicates,
                                           generate_failed, busy_max_ms: the longest job; info:
-                                          generator, cached, pending_labels)
+                                          generator, cached, pending_labels, labels_ignored,
+                                          labels_pending, labels_expired, duplicates)
           <handoff_dir>/<id>.wav, <id>.json  (generator bvh-folder, write_requests) the request
   settings  services.sgen.config.Settings ([sgen] table, MEDGEST_SGEN__*, --set): generator
           (embedded | bvh-folder), seed, rate_hz, amplitude, max_cached_utterances,
