@@ -32,6 +32,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -181,7 +182,7 @@ def streaming(path: Path, jfk_at: float, voiced: np.ndarray, settings: Settings,
             time.sleep(0.05)
         stop.set()
         worker.join(timeout=10)
-    rows = []
+    rows: list[dict[str, Any]] = []
     us = sorted((u for _, u in got), key=lambda u: u.t0)
     recv = {u.utterance_id: t for t, u in got}
     for i, u in enumerate(us):

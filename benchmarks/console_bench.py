@@ -115,7 +115,11 @@ def main() -> int:
 
                 sent: dict[str, float] = {}
                 arrived: dict[str, float] = {}  # when the console's bus handed each to the core
-                b.subscribe(keys.UTTERANCE, Utterance, lambda m: arrived.setdefault(m.utterance_id, time.time() * 1000))
+
+                def on_utterance(m: Utterance) -> None:
+                    arrived.setdefault(m.utterance_id, time.time() * 1000)
+
+                b.subscribe(keys.UTTERANCE, Utterance, on_utterance)
                 for i in range(args.sentences):
                     uid = f"bench-{i:04d}"
                     msg = Utterance(

@@ -230,6 +230,7 @@ def _drive(bus: Bus, procs: Procs, record: Path, args: argparse.Namespace) -> di
     m_calm, m_fuzz = motion_stats(record, calm_from, calm_to), motion_stats(record, fuzz_from, time.time())
     rejected = {s: counter(end, s, "rejected") - counter(states0, s, "rejected") for s in SERVICES}
     errors = {s: sum(counter(end, s, c) for c in ERROR_COUNTERS) for s in SERVICES}
+    mimic_end = end.get("mimic")
     return {
         "tried": len(cases),
         "by_kind": {k: sum(c.kind == k for c in cases) for k in ("bytes", "field", "absurd")},
@@ -265,7 +266,7 @@ def _drive(bus: Bus, procs: Procs, record: Path, args: argparse.Namespace) -> di
         "carriers": {"sent": carriers, "answered": len(carriers_done)},
         "utterances_with_several_outcomes": multi,
         "probes": {**probes, **answered},
-        "mimic_frames_out_of_line": end.get("mimic").info.get("frames_out_of_line") if end.get("mimic") else None,
+        "mimic_frames_out_of_line": mimic_end.info.get("frames_out_of_line") if mimic_end else None,
     }
 
 

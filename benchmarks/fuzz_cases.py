@@ -179,6 +179,7 @@ def absurd() -> Iterator[Case]:
     """Schema-valid but absurd messages (each must be handled, never stall or crash)."""
     A, C, U, L = keys.AUDIO, keys.CAMERA, keys.UTTERANCE, keys.LABEL
     full = np.full(480_000, 32767, np.int16)
+    msg: Message
     for name, msg in {
         "10s-48k-noise": AudioChunk(robot=ROBOT, seq=1, t0=T_NOW + 1, sample_rate=48000, samples=samples(10, 48000)),
         "10s-8k-noise": AudioChunk(robot=ROBOT, seq=2, t0=T_NOW + 12, sample_rate=8000, samples=samples(10, 8000)),
@@ -187,7 +188,7 @@ def absurd() -> Iterator[Case]:
         "t0-past": AudioChunk(robot=ROBOT, seq=5, t0=-1e9, sample_rate=16000, samples=samples(0.1)),
         "t0-back": AudioChunk(robot=ROBOT, seq=6, t0=T_NOW, sample_rate=16000, samples=samples(0.1)),
         "float-pm1": AudioChunk(
-            robot=ROBOT, seq=7, t0=1e12 + 1, sample_rate=16000, samples=np.tile(np.float32([1, -1]), 800)
+            robot=ROBOT, seq=7, t0=1e12 + 1, sample_rate=16000, samples=np.tile(np.array([1, -1], np.float32), 800)
         ),
         "one-sample": AudioChunk(robot=ROBOT, seq=8, t0=1e12 + 2, sample_rate=16000, samples=samples(1 / 16000)),
         "seq-2^62": AudioChunk(robot=ROBOT, seq=2**62, t0=1e12 + 3, sample_rate=16000, samples=samples(0.1)),
@@ -289,7 +290,7 @@ def commands() -> Iterator[Case]:
     """Operator commands out of order, then the release + activate that restore service."""
     seq = ["estop"] * 10 + ["activate", "deactivate", "activate", "release", "release", "deactivate"]
     for i, c in enumerate(seq):
-        msg = MotionCommand(robot=ROBOT, command=c, reason="f" * (10_000 if i == 0 else 1))  # type: ignore[arg-type]
+        msg = MotionCommand(robot=ROBOT, command=c, reason="f" * (10_000 if i == 0 else 1))
         yield Case(f"{keys.MOTION_COMMAND}:{c}-{i}", keys.MOTION_COMMAND, encode(msg), "absurd")
 
 

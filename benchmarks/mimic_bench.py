@@ -18,11 +18,15 @@ import sys
 import threading
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from apps.demo.procs import free_port
 from common.paths import shared_data
+
+if TYPE_CHECKING:
+    from services.mimic.pipeline import Step
 
 ROOT = Path(__file__).resolve().parents[1]
 VIDEO = shared_data("video")
@@ -35,7 +39,9 @@ def load_frames(path: Path, width: int | None = None) -> tuple[list[np.ndarray],
         return list(src.frames(width)), src.fps
 
 
-def throughput(frames: list[np.ndarray], fps: float, max_width: int, method: str = "world-3d") -> dict:
+def throughput(
+    frames: list[np.ndarray], fps: float, max_width: int, method: str = "world-3d"
+) -> tuple[dict, list[Step]]:
     from services.mimic.config import Settings
     from services.mimic.pipeline import Mimic
     from services.mimic.pose import PoseEstimator
@@ -77,7 +83,7 @@ def fidelity_cmp(frames: list[np.ndarray], fps: float) -> dict:
 
 def latency(frames: list[np.ndarray], fps: float, runs: int) -> dict:
     from common import keys
-    from common.bus import Bus, TransportConfig
+    from common.bus import Bus, TransportConfig, has_subscribers
     from common.messages import CameraFrame, Label, SpeechAct, Trajectory
     from services.mimic.config import Settings
     from services.mimic.core import MimicCore
@@ -124,21 +130,25 @@ def latency(frames: list[np.ndarray], fps: float, runs: int) -> dict:
                 cv.notify_all()
 
         stop = threading.Event()
-        with Bus(TransportConfig(listen=[ep]), "mimic") as svc, Bus(TransportConfig(connect=[ep]), "bench") as b:
+        with Bus(TransportConfig(listen=[ep]), "mimic") as svc, Bus(TransportConfig(connect=[ep]), "bench") as bus:
             th = threading.Thread(target=serve, args=(settings, svc, stop), kwargs={"core": core}, daemon=True)
             th.start()
-            b.subscribe(keys.MIMIC_TRAJECTORY, Trajectory, on_traj)
-            pub = b.session.declare_publisher(keys.key("pepper1", keys.LABEL))
-            while not pub.matching_status.matching:
+            bus.subscribe(keys.MIMIC_TRAJECTORY, Trajectory, on_traj)
+            pub = bus.session.declare_publisher(keys.key("pepper1", keys.LABEL))
+            while not has_subscribers(pub):
                 time.sleep(0.01)
             pub.undeclare()
             time.sleep(0.3)  # let the trajectory subscription reach the service
             bus_ms = []
             for lab in labels:
                 sent = time.perf_counter()
-                b.publish(keys.LABEL, lab)
+                bus.publish(keys.LABEL, lab)
+
+                def arrived(lab: Label = lab) -> bool:
+                    return lab.utterance_id in got
+
                 with cv:
-                    cv.wait_for(lambda lab=lab: lab.utterance_id in got, 5.0)
+                    cv.wait_for(arrived, 5.0)
                 if lab.utterance_id in got:
                     bus_ms.append(1000 * (got[lab.utterance_id] - sent))
             stop.set()

@@ -31,6 +31,7 @@ import sys
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -40,7 +41,7 @@ from services.motion import backends
 from services.motion.backends.naoqi import NaoqiBackend
 from services.motion.config import Settings
 from services.motion.controller import Controller
-from services.motion.engine import Engine
+from services.motion.engine import Engine, TickOut
 from services.motion.planner import Planner
 from services.motion.safety import make_safe
 
@@ -71,7 +72,7 @@ class Rig:
     def __init__(self, backend, rt_priority: int = 0, **settings):
         self.settings = Settings(auto_activate=True, **settings)
         self.engine = Engine(self.settings.engine_config("pepper1"), active=True, planner=Planner(threaded=True))
-        self.outs = []
+        self.outs: list[tuple[float, TickOut]] = []
         self.cv = threading.Condition()
         self.sent_at: list[tuple[float, np.ndarray]] = []
         self.backend = backend
@@ -211,7 +212,11 @@ def backend_silent(repeats: int = 5) -> dict:
     lat = []
     for k in range(repeats):
         fake = HangingMotion()
-        rig = Rig(NaoqiBackend("tcp://fake:9559", call_timeout_s=0.2, factory=lambda url, fake=fake: (fake, None)))
+
+        def factory(url: str, fake: HangingMotion = fake) -> tuple[HangingMotion, None]:
+            return fake, None
+
+        rig = Rig(NaoqiBackend("tcp://fake:9559", call_timeout_s=0.2, factory=factory))
         try:
             rig.play(f"b{k}", 4.0)
             end = time.monotonic() + 5
@@ -263,7 +268,9 @@ def main() -> int:
     ap.add_argument("--heartbeat", type=float, default=0.3, help="deadman timeout to measure (s)")
     args = ap.parse_args()
     logging.basicConfig(level=logging.CRITICAL)  # the faults below are provoked on purpose
-    res = {"machine": {"platform": platform.platform(), "cpus": os.cpu_count(), "load_avg": os.getloadavg()}}
+    res: dict[str, Any] = {
+        "machine": {"platform": platform.platform(), "cpus": os.cpu_count(), "load_avg": os.getloadavg()}
+    }
     res["control_loop"] = control_loop(args.seconds)
     print("control loop:", json.dumps(res["control_loop"]))
     res["control_loop_rt"] = control_loop(args.seconds, rt_priority=10)

@@ -20,6 +20,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -61,6 +62,7 @@ def measure(kind: str, certs: Path, n: int, size: int, warmup: int = 200) -> np.
         stdout=subprocess.PIPE,
         text=True,
     )
+    assert proc.stdin is not None and proc.stdout is not None
     try:
         assert proc.stdout.readline().strip() == "ready"
         with zenoh.open(zenoh_config(transport(kind, port, certs, "bench", listen=False))) as s:
@@ -116,7 +118,7 @@ def main() -> int:
         for _ in range(args.rounds):
             for kind in ("tcp", "tls"):
                 samples[kind].append(measure(kind, certs, args.n, args.size))
-    res = {k: stats(np.concatenate(v)) for k, v in samples.items()}
+    res: dict[str, Any] = {k: stats(np.concatenate(v)) for k, v in samples.items()}
     res["tls_minus_tcp"] = {q: round(res["tls"][q] - res["tcp"][q], 1) for q in ("p50_us", "p90_us", "p99_us")}
     res["target"] = "tls_minus_tcp.p99_us <= 1000"
     res["met"] = res["tls_minus_tcp"]["p99_us"] <= 1000

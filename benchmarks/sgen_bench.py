@@ -93,19 +93,19 @@ def main() -> int:
     for f in sorted(glob.glob(str(BVH_DIR / "*.bvh"))):
         t = time.perf_counter()
         m = read_bvh(f)
-        r = retarget_motion(m, RetargetOptions(rate_hz=25))
-        ms = 1000 * (time.perf_counter() - t)
-        v = np.abs(np.diff(r.angles, axis=0)) / np.diff(r.times)[:, None]
+        rt = retarget_motion(m, RetargetOptions(rate_hz=25))
+        rt_ms = 1000 * (time.perf_counter() - t)
+        v = np.abs(np.diff(rt.angles, axis=0)) / np.diff(rt.times)[:, None]
         retarget.append(
             {
                 "file": Path(f).name,
-                "skeleton": r.info["skeleton"],
+                "skeleton": rt.info["skeleton"],
                 "frames": m.n_frames,
-                "ms": round(ms, 1),
-                "ms_per_frame": round(ms / m.n_frames, 3),
-                "velocity_limited_frames": r.info["velocity_limited_frames"],
+                "ms": round(rt_ms, 1),
+                "ms_per_frame": round(rt_ms / m.n_frames, 3),
+                "velocity_limited_frames": rt.info["velocity_limited_frames"],
                 "peak_velocity_ratio": round(float((v / VMAX).max()), 3),
-                "within_limits": within_limits(r.angles),
+                "within_limits": within_limits(rt.angles),
             }
         )
     ba = np.array([r["beat_alignment"] for r in rows], float)

@@ -9,7 +9,7 @@ from collections.abc import Iterator
 import pytest
 
 from apps.demo.procs import free_port
-from common.bus import Bus, TransportConfig
+from common.bus import Bus, TransportConfig, has_subscribers
 
 
 @pytest.fixture
@@ -57,7 +57,7 @@ def wait_matched(bus: Bus, key: str, timeout: float = 5.0) -> None:
         import time
 
         deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not pub.matching_status.matching:
+        while time.monotonic() < deadline and not has_subscribers(pub):
             done.wait(0.01)
     finally:
         pub.undeclare()

@@ -48,7 +48,7 @@ def test_an_offline_transcript_is_the_same_on_every_run(clinic_speech):
     assert len(runs[0]) == 5 and runs[1] == runs[0] and runs[2] == runs[0]
 
 
-def test_the_live_path_gives_the_same_sentences_whatever_the_speculative_worker_takes(tiny_fast, clinic_speech):
+def test_the_live_path_gives_the_same_sentences_whatever_the_speculative_worker_takes(tiny_fast, clinic_speech) -> None:
     settings = Settings(model="tiny.en")
     fast = heard(build_core(settings, speculate=True, transcriber=tiny_fast), clinic_speech.samples)
     slow_tr = SlowSpeculation(tiny_fast)

@@ -16,7 +16,7 @@ from apps.console.replay import Replay, load
 from apps.console.settings import ConsoleSettings
 from common import keys
 from common.codec import decode
-from common.messages import CameraFrame, MotionState
+from common.messages import CameraFrame, MotionState, Utterance
 from common.recording import read
 from tests.conftest import Collector
 from tests.console.conftest import artifact
@@ -30,7 +30,7 @@ TIMEOUT_MS = 30_000  # generous: the machine may be loaded; the waits end as soo
 def sentences(n: int = 3):
     """The first ``n`` recorded utterances and their labels, as they travelled."""
     utts = list(read(RECORDINGS / "utterances.mcap"))[:n]
-    ids = {decode(u.payload).utterance_id for u in utts}
+    ids = {decode(u.payload, Utterance).utterance_id for u in utts}
     labels = [m for m in read(RECORDINGS / "labels_trajectories.mcap") if m.key.endswith("/gsd/label")]
     return utts, [m for m in labels if decode(m.payload).utterance_id in ids]
 

@@ -126,6 +126,7 @@ def test_convert_command_and_its_errors(recording, tmp_path, capsys):
 def test_the_live_bridge_advertises_over_the_foxglove_websocket(bus_pair):
     import foxglove
     import websockets
+    from websockets.typing import Subprotocol
 
     from apps.console.foxglove import FoxgloveSink
     from apps.console.foxglove_live import FoxgloveBridge
@@ -153,7 +154,7 @@ def test_the_live_bridge_advertises_over_the_foxglove_websocket(bus_pair):
 
         async def advertised() -> set[str]:
             url = f"ws://127.0.0.1:{server.port}"
-            async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as ws:
+            async with websockets.connect(url, subprotocols=[Subprotocol("foxglove.sdk.v1")]) as ws:
                 topics: set[str] = set()
                 while not {"/pepper1/joints", "/pepper1/figure", "/pepper1/arbiter", "/pepper1/camera"} <= topics:
                     msg = await asyncio.wait_for(ws.recv(), 10)

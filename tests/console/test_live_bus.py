@@ -16,8 +16,13 @@ def arbiter(chain: Chain) -> dict:
 def command(chain: Chain, what: str):
     rec = chain.state.command_sent("pepper1", what, "test", time.time())
     assert chain.live.send("pepper1", what, "test") is None
+
     # the server ticks the state every 0.1 s (overdue commands are refused); here the wait does
-    assert wait_until(chain.state, lambda: (chain.state.tick(time.time()), rec.status != "pending")[1]), what
+    def answered() -> bool:
+        chain.state.tick(time.time())
+        return rec.status != "pending"
+
+    assert wait_until(chain.state, answered), what
     return rec
 
 

@@ -29,8 +29,9 @@ def recording(tmp_path) -> Path:
         for m in msgs:
             if m.key.endswith("/gsd/label"):
                 from common.codec import decode
+                from common.messages import Label
 
-                uid = decode(m.payload).utterance_id
+                uid = decode(m.payload, Label).utterance_id
                 rec.add("medgest/pepper1/motion/outcome", encode(outcome(uid)), msgs[-1].t_ns + 2_000_000_000)
     return out
 

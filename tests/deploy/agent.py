@@ -28,12 +28,13 @@ import threading
 import time
 
 from common import keys
-from common.bus import Bus, add_transport_args, transport_from_args
+from common.bus import Bus, add_transport_args, has_subscribers, transport_from_args
 from common.cliargs import add_settings_args
 from common.messages import (
     AudioChunk,
     CameraFrame,
     Label,
+    Message,
     MotionCommand,
     MotionState,
     Outcome,
@@ -43,7 +44,7 @@ from common.messages import (
 from common.settings import read_host_file
 from tests.deploy import helpers as h
 
-MODELS = {
+MODELS: dict[str, type[Message]] = {
     keys.UTTERANCE: Utterance,
     keys.LABEL: Label,
     keys.MIMIC_TRAJECTORY: Trajectory,
@@ -108,14 +109,12 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
         bus.subscribe(
             stream,
             MODELS[stream],
-            lambda m, s=stream: emit(ev="recv", stream=s, id=ident(m), robot=m.robot, stamp=m.stamp, **details(m)),
+            lambda m: emit(ev="recv", stream=stream, id=ident(m), robot=m.robot, stamp=m.stamp, **details(m)),
             robot=cmd.get("robot"),
         )
     elif op == "sub_plain":  # a plain zenoh subscriber beside the Bus's: no history, no recovery
         stream = cmd["stream"]
-        bus.subscribe_raw(
-            keys.key(cmd.get("robot") or robot, stream), lambda s, st=stream: emit(ev="recv_plain", stream=st)
-        )
+        bus.subscribe_raw(keys.key(cmd.get("robot") or robot, stream), lambda s: emit(ev="recv_plain", stream=stream))
     elif op == "pub":
         bus.publish(cmd["stream"], make(cmd["stream"], cmd.get("i", 0), robot))
         emit(ev="sent", stream=cmd["stream"], i=cmd.get("i", 0))
@@ -142,9 +141,9 @@ def handle(bus: Bus, cmd: dict, robot: str) -> bool:
     elif op == "matched":
         pub = bus.session.declare_publisher(keys.key(cmd.get("robot") or robot, cmd["stream"]))
         deadline = time.monotonic() + cmd.get("timeout", 5.0)
-        while not pub.matching_status.matching and time.monotonic() < deadline:
+        while not has_subscribers(pub) and time.monotonic() < deadline:
             time.sleep(0.01)
-        emit(ev="matched", ok=bool(pub.matching_status.matching))
+        emit(ev="matched", ok=has_subscribers(pub))
         pub.undeclare()
     elif op == "alive":
         from common.presence import alive_services

@@ -171,7 +171,11 @@ class CutRig:
                 "state_hz=50",
             )
         for robot, w in self.watch.items():
-            assert w.wait(lambda evs, r=robot: self.states(r), max(1.0, deadline - time.monotonic())), (
+
+            def has_states(evs: list[dict], r: str = robot) -> list[dict]:
+                return self.states(r)
+
+            assert w.wait(has_states, max(1.0, deadline - time.monotonic())), (
                 f"no motion state from {robot}; logs in {self.logs}"
             )
         return self

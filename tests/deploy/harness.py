@@ -43,6 +43,7 @@ class Agent:
         threading.Thread(target=self._read_err, daemon=True).start()
 
     def _read(self) -> None:
+        assert self.proc.stdout is not None
         for line in self.proc.stdout:
             try:
                 ev = json.loads(line)
@@ -54,10 +55,12 @@ class Agent:
                 self._cv.notify_all()
 
     def _read_err(self) -> None:
+        assert self.proc.stderr is not None
         for line in self.proc.stderr:
             self.log.append(line.rstrip())
 
     def send(self, op: str, **kw: Any) -> None:
+        assert self.proc.stdin is not None
         self.proc.stdin.write(json.dumps({"op": op, **kw}) + "\n")
         self.proc.stdin.flush()
 
@@ -151,6 +154,7 @@ class SecureLan:
             stderr=subprocess.PIPE,
             text=True,
         )
+        assert proc.stderr is not None
         self.routers[where] = proc
         probe = (
             "import socket,sys,time\nd=time.time()+float(sys.argv[3])\n"

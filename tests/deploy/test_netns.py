@@ -50,7 +50,8 @@ def _pair(net: SecureLan):
     gpu = net.agent("gpu")
     gpu.send("sub", stream=keys.UTTERANCE, robot="*")
     gpu.send("sub_plain", stream=keys.UTTERANCE, robot="*")
-    assert robot.ask("matched", "matched", stream=keys.UTTERANCE)["ok"]
+    matched = robot.ask("matched", "matched", stream=keys.UTTERANCE)
+    assert matched is not None and matched["ok"]
     return robot, gpu
 
 

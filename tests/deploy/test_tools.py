@@ -40,6 +40,7 @@ def _client_file(folder: Path, certs: Path, name: str, endpoint: str, robot: str
 
 
 def _wait_port(port: int, proc: subprocess.Popen, timeout: float = 20.0) -> None:
+    assert proc.stderr is not None
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline and proc.poll() is None:
         try:
@@ -138,6 +139,7 @@ def _record(file: Path, out: Path) -> subprocess.Popen:
 
 
 def _stop(rec: subprocess.Popen) -> None:
+    assert rec.stderr is not None
     rec.send_signal(signal.SIGINT)
     assert rec.wait(20) == 0, rec.stderr.read()
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
 import pytest
 
@@ -60,7 +61,9 @@ def test_unreachable_llm_keeps_the_local_answer_and_is_not_retried_each_time():
 
 
 def _eval_args(**kw) -> argparse.Namespace:
-    base = dict(backend="embedded", plot=None, predictions=None, overrides=[], settings=None, no_progress=True)
+    base: dict[str, Any] = dict(
+        backend="embedded", plot=None, predictions=None, overrides=[], settings=None, no_progress=True
+    )
     base.update(kw)
     return argparse.Namespace(**base)
 

@@ -160,7 +160,7 @@ class Recorder:
         return Prediction("NEITHER", 0.9, self.name, self.model)
 
 
-def test_the_previous_sentence_of_the_same_robot_is_the_context_within_the_gap():
+def test_the_previous_sentence_of_the_same_robot_is_the_context_within_the_gap() -> None:
     from services.gsd.node import GsdNode
 
     class NoBus:

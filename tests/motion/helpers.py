@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from contextlib import contextmanager
+from typing import Any
 
 import numpy as np
 
@@ -45,7 +46,7 @@ def traj(uid: str, source: str = "mimic", duration: float = 1.0, robot: str = "p
 
 
 @contextmanager
-def playing(backend, uid: str | None, duration: float = 3.0, **controller: float):
+def playing(backend, uid: str | None, duration: float = 3.0, **controller: Any):
     """A running controller on ``backend`` (``controller``: its keyword settings, reconnect
     every 0.1 s unless given), playing a ``duration`` s gesture for ``uid`` unless None:
     yields (engine, controller, outputs, stop event); stops it and joins its threads on exit."""
