@@ -57,7 +57,8 @@ def measure(kind: str, certs: Path, n: int, size: int, warmup: int = 200) -> np.
 
     port = free_port()
     proc = subprocess.Popen(
-        [sys.executable, __file__, "--echo", kind, str(port), str(certs)],
+        [sys.executable, "-m", "benchmarks.net_tls", "--echo", kind, str(port), str(certs)],
+        cwd=REPO,
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         text=True,
