@@ -7,7 +7,7 @@ lets a msgpack or pydantic exception escape.
 
 from __future__ import annotations
 
-from typing import Any, TypeVar
+from typing import Any, TypeVar, overload
 
 import msgpack
 import numpy as np
@@ -83,7 +83,15 @@ def _fields(msg: Message) -> dict[str, Any]:
     return {name: getattr(msg, name) for name in type(msg).model_fields}
 
 
-def decode(payload: bytes, expected: type[M] | None = None) -> M:
+@overload
+def decode(payload: bytes, expected: type[M]) -> M: ...
+
+
+@overload
+def decode(payload: bytes, expected: None = None) -> Message: ...
+
+
+def decode(payload: bytes, expected: type[Message] | None = None) -> Message:
     """Decode bytes into a validated message; ``expected`` restricts the type."""
     if len(payload) > MAX_PAYLOAD:
         raise DecodeError(f"payload of {len(payload)} bytes exceeds {MAX_PAYLOAD}")
@@ -102,7 +110,7 @@ def decode(payload: bytes, expected: type[M] | None = None) -> M:
     if expected is not None and cls is not expected:
         raise DecodeError(f"expected {expected.TYPE}, got {type_name}")
     try:
-        return cls.model_validate(body)  # type: ignore[return-value]
+        return cls.model_validate(body)
     except ValidationError as exc:
         first = exc.errors()[0]
         where = ".".join(str(p) for p in first.get("loc", ())) or type_name

@@ -16,7 +16,7 @@ from apps.console.replay import Replay, load
 from apps.console.settings import ConsoleSettings
 from common import keys
 from common.codec import decode
-from common.messages import CameraFrame, MotionState, Utterance
+from common.messages import CameraFrame, Label, MotionState, Utterance
 from common.recording import read
 from tests.conftest import Collector
 from tests.console.conftest import artifact
@@ -32,7 +32,7 @@ def sentences(n: int = 3):
     utts = list(read(RECORDINGS / "utterances.mcap"))[:n]
     ids = {decode(u.payload, Utterance).utterance_id for u in utts}
     labels = [m for m in read(RECORDINGS / "labels_trajectories.mcap") if m.key.endswith("/gsd/label")]
-    return utts, [m for m in labels if decode(m.payload).utterance_id in ids]
+    return utts, [m for m in labels if decode(m.payload, Label).utterance_id in ids]
 
 
 def test_live_page_shows_the_chain_and_its_estop_stops_the_arbiter(chain, browser):

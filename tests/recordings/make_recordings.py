@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 from common.codec import decode
+from common.messages import AudioChunk, Utterance
 from common.recording import McapRecorder, read
 
 HERE = Path(__file__).parent
@@ -23,10 +24,10 @@ HERE = Path(__file__).parent
 def main(src: str) -> None:
     msgs = list(read(src))
     utts = [m for m in msgs if m.key.endswith("/asr/utterance")]
-    third_end = decode(utts[2].payload).t1 + 1.2  # audio clock: chunk t0 vs utterance t1
+    third_end = decode(utts[2].payload, Utterance).t1 + 1.2  # audio clock: chunk t0 vs utterance t1
     with McapRecorder(HERE / "audio_3_sentences.mcap") as rec:
         for m in msgs:
-            if m.key.endswith("/audio/chunk") and decode(m.payload).t0 <= third_end:
+            if m.key.endswith("/audio/chunk") and decode(m.payload, AudioChunk).t0 <= third_end:
                 rec.add(m.key, m.payload, m.t_ns)
     with McapRecorder(HERE / "utterances.mcap") as rec:
         for m in utts:
