@@ -21,6 +21,7 @@ import json
 import logging
 import os
 import threading
+import time
 import uuid
 from collections import Counter
 from collections.abc import Callable
@@ -95,6 +96,15 @@ class TransportConfig(BaseModel):
         if self.acl and self.tls is None:
             raise ValueError("acl needs tls: the router knows hosts by their certificate names")
         return self
+
+
+def sample_age(sample: zenoh.Sample) -> float | None:
+    """Seconds since the sample was published (its zenoh timestamp, on this host's clock);
+    None when it carries no timestamp."""
+    ts = sample.timestamp
+    if ts is None:
+        return None
+    return time.time() - ts.get_time().timestamp()
 
 
 def has_subscribers(publisher: Any) -> bool:
@@ -355,9 +365,23 @@ class Bus:
             self.last_reject = f"{stream}: {reason}"
         log.warning("rejected message on %s: %s", stream, reason)
 
-    def subscribe(self, stream: str, model: type[M], handler: Callable[[M], None], robot: str | None = None) -> None:
-        """Call ``handler(msg)`` for each valid message; reject the rest."""
+    def subscribe(
+        self,
+        stream: str,
+        model: type[M],
+        handler: Callable[[M], None],
+        robot: str | None = None,
+        on_expired: Callable[[M, float], None] | None = None,
+    ) -> None:
+        """Call ``handler(msg)`` for each valid message; reject the rest.
+
+        On a recoverable stream, a sample published (its zenoh timestamp, against this
+        host's clock) longer ago than the stream's ``max_age_s`` is history the transport
+        delivered past its window (zenoh-ext hands a restarted subscriber its whole cache
+        when every sample in it is older than that): it never reaches ``handler``; it is
+        counted as ``expired.<stream>`` and given to ``on_expired(msg, age_s)`` if set."""
         key = keys.key(robot or self.robot, stream)
+        max_age = qos_for(stream).max_age_s if qos_for(stream).recoverable else None
 
         def on_sample(sample: zenoh.Sample) -> None:
             try:
@@ -369,16 +393,28 @@ class Bus:
             if source_robot is not None and source_robot != msg.robot:
                 self.reject(stream, f"robot {msg.robot!r} in a message on {sample.key_expr}")
                 return
+            age = sample_age(sample)
+            if max_age is not None and age is not None and age > max_age:
+                with self._lock:
+                    self.counters["expired"] += 1
+                    self.counters[f"expired.{stream}"] += 1
+                log.info("%s from %.1f s ago is past its %.0f s window", stream, age, max_age)
+                if on_expired is not None:
+                    self._call(stream, on_expired, msg, age)
+                return
             with self._lock:
                 self.counters[f"received.{stream}"] += 1
-            try:
-                handler(msg)
-            except Exception:
-                with self._lock:
-                    self.counters["handler_errors"] += 1
-                log.exception("handler for %s failed", stream)
+            self._call(stream, handler, msg)
 
         self._declare_subscriber(key, stream, on_sample)
+
+    def _call(self, stream: str, fn: Callable[..., None], *args: object) -> None:
+        try:
+            fn(*args)
+        except Exception:
+            with self._lock:
+                self.counters["handler_errors"] += 1
+            log.exception("handler for %s failed", stream)
 
     def _declare_subscriber(self, key: str, stream: str, on_sample: Callable[[zenoh.Sample], None]) -> None:
         q = qos_for(stream)

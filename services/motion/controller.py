@@ -64,21 +64,21 @@ class Controller:
         self._on_time = 0  # ticks on time since that fault
 
     # -- inputs (bus threads) -----------------------------------------------------
-    def on_utterance(self, msg: Utterance) -> None:
-        if self.speech is not None:
+    def on_utterance(self, msg: Utterance, age_s: float = 0.0) -> None:
+        if self.speech is not None and not age_s:
             self.speech.on_utterance(msg.utterance_id, msg.text, msg.audio, msg.sample_rate)
         with self.lock:
-            self.engine.on_utterance(msg.utterance_id, self.clock())
+            self.engine.on_utterance(msg.utterance_id, self.clock(), age_s)
 
-    def on_label(self, msg: Label) -> None:
+    def on_label(self, msg: Label, age_s: float = 0.0) -> None:
         with self.lock:
-            self.engine.on_label(msg, self.clock())
+            self.engine.on_label(msg, self.clock(), age_s)
 
-    def on_trajectory(self, msg: Trajectory) -> str | None:
-        if self.speech is not None:
+    def on_trajectory(self, msg: Trajectory, age_s: float = 0.0) -> str | None:
+        if self.speech is not None and not age_s:
             msg = self.speech.fit(msg)  # lasts as long as its speech (the safety stage still limits it)
         with self.lock:
-            return self.engine.on_trajectory(msg, self.clock())
+            return self.engine.on_trajectory(msg, self.clock(), age_s)
 
     def on_upstream(self, missing: list[str]) -> None:
         with self.lock:

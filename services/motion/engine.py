@@ -110,10 +110,11 @@ class Engine:
             )
 
     # -- inputs ----------------------------------------------------------------
-    def on_utterance(self, uid: str, now: float) -> None:
-        """ASR published a sentence: its gesture's lateness counts from now."""
+    def on_utterance(self, uid: str, now: float, age_s: float = 0.0) -> None:
+        """ASR published a sentence ``age_s`` ago (0 unless the bus says it is expired
+        history): its gesture's lateness counts from then."""
         self.counters["utterances"] += 1
-        self._hear(uid, now)
+        self._hear(uid, now - age_s)
 
     def _hear(self, uid: str, now: float) -> None:
         """The first news of ``uid``: its gesture's lateness counts from now, and a
@@ -121,7 +122,8 @@ class Engine:
         if uid not in self.done and self.heard.note(uid, now):
             self.done.hear(uid, now + self._wall)
 
-    def on_label(self, label: Label, now: float) -> None:
+    def on_label(self, label: Label, now: float, age_s: float = 0.0) -> None:
+        """A label, published ``age_s`` ago (see on_utterance)."""
         self.last_upstream = now
         uid = label.utterance_id
         self.counters["labels"] += 1
@@ -135,12 +137,13 @@ class Engine:
             return
         if p is None:
             p = self.pending[uid] = Pending(first_seen=now)
-        self._hear(uid, now)
+        self._hear(uid, now - age_s)
         p.label, p.label_time = label, now
         self._try_join(uid, now)
 
-    def on_trajectory(self, traj: Trajectory, now: float) -> str | None:
-        """Store a trajectory; returns a rejection reason (the caller counts it) or None."""
+    def on_trajectory(self, traj: Trajectory, now: float, age_s: float = 0.0) -> str | None:
+        """Store a trajectory published ``age_s`` ago (see on_utterance); returns a
+        rejection reason (the caller counts it) or None."""
         self.last_upstream = now
         self.counters[f"trajectories.{traj.source}"] += 1
         if traj.source not in ("mimic", "sgen"):
@@ -151,7 +154,7 @@ class Engine:
             log.info("trajectory %s/%s arrived after its utterance was answered", uid, traj.source)
             return None
         p = self.pending.setdefault(uid, Pending(first_seen=now))
-        self._hear(uid, now)
+        self._hear(uid, now - age_s)
         p.trajs[traj.source] = (traj, now)
         self._try_join(uid, now)
         return None

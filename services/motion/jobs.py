@@ -35,17 +35,20 @@ class Job:
 
 class Heard:
     """When this arbiter first heard each utterance (its Utterance, or else the first
-    label or trajectory about it), on its own monotonic clock: no other host's clock,
-    no capture clock and no recorded stamp enters, so neither clock skew nor a replay
-    makes a gesture look late. Bounded: the most recent ``size`` utterances."""
+    label or trajectory about it), on its own monotonic clock: no capture clock and no
+    recorded stamp enters, so neither a replay nor clock skew makes a gesture look late.
+    The one exception is history the bus delivered past its window (common.bus
+    ``on_expired``): it counts from when it was published. Bounded: the most recent
+    ``size`` utterances."""
 
     def __init__(self, size: int = 4096):
         self.size = size
         self._t: OrderedDict[str, float] = OrderedDict()
 
     def note(self, uid: str, now: float) -> bool:
-        """Remember when ``uid`` was first heard; True if this is the first time."""
-        if uid in self._t:
+        """Remember when ``uid`` was first heard; True if that is new (first news, or
+        news of an earlier time)."""
+        if uid in self._t and self._t[uid] <= now:
             return False
         self._t[uid] = now
         while len(self._t) > self.size:

@@ -3,20 +3,22 @@ restart: a message re-delivered from the bus's history after a crash is recognis
 ignored instead of being performed again.
 
 ``Ended`` keeps the ids in memory (bounded); ``Journal`` also appends each id to a file,
-flushed and fsync'd before the outcome is published, reads it back at start and rewrites
-it, newest ids only, when it grows past twice its bound.
+reads it back at start and rewrites it, newest ids only, when it grows past twice its
+bound. The control loop only writes and flushes (a kill -9 keeps what was flushed);
+``sync()``, called by the arbiter's publisher before an outcome goes out, fsyncs, so the
+50 Hz loop never waits on the disk and no outcome is out before its id is on it.
 
 A gesture that starts playing is marked too (a line of a tab and its id): one started
 but never ended was cut short by a crash, and ``interrupted()`` names it after the
 restart, so the arbiter answers it once and does not play it again from history.
-So is when each utterance was first heard (two tabs, the wall time, a tab, the id;
-flushed, not fsync'd: a kill -9 keeps it, a power cut may not): after a restart its
-gesture's lateness still counts from then, on this host's clock."""
+So is when each utterance was first heard (two tabs, the wall time, a tab, the id):
+after a restart its gesture's lateness still counts from then, on this host's clock."""
 
 from __future__ import annotations
 
 import logging
 import os
+import threading
 from collections import OrderedDict
 from pathlib import Path
 
@@ -52,8 +54,8 @@ class Ended:
         self._heard.pop(uid, None)
 
     def hear(self, uid: str, wall: float) -> None:
-        """``uid`` was first heard at ``wall`` (unix s)."""
-        self._heard.setdefault(uid, wall)
+        """``uid`` was first heard at ``wall`` (unix s; the earliest time told is kept)."""
+        self._heard[uid] = min(wall, self._heard.get(uid, wall))
         while len(self._heard) > self.keep:
             self._heard.popitem(last=False)
 
@@ -70,6 +72,9 @@ class Ended:
     def interrupted(self) -> list[str]:
         """Started and never ended (by a previous run, for a Journal), oldest first."""
         return [u for u in self._started if u not in self._ids]
+
+    def sync(self) -> None:
+        """Make what was recorded durable (nothing to do in memory)."""
 
 
 def _clean(uid: str) -> str:
@@ -100,6 +105,8 @@ class Journal(Ended):
                         Ended.add(self, uid)
                     lines += 1
         self._lines = lines
+        self._io = threading.Lock()  #: the file, between the control loop and sync()
+        self._unsynced = False
         self._file = self.path.open("a", encoding="utf-8")
         log.info(
             "journal %s: %d ended utterance(s) remembered, %d cut short",
@@ -120,19 +127,26 @@ class Journal(Ended):
 
     def hear(self, uid: str, wall: float) -> None:
         uid = _clean(uid)
-        if uid in self._heard:
+        if uid in self._heard and self._heard[uid] <= wall:
             return
         super().hear(uid, wall)
-        self._append(f"\t\t{wall:.3f}\t{uid}", sync=False)  # called under the arbiter's lock: no fsync
+        self._append(f"\t\t{wall:.3f}\t{uid}")
 
-    def _append(self, line: str, sync: bool = True) -> None:
-        self._file.write(line + "\n")
-        self._file.flush()
-        if sync:
-            os.fsync(self._file.fileno())
-        self._lines += 1
-        if self._lines > 2 * self.keep:
-            self._compact()
+    def _append(self, line: str) -> None:
+        with self._io:
+            self._file.write(line + "\n")
+            self._file.flush()
+            self._unsynced = True
+            self._lines += 1
+            if self._lines > 2 * self.keep:
+                self._compact()
+
+    def sync(self) -> None:
+        """fsync what the control loop wrote since the last call (no-op when nothing)."""
+        with self._io:
+            if self._unsynced:
+                os.fsync(self._file.fileno())
+                self._unsynced = False
 
     def _compact(self) -> None:
         tmp = self.path.with_name(self.path.name + ".tmp")
@@ -146,9 +160,12 @@ class Journal(Ended):
         tmp.replace(self.path)
         self._file = self.path.open("a", encoding="utf-8")
         self._lines = len(self._ids) + len(self.interrupted()) + len(self.heard_times())
+        self._unsynced = False
 
     def close(self) -> None:
-        self._file.close()
+        self.sync()
+        with self._io:
+            self._file.close()
 
 
 def state_dir() -> Path:

@@ -31,12 +31,13 @@ With ``watch_services`` set, losing one of them (seen once, then its liveliness 
 a crash or a link cut past the lease) drops what is planned and sends the robot to
 the safe pose; gestures are accepted again when all are back (one outage, one
 ``upstream_lost`` in the counters, however many of them come and go meanwhile).
-Every ended utterance id is appended (fsync'd) to a journal, ``motion-<robot>.ended`` in
-``journal_dir`` (default $MEDGEST_STATE_DIR or ~/.local/state/medgest), before its Outcome
-goes out; a restarted arbiter reads it back and ignores labels and trajectories of those
-utterances, so history re-delivered after a crash is never performed again; a gesture
-is marked there when it starts, and one cut short by a crash is answered at the next
-start (dropped, "interrupted: ...") and not played again.
+Every ended utterance id is appended to a journal, ``motion-<robot>.ended`` in
+``journal_dir`` (default $MEDGEST_STATE_DIR or ~/.local/state/medgest), fsync'd by the
+publishing thread (never the 50 Hz loop) before its Outcome goes out; a restarted
+arbiter reads it back and ignores labels and trajectories of those utterances, so
+history re-delivered after a crash is never performed again; a gesture is marked there
+when it starts, and one cut short by a crash is answered at the next start (dropped,
+"interrupted: ...") and not played again.
 Safety planning runs on a worker thread (services.motion.planner), never in the 50 Hz
 tick; MotionState.counters carry ``plan_busy_max_ms`` (its longest plan),
 ``tick_gap_max_ms`` and ``late_ticks`` (ticks more than 1.5 periods apart).
@@ -134,20 +135,23 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
     )
 
     def on_traj(stream: str, expected: str):
-        def handler(msg: Trajectory) -> None:
+        def handler(msg: Trajectory, age_s: float = 0.0) -> None:
             if msg.source != expected:
                 bus.reject(stream, f"source {msg.source!r} on the {expected} key")
                 return
-            reason = ctl.on_trajectory(msg)
+            reason = ctl.on_trajectory(msg, age_s)
             if reason:
                 bus.reject(stream, reason)
 
         return handler
 
-    bus.subscribe(keys.UTTERANCE, Utterance, ctl.on_utterance)
-    bus.subscribe(keys.LABEL, Label, ctl.on_label)
-    bus.subscribe(keys.MIMIC_TRAJECTORY, Trajectory, on_traj(keys.MIMIC_TRAJECTORY, "mimic"))
-    bus.subscribe(keys.SGEN_TRAJECTORY, Trajectory, on_traj(keys.SGEN_TRAJECTORY, "sgen"))
+    # history past its window (common.bus on_expired) still gets its one outcome: its
+    # lateness counts from when it was published, so it ends "stale", never plays
+    bus.subscribe(keys.UTTERANCE, Utterance, ctl.on_utterance, on_expired=ctl.on_utterance)
+    bus.subscribe(keys.LABEL, Label, ctl.on_label, on_expired=ctl.on_label)
+    for stream, source in ((keys.MIMIC_TRAJECTORY, "mimic"), (keys.SGEN_TRAJECTORY, "sgen")):
+        h = on_traj(stream, source)
+        bus.subscribe(stream, Trajectory, h, on_expired=h)
     bus.subscribe(keys.MOTION_COMMAND, MotionCommand, ctl.on_command)
 
     def extra() -> dict:
@@ -162,6 +166,7 @@ def run(settings: Settings, bus: Bus, stop: threading.Event) -> None:
             }
 
     def publish(out: TickOut) -> None:
+        ended.sync()  # the ids of these outcomes (and the gestures started) on disk first
         for sent in out.sent:
             bus.publish(keys.MOTION_SENT, sent)
         for outcome in out.outcomes:

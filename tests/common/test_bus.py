@@ -108,3 +108,38 @@ def test_default_config_is_loopback_without_multicast():
     assert "127.0.0.1:7447" in conf
     t = TransportConfig(mode="client", connect=["tcp/10.1.2.3:7447"])
     assert "10.1.2.3" in str(zenoh_config(t))
+
+
+def test_history_older_than_its_window_never_reaches_the_handler_but_is_counted_and_offered(endpoint, monkeypatch):
+    """A subscriber that starts after every cached label is past the stream's max_age_s
+    (zenoh-ext then hands it the whole cache) gets them as expired, with their age."""
+    from common import qos
+
+    monkeypatch.setitem(
+        qos.QOS, keys.LABEL, qos.QoS(qos._FRESH.congestion, qos._FRESH.priority, history=16, max_age_s=1.0)
+    )
+    pub = Bus(TransportConfig(listen=[endpoint]), "test-pub")
+    with pub:
+        pub.publish(keys.LABEL, label("old1"))
+        pub.publish(keys.LABEL, label("old2"))
+        time.sleep(1.6)
+        fresh: list[str] = []
+        expired: list[tuple[str, float]] = []
+        done = threading.Event()
+
+        def on_expired(m: Label, age: float) -> None:
+            expired.append((m.utterance_id, age))
+            if len(expired) == 2:
+                done.set()
+
+        with Bus(TransportConfig(connect=[endpoint]), "test-sub") as sub:
+            sub.subscribe(keys.LABEL, Label, lambda m: fresh.append(m.utterance_id), on_expired=on_expired)
+            assert done.wait(10), expired
+            wait_matched(pub, keys.key("pepper1", keys.LABEL))
+            pub.publish(keys.LABEL, label("new"))
+            deadline = time.monotonic() + 5
+            while not fresh and time.monotonic() < deadline:
+                time.sleep(0.02)
+            assert fresh == ["new"]
+            assert sorted(u for u, _ in expired) == ["old1", "old2"] and all(1.5 < a < 10 for _, a in expired)
+            assert sub.counters["expired.gsd/label"] == 2 and sub.counters["received.gsd/label"] == 1

@@ -38,3 +38,24 @@ def test_a_restarted_engine_ignores_what_it_already_ended(tmp_path):
     assert restarted.counters["duplicate_labels"] == 1 and restarted.counters["dropped"] == 0
     assert "u1" not in restarted.pending and not restarted.queue
     assert np.all(np.isfinite(restarted.pose))
+
+
+def test_the_control_loop_only_writes_and_sync_fsyncs_once_for_what_was_written(tmp_path, monkeypatch):
+    import os
+
+    synced: list[int] = []
+    real_fsync = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(fd), real_fsync(fd)))
+    path = tmp_path / "motion-pepper1.ended"
+    j = Journal(path)
+    j.hear("u1", 1_700_000_000.0)
+    j.start("u1")
+    j.add("u1")
+    assert synced == []  # what the 50 Hz loop calls never waits on the disk
+    assert path.read_text().splitlines()[-1] == "u1"  # but it is written: a kill -9 keeps it
+    j.sync()
+    j.sync()  # nothing new: no second fsync
+    assert len(synced) == 1
+    j.add("u2")
+    j.close()
+    assert len(synced) == 2 and "u2" in Journal(path)

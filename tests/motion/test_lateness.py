@@ -38,6 +38,23 @@ def _ends(outs) -> list[tuple[str, str, str]]:
     return [(o.utterance_id, o.status, o.reason) for out in outs for o in out.outcomes]
 
 
+def test_expired_history_counts_from_when_it_was_published_and_ends_stale_once():
+    """A restarted arbiter offered a label and trajectory the bus says were published 25 s
+    ago (past their window): one outcome, stale, and the robot never moves; the same
+    pair arriving live plays."""
+    e = _engine(15.0)
+    t = 500.0
+    e.on_label(label("old", "NEITHER"), t, age_s=25.0)
+    e.on_trajectory(traj("old", "sgen"), t, age_s=25.0)
+    e.on_label(label("live", "NEITHER"), t)
+    e.on_trajectory(traj("live", "sgen"), t)
+    t, outs = _run(e, t, 4.0)
+    ends = {uid: (status, reason) for uid, status, reason in _ends(outs)}
+    assert ends["old"][0] == "dropped" and ends["old"][1].startswith("stale:") and "25.0 s" in ends["old"][1]
+    assert ends["live"][0] == "executed"
+    assert len(_ends(outs)) == 2 and e.counters["started"] == 1
+
+
 def test_sentence_labelled_long_after_it_was_heard_is_dropped_as_stale_not_played():
     """Heard during a cut, labelled after the return: too late. Labelled in time: played."""
     e = _engine(10.0)

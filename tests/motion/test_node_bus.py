@@ -91,3 +91,43 @@ def test_malformed_input_rejected_counted_and_nothing_moves(service):
     b.publish(keys.LABEL, label("m2", "CONSENT"))
     (o,) = outcomes.wait_for(1, 10)
     assert o.utterance_id == "m2" and o.status == "dropped" and o.reason == "estop active"
+
+
+def test_an_outcome_goes_out_only_after_its_id_is_fsynced_and_never_from_the_control_loop(
+    bus_pair, tmp_path, monkeypatch
+):
+    import os
+
+    a, b = bus_pair
+    path = tmp_path / "motion-pepper1.ended"
+    fsyncs: list[tuple[str, str]] = []  # (thread, journal content at that fsync)
+    real_fsync = os.fsync
+
+    def fsync(fd: int) -> None:
+        real_fsync(fd)
+        fsyncs.append((threading.current_thread().name, path.read_text() if path.exists() else ""))
+
+    monkeypatch.setattr(os, "fsync", fsync)
+    durable_when_heard: list[bool] = []
+
+    def on_outcome(o: Outcome) -> None:
+        durable_when_heard.append(any(o.utterance_id in text.splitlines() for _, text in fsyncs))
+
+    b.subscribe(keys.MOTION_OUTCOME, Outcome, on_outcome)
+    stop = threading.Event()
+    settings = Settings(auto_activate=True, state_hz=20, journal_dir=str(tmp_path), join_timeout_s=2.0)
+    th = threading.Thread(target=run, args=(settings, a, stop), daemon=True)
+    th.start()
+    try:
+        wait_matched(b, keys.key("pepper1", keys.LABEL))
+        b.publish(keys.SGEN_TRAJECTORY, traj("j1", "sgen"))
+        b.publish(keys.LABEL, label("j1", "NEITHER"))
+        b.publish(keys.LABEL, label("j2", "CONSENT"))  # no mimic trajectory comes: dropped later
+        deadline = time.monotonic() + 30
+        while len(durable_when_heard) < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        stop.set()
+        th.join(10)
+    assert durable_when_heard == [True, True]
+    assert fsyncs and all(name != "motion-control" for name, _ in fsyncs)
