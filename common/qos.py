@@ -18,8 +18,8 @@ as ``missed.<stream>``. How far back a restarted subscriber reaches is set per
 stream: two minutes of sentences (a classifier that was down labels them all), but
 only 20 s of labels and trajectories (a restarted arbiter must not replay a minute
 of gestures). The subscriber checks that age itself (common.bus, ``expired.<stream>``):
-zenoh-ext hands over its whole cache when every sample in it is older. Motion commands keep no history at all: a restarted arbiter must
-never act on an old ``activate``.
+zenoh-ext hands over its whole cache when every sample in it is older. Motion commands
+keep no history at all: a restarted arbiter must never act on an old ``activate``.
 """
 
 from __future__ import annotations

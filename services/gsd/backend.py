@@ -31,4 +31,3 @@ class Backend(Protocol):
 
 class BackendError(RuntimeError):
     """A backend cannot answer (server unreachable, model missing); one line."""
-
