@@ -6,29 +6,25 @@ the rest of the speech was said with no asr at all)."""
 
 from __future__ import annotations
 
-import os
 import shutil
 import signal
 import subprocess
-import sys
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from apps.bridges.audio import publish_file
-from apps.demo.procs import wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.codec import decode
 from common.messages import ServiceState, Utterance
 from common.presence import alive_services
+from tests import restart_rig as rig
 from tests.asr.conftest import RATE, espeak, own_sentences, similarity
 from tests.conftest import Collector, free_port
 
-REPO = Path(__file__).resolve().parents[2]
 SENTENCES = own_sentences()[:8]
 GAP_S = 1.0
 
@@ -47,36 +43,6 @@ def speech(tmp_path_factory) -> tuple[np.ndarray, list[tuple[float, float]]]:
         spans.append((t, t + len(x) / RATE))
         t += len(x) / RATE + GAP_S
     return np.concatenate(parts), spans
-
-
-def _asr(ep: str, log: Path) -> subprocess.Popen:
-    argv = [sys.executable, "-m", "services.asr", "--mode", "client", "--connect", ep, "--robot", "pepper1"]
-    argv += ["--set", "state_period_s=0.5"]
-    with log.open("wb") as fh:
-        return subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ))
-
-
-def _tails(work: Path, n: int = 12) -> str:
-    """The last lines of each service's log, for a failed wait's message."""
-    out = []
-    for log in sorted(work.glob("*.log")):
-        lines = log.read_text(errors="replace").splitlines()[-n:]
-        out.append(f"--- {log.name}\n" + "\n".join(lines))
-    return "\n".join(out)
-
-
-def _wait(pred, timeout: float) -> bool:
-    return wait_for(pred, timeout, step=0.05)
-
-
-def _stop(p: subprocess.Popen) -> None:
-    if p.poll() is None:
-        p.send_signal(signal.SIGTERM)
-        try:
-            p.wait(10)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait(10)
 
 
 @pytest.mark.slow
@@ -99,41 +65,43 @@ def test_kill_9_of_asr_while_the_bridge_streams_transcribes_each_sentence_once(t
             hub.subscribe_raw(
                 keys.state_key("pepper1", "asr"), lambda s: states.append(decode(s.payload.to_bytes(), ServiceState))
             )
-            procs.append(_asr(ep, tmp_path / "asr1.log"))
-            assert _wait(lambda: "asr" in alive_services(hub, 0.5).get("pepper1", {}) and states, 90), _tails(tmp_path)
+            procs.append(rig.start("asr", ep, tmp_path / "asr1.log", ["state_period_s=0.5"]))
+            assert rig.wait(lambda: "asr" in alive_services(hub, 0.5).get("pepper1", {}) and states, 90), rig.tails(
+                tmp_path
+            )
 
             def stream() -> None:
                 result.update(publish_file(bridge, "speech.wav", "pepper1", stop=stop, samples=samples, wait_s=10))
 
             bridge_thread = threading.Thread(target=stream, name="bridge", daemon=True)
             bridge_thread.start()
-            assert _wait(lambda: utts.items, 60), _tails(tmp_path)  # the first sentence is out: kill it mid-speech
+            # the first sentence is out: kill it mid-speech
+            assert rig.wait(lambda: utts.items, 60), rig.tails(tmp_path)
             procs[-1].send_signal(signal.SIGKILL)
             procs[-1].wait(10)
             t_kill = time.time()
             first_run = {u.utterance_id for u in utts.items}
             time.sleep(down_s)  # the outage itself, not a wait for a result
             n_states = len(states)
-            procs.append(_asr(ep, tmp_path / "asr2.log"))
-            assert _wait(lambda: len(states) > n_states, 90), _tails(tmp_path)
+            procs.append(rig.start("asr", ep, tmp_path / "asr2.log", ["state_period_s=0.5"]))
+            assert rig.wait(lambda: len(states) > n_states, 90), rig.tails(tmp_path)
             t_back = time.time()
             bridge_thread.join(60)
             assert result, "the bridge did not finish"
-            assert _wait(lambda: len(utts.items) >= len(SENTENCES), 90), (
+            assert rig.wait(lambda: len(utts.items) >= len(SENTENCES), 90), (
                 [u.text for u in utts.items],
-                _tails(tmp_path),
+                rig.tails(tmp_path),
             )
             # a second transcription of any sentence would come with the last: wait until the
             # restarted asr has flushed its last sentence and has nothing left in its queue
-            assert _wait(lambda: states[-1].info.get("queue", 1) == 0 if states else False, 30), states[-1:]
+            assert rig.wait(lambda: states[-1].info.get("queue", 1) == 0 if states else False, 30), states[-1:]
             time.sleep(1.0)  # margin: nothing more is expected
             got = list(utts.items)
     finally:
         stop.set()
         if bridge_thread is not None:
             bridge_thread.join(10)
-        for p in reversed(procs):
-            _stop(p)
+        rig.stop(procs)
     start = result["start"]
     kill_at, back_at = t_kill - start, t_back - start
     said_down = [i for i, (s0, s1) in enumerate(spans) if s1 > kill_at and s0 < back_at]

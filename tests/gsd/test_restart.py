@@ -5,25 +5,21 @@ the bus's history (back after 1 s, and after 25 s, when those said meanwhile are
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
-import sys
 import time
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from apps.demo.procs import wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import Label, MotionState, Outcome, Trajectory, Utterance
 from common.presence import alive_services
+from tests import restart_rig as rig
 from tests.conftest import Collector, free_port
 
-REPO = Path(__file__).resolve().parents[2]
 T0 = 1_700_000_000.0
 #: what a patient hears between the clinical steps; the assertions hold whatever the
 #: classifier answers (a CONSENT or INSTRUCTION would be dropped for want of mimic)
@@ -37,39 +33,6 @@ SENTENCES = [
     "Parking is free for patients after six.",
 ]
 JOIN_TIMEOUT_S = 6.0  #: a label bound for mimic (not running here) ends dropped this soon
-
-
-def _start(name: str, ep: str, work: Path, log: Path) -> subprocess.Popen:
-    argv = [sys.executable, "-m", f"services.{name}", "--mode", "client", "--connect", ep, "--robot", "pepper1"]
-    if name == "motion":
-        argv += ["--set", "auto_activate=true", "--set", "backend=record", "--set", f"record_path={work / 'rec.jsonl'}"]
-        argv += ["--set", f"journal_dir={work}", "--set", f"join_timeout_s={JOIN_TIMEOUT_S}", "--set", "state_hz=10"]
-    with log.open("wb") as fh:
-        return subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ))
-
-
-def _stop(procs: dict[str, subprocess.Popen]) -> None:
-    for p in reversed(list(procs.values())):
-        if p.poll() is None:
-            p.send_signal(signal.SIGTERM)
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait(10)
-
-
-def _tails(work: Path, n: int = 12) -> str:
-    """The last lines of each service's log, for a failed wait's message."""
-    out = []
-    for log in sorted(work.glob("*.log")):
-        lines = log.read_text(errors="replace").splitlines()[-n:]
-        out.append(f"--- {log.name}\n" + "\n".join(lines))
-    return "\n".join(out)
-
-
-def _wait(pred, timeout: float) -> bool:
-    return wait_for(pred, timeout, step=0.05)
 
 
 def _say(bus: Bus, i: int) -> str:
@@ -102,38 +65,39 @@ def test_kill_9_of_gsd_mid_run_gives_each_sentence_one_outcome_and_no_replay(tmp
             bus.subscribe(keys.LABEL, Label, labels)
             bus.subscribe(keys.MOTION_SENT, Trajectory, sent)
             bus.subscribe(keys.MOTION_STATE, MotionState, states)
-            procs["motion"] = _start("motion", ep, tmp_path, tmp_path / "motion.log")
-            procs["sgen"] = _start("sgen", ep, tmp_path, tmp_path / "sgen.log")
-            procs["gsd"] = _start("gsd", ep, tmp_path, tmp_path / "gsd1.log")
+            arbiter = rig.motion_sets(tmp_path, f"join_timeout_s={JOIN_TIMEOUT_S}", "state_hz=10")
+            procs["motion"] = rig.start("motion", ep, tmp_path / "motion.log", arbiter)
+            procs["sgen"] = rig.start("sgen", ep, tmp_path / "sgen.log")
+            procs["gsd"] = rig.start("gsd", ep, tmp_path / "gsd1.log")
             up = {"motion", "sgen", "gsd"}
-            assert _wait(lambda: up <= set(alive_services(bus, 0.5).get("pepper1", {})), 60), _tails(tmp_path)
+            assert rig.wait(lambda: up <= set(alive_services(bus, 0.5).get("pepper1", {})), 60), rig.tails(tmp_path)
             said = [_say(bus, 0)]
-            assert _wait(lambda: "g0" in _ids(outcomes.items), 30), (labels.items, _tails(tmp_path))
+            assert rig.wait(lambda: "g0" in _ids(outcomes.items), 30), (labels.items, rig.tails(tmp_path))
             said += [_say(bus, 1), _say(bus, 2)]
-            assert _wait(lambda: "g1" in _ids(labels.items), 30), _tails(tmp_path)  # g2 may still be with gsd
+            assert rig.wait(lambda: "g1" in _ids(labels.items), 30), rig.tails(tmp_path)  # g2 may still be with gsd
             procs["gsd"].send_signal(signal.SIGKILL)
             procs["gsd"].wait(10)
             labelled_before = _ids(labels.items)
             said += [_say(bus, 3), _say(bus, 4)]  # said while gsd is down
             time.sleep(down_s)  # the outage itself, not a wait for a result
-            procs["gsd"] = _start("gsd", ep, tmp_path, tmp_path / "gsd2.log")
+            procs["gsd"] = rig.start("gsd", ep, tmp_path / "gsd2.log")
             said += [_say(bus, 5)]
-            assert _wait(lambda: set(said) <= _ids(outcomes.items), 90), (outcomes.items, _tails(tmp_path))
+            assert rig.wait(lambda: set(said) <= _ids(outcomes.items), 90), (outcomes.items, rig.tails(tmp_path))
 
             # the restarted gsd labels again what the bus's history holds (g0..g2): wait until the
             # arbiter has seen and ignored each of those labels, so a second outcome would be out
             def relabelled() -> int:
                 return len(labels.items) - len(_ids(labels.items))
 
-            assert _wait(lambda: relabelled() >= len(labelled_before), 30), (labels.items, _tails(tmp_path))
+            assert rig.wait(lambda: relabelled() >= len(labelled_before), 30), (labels.items, rig.tails(tmp_path))
 
             def dups_seen() -> bool:
                 last = states.items[-1] if states.items else None
                 return last is not None and last.counters.get("duplicate_labels", 0) >= relabelled()
 
-            assert _wait(dups_seen, 30), (states.items[-1:], relabelled())
+            assert rig.wait(dups_seen, 30), (states.items[-1:], relabelled())
             said += [_say(bus, 6)]  # and the pipeline still works
-            assert _wait(lambda: "g6" in _ids(outcomes.items), 30), (outcomes.items, _tails(tmp_path))
+            assert rig.wait(lambda: "g6" in _ids(outcomes.items), 30), (outcomes.items, rig.tails(tmp_path))
             time.sleep(1.0)  # margin: nothing more is expected
             got = [(o.utterance_id, o.status, o.reason, o.source) for o in outcomes.items]
             first_label: dict[str, str] = {}
@@ -142,7 +106,7 @@ def test_kill_9_of_gsd_mid_run_gives_each_sentence_one_outcome_and_no_replay(tmp
             n_sent = Counter(t.utterance_id for t in sent.items if t.info.get("status") == "executed")
             n_labels = Counter(m.utterance_id for m in labels.items)
     finally:
-        _stop(procs)
+        rig.stop(procs.values())
     print({"down_s": down_s, "labelled_before_kill": sorted(labelled_before), "labels": dict(n_labels), "got": got})
     assert sorted(u for u, *_ in got) == sorted(said), got  # exactly one outcome each
     assert all(n_labels[u] >= 2 for u in labelled_before), n_labels  # the history was labelled again

@@ -6,62 +6,23 @@ again each label the bus's history still holds, from an empty frame buffer (back
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
-import sys
 import threading
 import time
 from collections import Counter
-from pathlib import Path
 
 import pytest
 
-from apps.demo.procs import wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.codec import decode
 from common.messages import CameraFrame, Label, MotionState, Outcome, ServiceState, SpeechAct, Trajectory
 from common.presence import alive_services
+from tests import restart_rig as rig
 from tests.conftest import Collector, free_port
 
-REPO = Path(__file__).resolve().parents[2]
 FPS = 15.0
-
-
-def _start(name: str, ep: str, work: Path, log: Path) -> subprocess.Popen:
-    argv = [sys.executable, "-m", f"services.{name}", "--mode", "client", "--connect", ep, "--robot", "pepper1"]
-    if name == "motion":
-        argv += ["--set", "auto_activate=true", "--set", "backend=record", "--set", f"record_path={work / 'rec.jsonl'}"]
-        argv += ["--set", f"journal_dir={work}", "--set", "state_hz=10"]
-    else:
-        argv += ["--set", "keyframe_every=5"]
-    with log.open("wb") as fh:
-        return subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ))
-
-
-def _stop(procs: dict[str, subprocess.Popen]) -> None:
-    for p in reversed(list(procs.values())):
-        if p.poll() is None:
-            p.send_signal(signal.SIGTERM)
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait(10)
-
-
-def _tails(work: Path, n: int = 12) -> str:
-    """The last lines of each service's log, for a failed wait's message."""
-    out = []
-    for log in sorted(work.glob("*.log")):
-        lines = log.read_text(errors="replace").splitlines()[-n:]
-        out.append(f"--- {log.name}\n" + "\n".join(lines))
-    return "\n".join(out)
-
-
-def _wait(pred, timeout: float) -> bool:
-    return wait_for(pred, timeout, step=0.05)
 
 
 class Camera:
@@ -137,25 +98,25 @@ def test_kill_9_of_mimic_mid_run_gives_each_label_one_outcome_and_no_replay(tmp_
             def seeing(since: int) -> bool:  # a mimic (started after state #since) sees the person
                 return any(s.info.get("frames_with_person", 0) > 0 for s in mimic_states[since:])
 
-            procs["motion"] = _start("motion", ep, tmp_path, tmp_path / "motion.log")
-            procs["mimic"] = _start("mimic", ep, tmp_path, tmp_path / "mimic1.log")
+            procs["motion"] = rig.start("motion", ep, tmp_path / "motion.log", rig.motion_sets(tmp_path, "state_hz=10"))
+            procs["mimic"] = rig.start("mimic", ep, tmp_path / "mimic1.log", ["keyframe_every=5"])
             up = {"motion", "mimic"}
-            assert _wait(lambda: up <= set(alive_services(bus, 0.5).get("pepper1", {})), 60), _tails(tmp_path)
-            assert _wait(lambda: seeing(0), 60), (mimic_states[-1:], _tails(tmp_path))
+            assert rig.wait(lambda: up <= set(alive_services(bus, 0.5).get("pepper1", {})), 60), rig.tails(tmp_path)
+            assert rig.wait(lambda: seeing(0), 60), (mimic_states[-1:], rig.tails(tmp_path))
             said = [_say(bus, 0)]
-            assert _wait(lambda: "m0" in _ids(outcomes.items), 30), (trajs.items, _tails(tmp_path))
+            assert rig.wait(lambda: "m0" in _ids(outcomes.items), 30), (trajs.items, rig.tails(tmp_path))
             said += [_say(bus, 1), _say(bus, 2, ahead_s=1.0)]  # mimic waits for m2's last frames...
-            assert _wait(lambda: "m1" in _ids(trajs.items), 30), _tails(tmp_path)  # ...when it is killed
+            assert rig.wait(lambda: "m1" in _ids(trajs.items), 30), rig.tails(tmp_path)  # ...when it is killed
             procs["mimic"].send_signal(signal.SIGKILL)
             procs["mimic"].wait(10)
             n_states = len(mimic_states)
             answered_before = _ids(trajs.items)
             said += [_say(bus, 3), _say(bus, 4)]  # said while mimic is down: no frames of them anywhere
             time.sleep(down_s)  # the outage itself, not a wait for a result
-            procs["mimic"] = _start("mimic", ep, tmp_path, tmp_path / "mimic2.log")
-            assert _wait(lambda: seeing(n_states), 60), (mimic_states[-1:], _tails(tmp_path))
+            procs["mimic"] = rig.start("mimic", ep, tmp_path / "mimic2.log", ["keyframe_every=5"])
+            assert rig.wait(lambda: seeing(n_states), 60), (mimic_states[-1:], rig.tails(tmp_path))
             said += [_say(bus, 5)]
-            assert _wait(lambda: set(said) <= _ids(outcomes.items), 60), (outcomes.items, _tails(tmp_path))
+            assert rig.wait(lambda: set(said) <= _ids(outcomes.items), 60), (outcomes.items, rig.tails(tmp_path))
 
             def answered_again() -> int:
                 return len(trajs.items) - len(_ids(trajs.items))
@@ -164,15 +125,15 @@ def test_kill_9_of_mimic_mid_run_gives_each_label_one_outcome_and_no_replay(tmp_
                 last = states.items[-1] if states.items else None
                 return last is not None and last.counters.get("late_trajectories", 0) >= answered_again()
 
-            assert _wait(late_seen, 30), (states.items[-1:], answered_again())
+            assert rig.wait(late_seen, 30), (states.items[-1:], answered_again())
             said += [_say(bus, 6)]  # and the pipeline still works
-            assert _wait(lambda: "m6" in _ids(outcomes.items), 30), (outcomes.items, _tails(tmp_path))
+            assert rig.wait(lambda: "m6" in _ids(outcomes.items), 30), (outcomes.items, rig.tails(tmp_path))
             time.sleep(1.0)  # margin: nothing more is expected
             got = [(o.utterance_id, o.status, o.reason, o.source) for o in outcomes.items]
             n_trajs = Counter(t.utterance_id for t in trajs.items)
             n_sent = Counter(t.utterance_id for t in sent.items if t.info.get("status") == "executed")
     finally:
-        _stop(procs)
+        rig.stop(procs.values())
     print({"down_s": down_s, "answered_before_kill": sorted(answered_before), "trajs": dict(n_trajs), "got": got})
     assert sorted(u for u, *_ in got) == sorted(said), got  # exactly one outcome each
     if down_s < 10:  # the restarted mimic answered again what it had answered (the history)

@@ -3,38 +3,21 @@ during and after its restart each end in exactly one outcome and play once."""
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from apps.demo.procs import wait_for
 from common import keys
 from common.bus import Bus, TransportConfig
 from common.messages import Label, Outcome, SpeechAct, Utterance
 from common.presence import alive_services
+from tests import restart_rig as rig
 from tests.conftest import Collector, free_port
 
-REPO = Path(__file__).resolve().parents[2]
 T0 = 1_700_000_000.0
-
-
-def _start(name: str, ep: str, work: Path, log: Path) -> subprocess.Popen:
-    argv = [sys.executable, "-m", f"services.{name}", "--mode", "client", "--connect", ep, "--robot", "pepper1"]
-    if name == "motion":
-        argv += ["--set", "auto_activate=true", "--set", "backend=record", "--set", f"record_path={work / 'rec.jsonl'}"]
-        argv += ["--set", f"journal_dir={work}"]
-    with log.open("wb") as fh:
-        return subprocess.Popen(argv, stdout=fh, stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ))
-
-
-def _wait(pred, timeout: float) -> bool:
-    return wait_for(pred, timeout, step=0.05)
 
 
 def _say(bus: Bus, i: int) -> str:
@@ -72,28 +55,22 @@ def test_kill_9_of_sgen_mid_run_gives_each_sentence_one_outcome_and_one_play(tmp
         with Bus(TransportConfig(mode="router", listen=[ep]), "test") as bus:  # the hub, with the history
             outcomes = Collector()
             bus.subscribe(keys.MOTION_OUTCOME, Outcome, outcomes)
-            procs["motion"] = _start("motion", ep, tmp_path, tmp_path / "motion.log")
-            procs["sgen"] = _start("sgen", ep, tmp_path, tmp_path / "sgen1.log")
-            assert _wait(lambda: {"motion", "sgen"} <= set(alive_services(bus, 0.5).get("pepper1", {})), 60)
+            procs["motion"] = rig.start("motion", ep, tmp_path / "motion.log", rig.motion_sets(tmp_path))
+            procs["sgen"] = rig.start("sgen", ep, tmp_path / "sgen1.log")
+            assert rig.wait(lambda: {"motion", "sgen"} <= set(alive_services(bus, 0.5).get("pepper1", {})), 60)
             said = [_say(bus, i) for i in range(3)]
-            assert _wait(lambda: "s0" in {o.utterance_id for o in outcomes.items}, 30)
+            assert rig.wait(lambda: "s0" in {o.utterance_id for o in outcomes.items}, 30)
             procs["sgen"].send_signal(signal.SIGKILL)
             procs["sgen"].wait(10)
             said += [_say(bus, i) for i in range(3, 5)]  # said while sgen is down
             time.sleep(1.0)
-            procs["sgen"] = _start("sgen", ep, tmp_path, tmp_path / "sgen2.log")
+            procs["sgen"] = rig.start("sgen", ep, tmp_path / "sgen2.log")
             said += [_say(bus, 5)]
-            assert _wait(lambda: set(said) <= {o.utterance_id for o in outcomes.items}, 90)
+            assert rig.wait(lambda: set(said) <= {o.utterance_id for o in outcomes.items}, 90)
             time.sleep(1.5)  # a second outcome for any of them would come by now
             got = [(o.utterance_id, o.status, o.reason) for o in outcomes.items]
     finally:
-        for p in procs.values():
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-                try:
-                    p.wait(10)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+        rig.stop(procs.values())
     assert sorted(u for u, _, _ in got) == sorted(said), got  # exactly one outcome each
     assert all(status == "executed" for _, status, _ in got), got
     log = (tmp_path / "motion.log").read_text(errors="replace")
