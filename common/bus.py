@@ -381,7 +381,8 @@ class Bus:
         when every sample in it is older than that): it never reaches ``handler``; it is
         counted as ``expired.<stream>`` and given to ``on_expired(msg, age_s)`` if set."""
         key = keys.key(robot or self.robot, stream)
-        max_age = qos_for(stream).max_age_s if qos_for(stream).recoverable else None
+        q = qos_for(stream)
+        max_age = q.max_age_s if q.recoverable else None  #: checked only where history exists
 
         def on_sample(sample: zenoh.Sample) -> None:
             try:
@@ -393,8 +394,8 @@ class Bus:
             if source_robot is not None and source_robot != msg.robot:
                 self.reject(stream, f"robot {msg.robot!r} in a message on {sample.key_expr}")
                 return
-            age = sample_age(sample)
-            if max_age is not None and age is not None and age > max_age:
+            age = sample_age(sample) if max_age is not None else None
+            if age is not None and max_age is not None and age > max_age:
                 with self._lock:
                     self.counters["expired"] += 1
                     self.counters[f"expired.{stream}"] += 1

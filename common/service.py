@@ -143,7 +143,6 @@ class StatePublisher:
             last_reject=self.bus.last_reject,
             info=(self.extra() if self.extra else {}),
         )
-
         self.bus.session.put(keys.state_key(self._robot, self.bus.service), encode(msg))
 
     def loop(self, stop: threading.Event) -> None:
