@@ -6,9 +6,9 @@ so the robot host never imports PyBullet and the simulator host never imports qi
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
+from common.registry import load
 from services.motion.backends.base import Backend, BackendError, BackendTimeout
 
 #: backend name -> "module:Class"; each class builds itself with ``from_settings``
@@ -20,12 +20,7 @@ REGISTRY: dict[str, str] = {
 
 
 def create(name: str, settings: Any) -> Backend:
-    try:
-        target = REGISTRY[name]
-    except KeyError:
-        raise ValueError(f"unknown motion backend {name!r}; accepted: {', '.join(REGISTRY)}") from None
-    module, cls = target.split(":")
-    return getattr(importlib.import_module(module), cls).from_settings(settings)
+    return load(REGISTRY, name, "motion backend").from_settings(settings)
 
 
 __all__ = ["Backend", "BackendError", "BackendTimeout", "REGISTRY", "create"]
