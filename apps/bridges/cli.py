@@ -31,13 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     a.add_argument("file", nargs="?", default=None, help="wav/flac/mp3 or a video file")
     a.add_argument("--mic", action="store_true", help="publish the microphone instead of a file")
-    a.add_argument(
-        "--start-at",
-        type=float,
-        default=None,
-        metavar="EPOCH",
-        help="Unix time of the first sample (default: now); start the camera on the same",
-    )
+    _publisher_args(a, "Unix time of the first sample (default: now); start the camera on the same")
     a.add_argument("--no-realtime", action="store_true", help="publish as fast as possible")
     a.add_argument("--chunk-ms", type=int, default=100, help="chunk length in ms (default 100)")
     a.add_argument(
@@ -57,25 +51,15 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="--mic: the input device (default: the system's default input)",
     )
     a.add_argument("--duration", type=float, default=None, metavar="S", help="--mic: stop after S seconds")
-    a.add_argument("--log-level", default=None)
-    add_transport_args(a)
     a.set_defaults(func=_audio)
 
     c = acts.add_parser("camera", help="publish a video file or camera device as camera frames on the bus")
     c.add_argument("source", metavar="FILE|DEVICE", help="video file, device index (0) or /dev/videoN")
     c.add_argument("--fps", type=float, default=None, help="frame rate (default: the file's; 30 for a device)")
     c.add_argument("--loop", action="store_true", help="repeat the file until --duration or a signal")
-    c.add_argument(
-        "--start-at",
-        type=float,
-        default=None,
-        metavar="EPOCH",
-        help="Unix time of frame 0 (default now); share it with the audio publisher",
-    )
+    _publisher_args(c, "Unix time of frame 0 (default now); share it with the audio publisher")
     c.add_argument("--width", type=int, default=None, metavar="W", help="resize frames to this width")
     c.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds of video")
-    c.add_argument("--log-level", default=None)
-    add_transport_args(c)
     c.set_defaults(func=_camera)
 
     n = acts.add_parser("naoqi", help="publish Pepper's front microphone and top camera (NAOqi) on the bus")
@@ -83,9 +67,29 @@ def register(sub: argparse._SubParsersAction) -> None:
     n.set_defaults(func=_naoqi)
 
 
-def _audio(args: argparse.Namespace) -> int:
+def _publisher_args(p: argparse.ArgumentParser, start_help: str) -> None:
+    """What the file and device publishers share: their clock's start, logging, the bus."""
+    p.add_argument("--start-at", type=float, default=None, metavar="EPOCH", help=start_help)
+    p.add_argument("--log-level", default=None)
+    add_transport_args(p)
+
+
+def _publisher_transport(args: argparse.Namespace):
+    """The transport of a publisher, for one named robot; a bad flag is a UsageError."""
     from pydantic import ValidationError
 
+    if args.start_at is not None and not math.isfinite(args.start_at):
+        raise UsageError("--start-at must be a Unix time")
+    try:
+        transport = transport_from_args(args)
+    except ValidationError as exc:
+        raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
+    if transport.robot == "*":
+        raise UsageError("--robot must name one robot to publish for")
+    return transport
+
+
+def _audio(args: argparse.Namespace) -> int:
     from apps.bridges.audio import MicUnavailable, check_mic, publish_file, publish_mic
     from common.bus import Bus
     from common.outbox import outbox_for
@@ -99,12 +103,7 @@ def _audio(args: argparse.Namespace) -> int:
         raise UsageError(f"--chunk-ms {args.chunk_ms}: accepted 10..2000")
     if args.tail_silence < 0:
         raise UsageError("--tail-silence must be >= 0")
-    try:
-        transport = transport_from_args(args)
-    except ValidationError as exc:
-        raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
-    if transport.robot == "*":
-        raise UsageError("--robot must name one robot to publish for")
+    transport = _publisher_transport(args)
     if args.mic_device is not None and not args.mic:
         raise UsageError("--mic-device needs --mic")
     device = int(args.mic_device) if args.mic_device and args.mic_device.isdigit() else args.mic_device
@@ -155,8 +154,6 @@ def _audio(args: argparse.Namespace) -> int:
 
 
 def _camera(args: argparse.Namespace) -> int:
-    from pydantic import ValidationError
-
     from common.service import install_stop_handlers
     from services.mimic.frames import SourceError, open_source
 
@@ -164,12 +161,7 @@ def _camera(args: argparse.Namespace) -> int:
         v = getattr(args, name)
         if v is not None and not (math.isfinite(v) and v > 0):
             raise UsageError(f"--{name} must be a positive number")
-    if args.start_at is not None and not math.isfinite(args.start_at):
-        raise UsageError("--start-at must be a Unix time")
-    try:
-        transport = transport_from_args(args)
-    except ValidationError as exc:
-        raise UsageError(f"transport: {exc.errors()[0]['msg']}") from None
+    transport = _publisher_transport(args)
     setup_logging(args.log_level, "camera")
     try:
         src = open_source(args.source)

@@ -34,6 +34,12 @@ def test_bad_inputs_exit_2(tmp_path, capsys):
     assert medgest("camera", str(tmp_path / "missing.mp4")) == 2
     assert medgest("camera", str(junk)) == 2
     assert medgest("camera", str(junk), "--fps", "0") == 2
+    capsys.readouterr()
+    for kind, source in (("camera", str(junk)), ("audio", str(junk))):  # both publishers, checked alike
+        assert medgest(kind, source, "--robot", "*") == 2
+        assert "must name one robot" in capsys.readouterr().out
+        assert medgest(kind, source, "--start-at", "nan") == 2
+        assert "--start-at must be a Unix time" in capsys.readouterr().out
 
 
 @pytest.mark.slow
