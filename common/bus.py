@@ -357,6 +357,17 @@ class Bus:
             self._publishers[key] = pub
         return pub
 
+    def count(self, name: str, n: int = 1) -> None:
+        """Add ``n`` to the counter ``name`` (published in the ServiceState)."""
+        with self._lock:
+            self.counters[name] += n
+
+    def note_max(self, name: str, value: int) -> None:
+        """Keep in the counter ``name`` the largest ``value`` seen."""
+        with self._lock:
+            if value > self.counters[name]:
+                self.counters[name] = value
+
     def reject(self, stream: str, reason: str) -> None:
         """Count and log a rejected input (also for rejections made by a core)."""
         with self._lock:

@@ -196,10 +196,8 @@ class Latest(Generic[T]):
 
 
 def note_busy(bus: Bus, counter: str, t0: float) -> None:
-    """Keep in ``bus.counters[counter]`` the longest time (ms since perf_counter ``t0``)."""
-    ms = int((time.perf_counter() - t0) * 1000.0)
-    if ms > bus.counters[counter]:
-        bus.counters[counter] = ms
+    """Keep in the counter ``counter`` the longest time (ms since perf_counter ``t0``)."""
+    bus.note_max(counter, int((time.perf_counter() - t0) * 1000.0))
 
 
 def work(
@@ -217,7 +215,7 @@ def work(
 ) -> None:
     """Until ``stop``: take the next item (None after ``poll_s``: run ``idle``), hand it
     to ``handle``, keep the longest time one item kept the worker in
-    ``bus.counters[busy]``; a failure is counted in ``bus.counters[errors]`` and logged
+    the counter ``busy``; a failure is counted in the counter ``errors`` and logged
     on ``logger`` as "<describe(item)> failed", and the loop goes on."""
     while not stop.is_set():
         item = take(poll_s)
@@ -226,14 +224,14 @@ def work(
                 try:
                     idle()
                 except Exception:
-                    bus.counters[errors] += 1
+                    bus.count(errors)
                     logger.exception("idle work failed")
             continue
         t0 = time.perf_counter()
         try:
             handle(item)
         except Exception:
-            bus.counters[errors] += 1
+            bus.count(errors)
             logger.exception("%s failed", describe(item))
         finally:
             note_busy(bus, busy, t0)

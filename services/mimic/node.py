@@ -81,7 +81,7 @@ def serve(
         if msg.label in MIMIC_LABELS:
             labels.put(msg)
         else:
-            bus.counters["labels_ignored"] += 1
+            bus.count("labels_ignored")
 
     workers = [
         start_worker(

@@ -104,7 +104,7 @@ def serve(settings: Settings, bus: Bus, stop: threading.Event) -> SgenCore:
         if not text.lstrip().upper().startswith("HIERARCHY"):
             bus.reject(BVH_STREAM, f"payload on {key} is not a BVH (no HIERARCHY)")
             return
-        bus.counters[f"received.{BVH_STREAM}"] += 1
+        bus.count(f"received.{BVH_STREAM}")
         inbox.put(inbox_key(robot, uid), text, origin=key)
 
     worker = start_worker(

@@ -143,3 +143,13 @@ def test_history_older_than_its_window_never_reaches_the_handler_but_is_counted_
             assert fresh == ["new"]
             assert sorted(u for u, _ in expired) == ["old1", "old2"] and all(1.5 < a < 10 for _, a in expired)
             assert sub.counters["expired.gsd/label"] == 2 and sub.counters["received.gsd/label"] == 1
+
+
+def test_counters_are_added_and_maxed_under_the_bus_lock_and_show_in_the_snapshot(bus_pair):
+    a, _ = bus_pair
+    a.count("jobs")
+    a.count("jobs", 2)
+    a.note_max("busy_ms", 5)
+    a.note_max("busy_ms", 3)
+    snap = a.snapshot()
+    assert snap["jobs"] == 3 and snap["busy_ms"] == 5

@@ -9,13 +9,26 @@ import queue
 import threading
 import time
 from collections import Counter
-from types import SimpleNamespace
+from typing import Any
 
 from common.service import Latest, from_queue, start_worker, work
 
 
-def _bus() -> SimpleNamespace:
-    return SimpleNamespace(counters=Counter())
+class _Counters:
+    """The part of common.bus.Bus the worker uses: its counters."""
+
+    def __init__(self) -> None:
+        self.counters: Counter[str] = Counter()
+
+    def count(self, name: str, n: int = 1) -> None:
+        self.counters[name] += n
+
+    def note_max(self, name: str, value: int) -> None:
+        self.counters[name] = max(self.counters[name], value)
+
+
+def _bus() -> Any:
+    return _Counters()
 
 
 def test_a_failing_item_is_counted_and_logged_and_the_next_one_still_handled(caplog):
