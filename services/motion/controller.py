@@ -65,6 +65,7 @@ class Controller:
 
     # -- inputs (bus threads) -----------------------------------------------------
     def on_utterance(self, msg: Utterance, age_s: float = 0.0) -> None:
+        # age_s > 0: history past its window (common.bus), which ends stale; nothing to say or fit
         if self.speech is not None and not age_s:
             self.speech.on_utterance(msg.utterance_id, msg.text, msg.audio, msg.sample_rate)
         with self.lock:
