@@ -19,9 +19,10 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import logging
-import os
 import shutil
 from pathlib import Path
+
+from common.paths import models_dir
 
 log = logging.getLogger(__name__)
 
@@ -37,13 +38,6 @@ class ModelError(ValueError):
 
 class DeviceError(ModelError):
     """The model cannot run on the requested device / compute type here; one line."""
-
-
-def models_dir(explicit: str | Path | None = None) -> Path:
-    if explicit:
-        return Path(explicit).expanduser()
-    env = os.environ.get("MEDGEST_MODELS_DIR")
-    return Path(env).expanduser() if env else Path.home() / ".cache" / "medgest" / "models"
 
 
 def _is_ct2_whisper(d: Path) -> bool:
