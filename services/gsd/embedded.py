@@ -1,4 +1,4 @@
-"""The default backend: the fine-tuned MiniLM classifier (int8 ONNX on onnxruntime),
+"""The default backend: the fine-tuned sentence-encoder classifier (int8 ONNX on onnxruntime),
 temperature-calibrated, deciding gesture or not by the threshold chosen in training.
 CPU only, no server, no torch.
 
@@ -53,7 +53,7 @@ class EmbeddedBackend:
         self.bundle = bundle
         self.model = bundle.model_id
         self.unknown_below = unknown_below
-        self._clf = OnnxClassifier(bundle.onnx_path, bundle.use_context, threads)
+        self._clf = OnnxClassifier.for_bundle(bundle, threads)
         self._lock = threading.Lock()
         self.refused: Counter[str] = Counter()  #: UNKNOWN answers by kind, for the service state
 

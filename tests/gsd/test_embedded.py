@@ -8,6 +8,7 @@ import shutil
 
 import pytest
 
+from services.gsd import encoders
 from services.gsd.backend import LABELS, UNKNOWN
 from services.gsd.embedded import MAX_CHARS, EmbeddedBackend, clip, screen
 from services.gsd.model import DEFAULT_BUNDLE, HEAD_TOKENS, MAX_TOKENS, Bundle, Encoder, ModelError
@@ -54,7 +55,18 @@ def test_committed_bundle_is_calibrated_and_carries_its_record():
     r = b.record
     assert r["frozen_test"]["score"]["n"] > 500 and r["train"]["n"] > 10_000
     assert (DEFAULT_BUNDLE / "MODEL_CARD.md").read_text().count("frozen test") >= 1
-    assert b.onnx_path.stat().st_size < 30 * 2**20
+    # one set of weights: <= 30 MB for MiniLM, <= 120 MB for an encoder that won on leave-one-corpus-out
+    assert b.onnx_path.stat().st_size < (30 if b.encoder == "minilm-l6" else 120) * 2**20
+
+
+def test_committed_bundle_reads_its_own_tokenizer_with_its_encoders_marks():
+    b = Bundle.load(DEFAULT_BUNDLE)
+    assert b.tokenizer_path is not None  # the service needs no encoder package
+    enc = Encoder(encoder=b.encoder, tokenizer=b.tokenizer_path)
+    spec = encoders.get(b.encoder)
+    ids, _ = enc.ids("Breathe in for me.")
+    assert (enc.cls, enc.sep) == (enc._tok.token_to_id(spec.cls), enc._tok.token_to_id(spec.sep))
+    assert ids[0] == enc.cls and ids[-1] == enc.sep and len(ids) > 4
 
 
 @pytest.mark.parametrize(
@@ -112,6 +124,9 @@ def test_bad_bundles_are_one_line_errors(tmp_path):
     (tmp_path / "m" / "model.json").write_text(json.dumps({**meta, "labels": ["A", "B", "C"]}))
     with pytest.raises(ModelError, match="labels"):
         Bundle.load(tmp_path / "m")
+    (tmp_path / "m" / "model.json").write_text(json.dumps({**meta, "encoder": "bert-huge"}))
+    with pytest.raises(ModelError, match="encoder 'bert-huge'"):
+        Bundle.load(tmp_path / "m")
     (tmp_path / "m" / "model.json").write_text(json.dumps({**meta, "threshold": 1.5}))
     with pytest.raises(ModelError, match="threshold"):
         Bundle.load(tmp_path / "m")
@@ -119,6 +134,9 @@ def test_bad_bundles_are_one_line_errors(tmp_path):
     with pytest.raises(ModelError, match="not a gsd model"):
         Bundle.load(tmp_path / "m")
     (tmp_path / "m" / "model.json").write_text(json.dumps(meta))
+    (tmp_path / "m" / "tokenizer.json").write_text("{not a tokenizer")
+    with pytest.raises(ModelError, match="cannot read tokenizer"):
+        EmbeddedBackend(Bundle.load(tmp_path / "m"))
     (tmp_path / "m" / "classifier.onnx").write_bytes(b"not a network")
     with pytest.raises(ModelError, match="cannot load"):
         EmbeddedBackend(Bundle.load(tmp_path / "m"))

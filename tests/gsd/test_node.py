@@ -141,7 +141,7 @@ def test_service_with_the_default_embedded_backend(bus_pair, collector):
         stop.set()
         worker.join(timeout=5)
     assert got[0].label.value == "INSTRUCTION" and got[0].backend == "embedded"
-    assert got[0].model.startswith("minilm-l6-finetuned-int8:")
+    assert "-finetuned-int8:" in got[0].model
 
 
 class Recorder:

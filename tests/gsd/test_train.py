@@ -18,6 +18,9 @@ from tests.gsd.test_embedded import GUIDELINE_EXAMPLES
 pytestmark = pytest.mark.slow
 
 
+MINI = "minilm-l6"  # the small encoder keeps these fine-tunes short; the recipe's is mpnet-base
+
+
 def examples(n_copies: int = 3) -> list[Example]:
     return [
         Example(t, lab, f"written/g{i % 4}", "written", "") for i, (t, lab) in enumerate(GUIDELINE_EXAMPLES)
@@ -28,7 +31,7 @@ def examples(n_copies: int = 3) -> list[Example]:
 def trained(tmp_path_factory):
     from services.gsd.finetune import TrainConfig, fit
 
-    cfg = TrainConfig(epochs=2, batch_size=8, lr=1e-4, use_context=True, seed=3)
+    cfg = TrainConfig(epochs=2, batch_size=8, lr=1e-4, use_context=True, encoder=MINI, seed=3)
     return fit(examples(), cfg, progress=False), cfg
 
 
@@ -60,7 +63,7 @@ def test_a_trained_bundle_is_calibrated_carded_and_served(tmp_path, monkeypatch)
     from services.gsd import train as T
     from services.gsd.finetune import TrainConfig
 
-    cfg = TrainConfig(epochs=1, batch_size=8, seed=1)
+    cfg = TrainConfig(epochs=1, batch_size=8, encoder=MINI, seed=1)
     ex = examples(2)
     bundle = T.train_bundle(ex, ex[:21], cfg, tmp_path / "m", progress=False)
     loaded = Bundle.load(tmp_path / "m")
@@ -84,6 +87,7 @@ def test_train_command_refuses_bad_options_in_one_line(tmp_path):
         lr=5e-5,
         seed=0,
         context=False,
+        encoder=MINI,
         real_weight=1.0,
         add=[],
         threads=2,
@@ -102,7 +106,9 @@ def test_report_scores_a_bundle_again_as_the_references_stand(tmp_path, monkeypa
     from services.gsd.finetune import TrainConfig
 
     ex = examples(2)
-    bundle = T.train_bundle(ex, ex[:21], TrainConfig(epochs=1, batch_size=8, seed=1), tmp_path / "m", progress=False)
+    bundle = T.train_bundle(
+        ex, ex[:21], TrainConfig(epochs=1, batch_size=8, encoder=MINI, seed=1), tmp_path / "m", progress=False
+    )
     frozen = [Example(e.text, "NEITHER", "aci_bench/c1", "aci_bench") for e in ex[:12]]  # references changed
     monkeypatch.setattr(T.corpus, "transcript_examples", lambda _t: frozen)
     monkeypatch.setattr(T.corpus, "frozen_split", lambda es: ([], list(es)))
